@@ -1,5 +1,7 @@
 """Solver API and acceptance tests of issue 7 (simulate, SolverSession, simulate_many, effects,
 lab, rigs, errors). Kernel-level checks are in test_solver_kernels.py."""
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -320,3 +322,26 @@ def test_nbdl_sled_channel_applies_the_sled_frame_pseudo_force():
     streamed = sess.finish()
     for code in r.channels:
         assert np.array_equal(streamed.channels[code], r.channels[code]), code
+
+
+def test_simulate_many_raises_the_first_failing_runs_error_and_leaves_no_files():
+    """A bad run in a parallel batch is the same clear error as in a serial one (the one of the
+    lowest failing index), and the batch's temporary result folder is removed."""
+    import glob
+    import tempfile
+
+    def leftovers():
+        return set(glob.glob("/dev/shm/thor_twin_batch_*")
+                   + glob.glob(str(Path(tempfile.gettempdir()) / "thor_twin_batch_*")))
+
+    before = leftovers()
+    good = dict(test="vdt_8g_70ms", duration=0.01)
+    runs = [good, dict(good, params={"no_such.parameter": 1.0}), good,
+            dict(good, params={"pelvis_flesh.qs_scale": 99.0})]
+    with pytest.raises(ConfigError) as serial:
+        simulate_many(runs, workers=1)
+    with pytest.raises(ConfigError) as par:
+        simulate_many(runs, workers=2)
+    assert str(par.value) == str(serial.value)
+    assert "no_such.parameter" in str(par.value)
+    assert leftovers() == before

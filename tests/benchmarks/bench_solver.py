@@ -32,10 +32,15 @@ BEFORE = """Before the performance work (2026-12-13 00:46, the code before commi
 | 200-run batch (distinct pelvis_flesh.qs_scale, each with its seating solve), 1 vs 2 workers | 42.9 s vs 47.0 s: 0.91x, identical: True | >= 1.8x |
 """
 
-NOTE = """The batch ratio needs two free cores. On this shared VM other sessions keep the load
-average at several runnable processes, and the benchmark runs niced: the second worker then gets
-only what the others leave, so the wall ratio measures the machine, not the solver. The CPU row
-(parent + workers, from getrusage) is the overhead of going parallel.
+NOTE = """How the batch runs: the calling process and one forked helper per further worker take
+the next run from one shared counter; helpers leave each result as a file in /dev/shm, which the
+caller loads between its own runs (`thor_twin.solver.api._forked_batch`). The earlier design, a
+ProcessPoolExecutor with the caller working too, measured 1.33x with +27 % CPU (2026-12-13
+01:59, load < 1): the helper finished only 76-86 of 200 runs because the caller's executor
+threads, which hand out runs and read back the 1.3 MB results, waited for the GIL that the
+caller's kernels held. The ratio needs two free cores: on this shared VM other sessions' jobs can
+take the second one, and the wall ratio then measures the machine, not the solver; the CPU row
+is the overhead of going parallel.
 """
 
 
@@ -59,7 +64,7 @@ def children_cpu():
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--runs", type=int, default=200)
-    ap.add_argument("--repeat", type=int, default=2, help="1-worker / 2-worker batch pairs")
+    ap.add_argument("--repeat", type=int, default=7, help="1-worker / 2-worker batch pairs")
     ap.add_argument("--write", action="store_true")
     args = ap.parse_args()
     from thor_twin.pulses import get_test
@@ -116,8 +121,8 @@ def main():
     cpus = {1: [], 2: []}
     loads = []
     serial = par = None
-    for _ in range(args.repeat):
-        for w in (1, 2):
+    for k in range(args.repeat):
+        for w in ((1, 2) if k % 2 == 0 else (2, 1)):
             api._prepared.cache_clear()
             loads.append(os.getloadavg()[0])
             c0, k0, t0 = time.process_time(), children_cpu(), time.perf_counter()
@@ -131,14 +136,17 @@ def main():
     same = all(np.array_equal(a.channels[c], b.channels[c]) for a, b in zip(serial, par) for c in a.channels)
     w1, w2 = statistics.median(walls[1]), statistics.median(walls[2])
     c1, c2 = statistics.median(cpus[1]), statistics.median(cpus[2])
+    ratios = [a / b for a, b in zip(walls[1], walls[2])]
     lines.append(f"| {n}-run batch (distinct pelvis_flesh.qs_scale, each with its seating solve), 1 vs 2 workers, "
-                 f"median of {args.repeat} alternating pairs | {w1:.1f} s vs {w2:.1f} s: {w1 / w2:.2f}x "
+                 f"{args.repeat} pairs side by side | median of the pair ratios {statistics.median(ratios):.2f}x "
+                 f"(range {min(ratios):.2f}-{max(ratios):.2f}); median walls {w1:.1f} s vs {w2:.1f} s "
                  f"(pairs: {', '.join(f'{a:.1f}/{b:.1f}' for a, b in zip(walls[1], walls[2]))}; "
                  f"load average at each start {', '.join(f'{x:.1f}' for x in loads)}); identical: {same} | >= 1.8x |")
     lines.append(f"| same, CPU time of all processes (parent + workers) | {c1:.1f} s vs {c2:.1f} s "
                  f"(parallel overhead {100 * (c2 / c1 - 1):+.0f} %) | |")
     load = os.getloadavg()
-    head = (f"## Solver (issue 7)\n\n`nice .venv/bin/python tests/benchmarks/bench_solver.py --write` — "
+    niced = "nice " if os.nice(0) > 0 else ""
+    head = (f"## Solver (issue 7)\n\n`{niced}.venv/bin/python tests/benchmarks/bench_solver.py --write --repeat {args.repeat}` — "
             f"{time.strftime('%Y-%m-%d %H:%M')} on {platform.node()} ({os.cpu_count()} cores, "
             f"{platform.processor() or platform.machine()}), load average (1 / 5 min) {load0[0]:.1f} / "
             f"{load0[1]:.1f} at the start, {load[0]:.1f} / {load[1]:.1f} at the end (shared machine; "

@@ -501,7 +501,8 @@ def _run_one(kwargs):
 
 def simulate_many(runs: list[dict], workers: int | None = None) -> list[SimulationResult]:
     """Run several simulate(**kwargs) in parallel processes; results equal the serial ones
-    (each run is deterministic and independent). ``workers`` None: one per CPU; 1: serial."""
+    (each run is deterministic and independent), in the order of ``runs``. ``workers`` None: one
+    per CPU; 1: serial. A run that fails raises its error (the one of the lowest run index)."""
     runs = list(runs)
     for i, r in enumerate(runs):
         if not isinstance(r, dict):
@@ -512,30 +513,106 @@ def simulate_many(runs: list[dict], workers: int | None = None) -> list[Simulati
         workers = min(len(runs), os.cpu_count() or 1)
     if workers <= 1 or len(runs) <= 1:
         return [simulate(**r) for r in runs]
+    if hasattr(os, "fork"):
+        return _forked_batch(runs, workers)
     import multiprocessing as mp
-    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+    from concurrent.futures import ProcessPoolExecutor
 
-    ctx = mp.get_context("fork") if hasattr(os, "fork") else mp.get_context("spawn")
-    # the calling process is one of the workers: its runs cost no pickling of results and no
-    # copy-on-write start-up. Runs are handed out one at a time in order to whoever is free (each
-    # helper keeps one queued behind the one it runs), so the tail is at most two runs long.
-    helpers = workers - 1
-    results = [None] * len(runs)
-    pending = {}
-    nxt = 0
-    ex = ProcessPoolExecutor(max_workers=helpers, mp_context=ctx)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
+        return list(ex.map(_run_one, runs))
+
+
+def _forked_batch(runs: list[dict], workers: int) -> list[SimulationResult]:
+    """The calling process and ``workers - 1`` forked helpers take the next run from one shared
+    counter; helpers leave each result as a file in a private temporary folder (in memory where
+    /dev/shm exists) which the caller loads between its own runs.
+
+    Why not a process pool: with the caller working too, its executor threads waited for the GIL
+    to hand out runs and read back results (1.3 MB each through a pipe), the helper stalled on
+    them and a 200-run batch on 2 cores was only 1.3-1.7x the serial one. Here nothing is passed
+    while the batch runs except one locked integer."""
+    import multiprocessing as mp
+    import os
+    import pickle
+    import shutil
+    import tempfile
+
+    n = len(runs)
+    ctx = mp.get_context("fork")
+    counter = ctx.Value("q", 0)
+    shm = "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else None
+    folder = tempfile.mkdtemp(prefix="thor_twin_batch_", dir=shm)
+
+    def claim() -> int:
+        with counter.get_lock():
+            i = counter.value
+            counter.value = i + 1
+        return i
+
+    def stop_all():
+        with counter.get_lock():
+            counter.value = n
+
+    def helper():
+        while (i := claim()) < n:
+            try:
+                payload = (True, simulate(**runs[i]))
+            except BaseException as exc:  # handed to the caller, which raises it
+                stop_all()
+                payload = (False, exc)
+            part = os.path.join(folder, f"{i}.part")
+            with open(part, "wb") as fh:
+                try:
+                    pickle.dump(payload, fh, protocol=pickle.HIGHEST_PROTOCOL)
+                except Exception:  # an exception that does not pickle: keep its text
+                    fh.seek(0)
+                    fh.truncate()
+                    pickle.dump((False, SimulationError(f"run {i}: {payload[1]!r}")), fh)
+            os.replace(part, os.path.join(folder, f"{i}.pkl"))
+
+    results: list = [None] * n
+    errors: dict[int, BaseException] = {}
+
+    def collect():
+        for name in os.listdir(folder):
+            if name.endswith(".pkl"):
+                path = os.path.join(folder, name)
+                with open(path, "rb") as fh:
+                    ok, value = pickle.load(fh)
+                os.unlink(path)
+                i = int(name[:-4])
+                if ok:
+                    results[i] = value
+                else:
+                    errors[i] = value
+
+    procs = [ctx.Process(target=helper, name=f"thor_twin batch helper {k + 1}", daemon=True)
+             for k in range(workers - 1)]
     try:
-        while nxt < len(runs) or pending:
-            while nxt < len(runs) and len(pending) < 2 * helpers:
-                pending[ex.submit(_run_one, runs[nxt])] = nxt
-                nxt += 1
-            if nxt < len(runs):
-                results[nxt] = simulate(**runs[nxt])
-                nxt += 1
-            else:
-                wait(pending, return_when=FIRST_COMPLETED)
-            for fut in [f for f in pending if f.done()]:
-                results[pending.pop(fut)] = fut.result()
+        for proc in procs:
+            proc.start()
+        while (i := claim()) < n:
+            try:
+                results[i] = simulate(**runs[i])
+            except Exception as exc:
+                stop_all()
+                errors[i] = exc
+            collect()
+        for proc in procs:
+            proc.join()
+        collect()
+        if errors:
+            raise errors[min(errors)]
+        lost = [i for i, r in enumerate(results) if r is None]
+        if lost:
+            codes = ", ".join(str(p.exitcode) for p in procs)
+            raise SimulationError(f"simulate_many: a helper process ended without the results of "
+                                  f"run(s) {lost[:10]}{' ...' if len(lost) > 10 else ''} "
+                                  f"(helper exit codes {codes})")
+        return results
     finally:
-        ex.shutdown(wait=True, cancel_futures=True)
-    return results
+        for proc in procs:
+            if proc.is_alive():
+                proc.terminate()
+                proc.join()
+        shutil.rmtree(folder, ignore_errors=True)

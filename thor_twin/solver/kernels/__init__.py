@@ -10,6 +10,10 @@ The kernels of the time loop allocate nothing and only borrow their arrays, so t
 with ``_nrt=False`` (numba's reference counting off): with it on, every array passed to a kernel
 or sliced in one (``st[e]``) cost an atomic incref/decref pair, about 60 % of a force
 evaluation. A kernel that allocates (the static solve) must keep the default.
+
+The entry points called from Python (``initialize``, ``advance``, ``static_solve``) release the
+GIL (``nogil=True``), so that the caller's other threads (a ROS executor, a progress display)
+keep running during a 10-30 ms kernel call.
 """
 import hashlib
 from pathlib import Path

@@ -142,7 +142,7 @@ def _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist
         hist_e[k, 1 + j] = energy[j]
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, nogil=True)
 def initialize(q, v, f, inv_mass, kind, tables, dt, energy, fieldx0, fieldz0, status,
                hist_q, hist_v, hist_a, hist_o, hist_e):
     """Forces at t0 (element histories start here, no energy yet) and output sample 0."""
@@ -153,7 +153,7 @@ def initialize(q, v, f, inv_mass, kind, tables, dt, energy, fieldx0, fieldz0, st
     return ok
 
 
-@njit(cache=True, _nrt=False)
+@njit(cache=True, _nrt=False, nogil=True)
 def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, field_z,
             presc_idx, presc_q, k0, first_step, status, hist_q, hist_v, hist_a, hist_o, hist_e):
     """Advance from output sample k0 - 1 to samples k0 .. len(field_x) - 1.

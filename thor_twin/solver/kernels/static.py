@@ -106,7 +106,7 @@ def _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_
     return it, res
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out):
     """Solve for the free DOFs ``dofs`` (rows (body, component)) so that the net force is zero.
 
