@@ -151,6 +151,21 @@ def test_lab_config_is_seeded_and_labelled():
     assert np.std(r1["11HEAD0000THACX0"]) > 0
 
 
+def test_lab_load_cell_moments_get_noise_and_bias_as_a_share_of_their_range():
+    """The load-cell class values (2 N noise, 5 N bias sd) are of the force bridges; a moment
+    channel in N·m gets the same share of its ±400 N·m range, not 2 N·m of noise (which buried
+    the upper neck moment of a spinal test and made it the lab's worst channel)."""
+    share = 400.0 / 15_000.0
+    biases = []
+    for seed in range(60):
+        cfg = SensorConfig.lab(seed)
+        force, moment = cfg.model_for("11NECKUP00THFOX0"), cfg.model_for("11NECKUP00THMOY0")
+        assert moment.full_scale == 400.0 and force.full_scale == 15_000.0
+        assert moment.noise_rms == pytest.approx(force.noise_rms * share)
+        biases.append(moment.bias)
+    assert np.std(biases) == pytest.approx(5.0 * share, rel=0.3)
+
+
 def test_bad_input_is_named():
     t = np.arange(100) * DT
     x = np.zeros(100)

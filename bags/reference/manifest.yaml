@@ -15,7 +15,7 @@ lab_effects:
 - sensor_mount_resonance
 sensors: thor_twin.instrumentation.SensorConfig.lab(seed)
 model_hash: 7ac77da727172e7c
-total_bytes: 15094751
+total_bytes: 14980924
 max_bytes: 20000000
 bags:
 - bag: hia_6g_40ms_lab
@@ -57,7 +57,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 597903
+  bytes: 594026
 - bag: hia_6g_70ms_lab
   test: hia_6g_70ms
   rig: hia
@@ -97,7 +97,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 727239
+  bytes: 721613
 - bag: hia_6g_100ms_lab
   test: hia_6g_100ms
   rig: hia
@@ -137,7 +137,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 890472
+  bytes: 883598
 - bag: hia_8g_40ms_lab
   test: hia_8g_40ms
   rig: hia
@@ -177,7 +177,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 603948
+  bytes: 599655
 - bag: hia_8g_70ms_lab
   test: hia_8g_70ms
   rig: hia
@@ -217,7 +217,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 737236
+  bytes: 731796
 - bag: hia_8g_100ms_lab
   test: hia_8g_100ms
   rig: hia
@@ -257,7 +257,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 902139
+  bytes: 895345
 - bag: hia_10g_40ms_lab
   test: hia_10g_40ms
   rig: hia
@@ -297,7 +297,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 609297
+  bytes: 605455
 - bag: hia_10g_70ms_lab
   test: hia_10g_70ms
   rig: hia
@@ -337,7 +337,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 745486
+  bytes: 739658
 - bag: hia_10g_100ms_lab
   test: hia_10g_100ms
   rig: hia
@@ -377,7 +377,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 919482
+  bytes: 912795
 - bag: vdt_6g_40ms_lab
   test: vdt_6g_40ms
   rig: vdt
@@ -417,7 +417,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 583471
+  bytes: 578377
 - bag: vdt_6g_70ms_lab
   test: vdt_6g_70ms
   rig: vdt
@@ -457,7 +457,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 703186
+  bytes: 698711
 - bag: vdt_6g_100ms_lab
   test: vdt_6g_100ms
   rig: vdt
@@ -497,7 +497,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 850424
+  bytes: 843871
 - bag: vdt_8g_40ms_lab
   test: vdt_8g_40ms
   rig: vdt
@@ -537,7 +537,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 599440
+  bytes: 595076
 - bag: vdt_8g_70ms_lab
   test: vdt_8g_70ms
   rig: vdt
@@ -577,7 +577,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 715541
+  bytes: 708777
 - bag: vdt_8g_100ms_lab
   test: vdt_8g_100ms
   rig: vdt
@@ -617,7 +617,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 862193
+  bytes: 854851
 - bag: vdt_10g_40ms_lab
   test: vdt_10g_40ms
   rig: vdt
@@ -657,7 +657,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 606455
+  bytes: 602421
 - bag: vdt_10g_70ms_lab
   test: vdt_10g_70ms
   rig: vdt
@@ -697,7 +697,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 730587
+  bytes: 724549
 - bag: vdt_10g_100ms_lab
   test: vdt_10g_100ms
   rig: vdt
@@ -737,7 +737,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 872215
+  bytes: 865802
 - bag: drop_trapezoid_a_lab
   test: drop_trapezoid_a
   rig: drop_tower
@@ -779,7 +779,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 601704
+  bytes: 596241
 - bag: drop_trapezoid_b_lab
   test: drop_trapezoid_b
   rig: drop_tower
@@ -821,7 +821,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 626109
+  bytes: 622313
 - bag: drop_halfsine_orion_lab
   test: drop_halfsine_orion
   rig: drop_tower
@@ -861,4 +861,4 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 610224
+  bytes: 605994

@@ -39,6 +39,9 @@ from ..units import G0
 from .dynamics import apply_filter
 
 ASSUMED = "assumed — calibrate"
+# ranges of a 6-axis dummy load cell (assumed — calibrate): forces in N, moments in N·m
+LOAD_CELL_FORCE_FS = 15_000.0
+LOAD_CELL_MOMENT_FS = 400.0
 
 
 @dataclass(frozen=True)
@@ -100,10 +103,12 @@ def _lab_classes() -> dict[str, dict]:
                               gain_sd=0.01, response_fn_hz=26_000.0, response_zeta=0.03,
                               provenance=f"{ASSUMED}: piezoresistive crash accelerometer, ±2000 g, "
                                          "undamped resonance ~26 kHz, 1 % sensitivity uncertainty"),
-        "load_cell": dict(full_scale=15_000.0, adc_bits=adc_bits, noise_rms=2.0, bias_sd=5.0, gain_sd=0.01,
+        "load_cell": dict(full_scale=LOAD_CELL_FORCE_FS, adc_bits=adc_bits, noise_rms=2.0, bias_sd=5.0, gain_sd=0.01,
                           response_fn_hz=4_000.0, response_zeta=0.1,
                           provenance=f"{ASSUMED}: 6-axis dummy load cell, ±15 kN / ±400 N·m, resonance of "
-                                     "the cell with the mass it carries ~4 kHz"),
+                                     "the cell with the mass it carries ~4 kHz; noise and bias are "
+                                     "of the force bridges, moment bridges get the same share of "
+                                     "their range"),
         "belt_load_cell": dict(full_scale=16_000.0, adc_bits=adc_bits, noise_rms=3.0, bias_sd=5.0, gain_sd=0.01,
                                provenance=f"{ASSUMED}: webbing load cell ±16 kN"),
         "angular_rate_sensor": dict(full_scale=math.radians(8000.0), adc_bits=adc_bits, noise_rms=0.02,
@@ -123,7 +128,7 @@ def _lab_classes() -> dict[str, dict]:
 
 def _load_cell_scale(code: ChannelCode) -> float:
     """Full scale of a load-cell channel: moments in N·m, forces in N."""
-    return 400.0 if code.dimension == "MO" else 15_000.0
+    return LOAD_CELL_MOMENT_FS if code.dimension == "MO" else LOAD_CELL_FORCE_FS
 
 
 @dataclass
@@ -174,14 +179,19 @@ class SensorConfig:
                 full_scale = _load_cell_scale(code)
             if spec.group == "input":  # sled accelerometer: ±100 g
                 full_scale = 100 * G0
-            noise = p["noise_rms"]
+            noise, bias_sd = p["noise_rms"], p["bias_sd"]
             if spec.sensor == "film" and code.dimension == "AN":
                 noise = p["noise_rms_angle"]
+            if spec.sensor == "load_cell" and code.dimension == "MO":
+                # the class values are of the force bridges (N); a moment bridge has the same noise
+                # and zeroing residual as a share of its range (N·m), not the same number
+                share = LOAD_CELL_MOMENT_FS / LOAD_CELL_FORCE_FS
+                noise, bias_sd = noise * share, bias_sd * share
             bits = p.get("adc_bits")
             step = 2 * full_scale / 2 ** bits if bits and math.isfinite(full_scale) else 0.0
             channels[spec.code] = SensorModel(
                 gain=float(1.0 + p["gain_sd"] * rng.standard_normal()),
-                bias=float(p["bias_sd"] * rng.standard_normal()) if spec.sensor != "film" else 0.0,
+                bias=float(bias_sd * rng.standard_normal()) if spec.sensor != "film" else 0.0,
                 noise_rms=float(noise), quant_step=float(step), full_scale=float(full_scale),
                 response_fn_hz=p.get("response_fn_hz"), response_zeta=p.get("response_zeta", 0.7),
                 provenance=p["provenance"] + f"; gain/bias drawn with seed {seed}")
