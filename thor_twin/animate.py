@@ -66,14 +66,6 @@ class Animation:
         return float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])
 
 
-def _world(track, local):
-    """World points (frames, points, 2) of body-local points under a (frames, 3) track."""
-    x, z, th = track[:, 0:1], track[:, 1:2], track[:, 2:3]
-    c, s = np.cos(th), np.sin(th)
-    lx, lz = local[:, 0][None, :], local[:, 1][None, :]
-    return np.stack([x + c * lx - s * lz, z + s * lx + c * lz], axis=-1)
-
-
 def _seat_lines(seat: dict) -> list:
     if not seat:
         return []
@@ -109,6 +101,7 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
     """Re-simulate the test of ``record`` (a TestRecord from a bag) and build the frames."""
     from .diagnosis.inputs import test_spec_of
     from .solver import simulate
+    from .solver.geometry import drawing
 
     if not (isinstance(frames, int) and 2 <= frames <= 2000):
         raise ConfigError(f"frames = {frames!r}: need 2 .. 2000")
@@ -127,33 +120,15 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
     geo = sim.geometry
     t_sim = sim.t + float(record.t[0])
     idx = np.unique(np.round(np.linspace(0, t_sim.size - 1, frames)).astype(int))
-    tracks = {n: np.asarray(v)[idx] for n, v in sim.bodies.items()}
-    design = geo["design_positions"]
-
-    def track_of(body):
-        if body in tracks:
-            return tracks[body]
-        return np.repeat(np.asarray(design[body], dtype=float)[None, :], idx.size, axis=0)
-
-    segments = {}
-    for name, seg in geo["segments"].items():
-        if name.startswith(NECK_PREFIX) or len(seg["outline"]) < 3:
-            continue
-        segments[name] = _world(tracks[name], np.asarray(seg["outline"], dtype=float))
-    neck_bodies = sorted((n for n in tracks if n.startswith(NECK_PREFIX)), key=lambda n: design[n][1])
-    neck = np.stack([tracks[n][:, :2] for n in neck_bodies], axis=1) if neck_bodies \
-        else np.zeros((idx.size, 0, 2))
-    belts = {}
-    for name, anchors in geo["belts"].items():
-        pts = [_world(track_of(a["body"]), np.asarray([a["local"]], dtype=float))[:, 0, :] for a in anchors]
-        belts[name] = np.stack(pts, axis=1)
+    drawn = drawing(geo, {n: np.asarray(v)[idx] for n, v in sim.bodies.items()})
     y, unit = _display(ch.values, ch.unit)
     deviation = None
     twin = next((c for c in sim.channels if record.find(c) is ch), None)
     if twin is not None and sim.channels[twin].size == ch.values.size:
         scale = float(np.max(np.abs(ch.values))) or 1.0
         deviation = float(np.max(np.abs(sim.channels[twin] - ch.values)) / scale)
-    return Animation(record.name, spec.rig, t_sim[idx], segments, neck, belts, _seat_lines(geo["seat"]),
+    return Animation(record.name, spec.rig, t_sim[idx], drawn["segments"], drawn["neck"], drawn["belts"],
+                     _seat_lines(geo["seat"]),
                      _pulse_of(record), {"t": record.t, "y": y, "label": ch.code, "unit": unit, "code": ch.code},
                      replay_deviation=deviation,
                      metadata={"test": spec.name, "source": meta.get("source"), "synthetic": meta.get("synthetic"),
@@ -192,7 +167,7 @@ class _Painter:
             self.polys[name] = poly
         (self.neck,) = ax.plot(*anim.neck[0].T, color="#444", lw=4, solid_capstyle="round")
         self.belts = {n: ax.plot(*b[0].T, color=BELT_COLOR, lw=1.6)[0] for n, b in anim.belts.items()
-                      if not n.startswith("neck_")}
+                      if not n.startswith(NECK_PREFIX)}
         self.clock = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=9)
         self.cursors = []
         for row, series in enumerate((anim.pulse, anim.channel)):
@@ -270,7 +245,7 @@ def animation_json(anim: Animation, fps: float, max_series_points: int = 600) ->
             "bounds": anim.bounds(), "frame": "sled frame, x forward, z up (m)",
             "colors": {n: SEGMENT_COLORS.get(n, "#dddddd") for n in anim.segments},
             "segments": {n: _r(v) for n, v in anim.segments.items()}, "neck": _r(anim.neck),
-            "belts": {n: _r(v) for n, v in anim.belts.items() if not n.startswith("neck_")},
+            "belts": {n: _r(v) for n, v in anim.belts.items() if not n.startswith(NECK_PREFIX)},
             "seat": [_r(p) for p in anim.seat], "pulse": series(anim.pulse), "channel": series(anim.channel),
             "source": anim.metadata.get("tracks"), "replay_deviation": anim.replay_deviation}
 
