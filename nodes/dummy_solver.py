@@ -5,7 +5,8 @@ channels it produces (/lab/ready). Every ``block_size`` sled samples received on
 (continuity-checked) it steps the session by exactly those samples and publishes the block's
 truth on /twin/truth (one std_msgs/Float64MultiArray per block: row 0 the sample indices, then
 one row per channel in the order of ``truth_channels``). At a display rate it publishes the
-segments as visualization_msgs/MarkerArray on /twin/markers.
+segments as visualization_msgs/MarkerArray on /twin/markers (outlines, neck line, belts: the
+drawing of ``thor-twin animate``).
 """
 from __future__ import annotations
 
@@ -117,7 +118,8 @@ class DummySolver(LabNode):
             self.outbox = []
 
     def publish_markers(self, first, size):
-        """Segments at the display rate, from the body histories of the block just solved."""
+        """Segments at the display rate, from the body histories of the block just solved, drawn
+        with the session's geometry."""
         if not self.marker_every or self.next_marker >= first + size:
             return
         from thor_twin.solver.outputs import body_tracks
@@ -126,7 +128,8 @@ class DummySolver(LabNode):
         while self.next_marker < first + size:
             k = self.next_marker
             bodies = {name: xzt[k - first] for name, xzt in tracks.items()}
-            self.marker_pub.publish(segment_markers(bodies, int(self.check.expected[k])))
+            self.marker_pub.publish(segment_markers(bodies, int(self.check.expected[k]),
+                                                    geometry=self.session.geometry()))
             self.next_marker += self.marker_every
 
     def tick(self):
