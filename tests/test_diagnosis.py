@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from thor_twin.cli import main as cli_main
-from thor_twin.errors import ChannelError, InputDataError, UnknownNameError
+from thor_twin.errors import ChannelError, ConfigError, InputDataError, UnknownNameError
 from thor_twin.pulses import SLED_X, SLED_Z
 from thor_twin.testdata import TestRecord
 
@@ -74,6 +74,9 @@ def test_cli_reports_bad_input(tmp_path, capsys):
     assert rc == 2 and "unknown candidate 'bogus'" in capsys.readouterr().err
     rc = cli_main(["diagnose", "--self-check", "--effects", "bogus"])
     assert rc == 2 and "unknown candidate 'bogus'" in capsys.readouterr().err
+    rc = cli_main(["diagnose", "--calibration", str(bag), "--validation", str(tmp_path / "other"),
+                   "--min-signature-gap", "0.02"])
+    assert rc == 2 and "--min-signature-gap belongs to --self-check" in capsys.readouterr().err
 
 
 # ---------------------------------------------------------------------------- end to end
@@ -84,7 +87,7 @@ def helmet_case():
     from thor_twin.diagnosis import diagnose
     from thor_twin.diagnosis.selfcheck import make_case
 
-    cal, val, params = make_case("helmet_mass", 1)
+    cal, val, params, _, _ = make_case("helmet_mass", 1)
     d = diagnose(cal, val, candidates=["helmet_mass", "channel_gain", "calibration:oc_joint.stiffness_scale"],
                  workers=1, refine_top=2)
     return d, params
@@ -139,8 +142,28 @@ def test_null_case_is_unexplained():
     from thor_twin.diagnosis import diagnose
     from thor_twin.diagnosis.selfcheck import make_case
 
-    cal, val, _ = make_case(None, 2)
+    cal, val, *_ = make_case(None, 2)
     d = diagnose(cal, val, candidates=["channel_gain", "time_zero_offset"], workers=1, refine_top=2,
                  keep_overlays=False)
     assert not d.verdict.explained and d.verdict.name is None, d.summary()
     assert d.verdict.shrink == 0.0 and d.verdict.gap_after == d.verdict.gap_before
+
+
+def test_self_check_redraws_an_effect_the_rated_channels_cannot_see():
+    """A mount resonance at 3 kHz lies above every rated band: its own signature gap (ideal twin
+    with vs without it) is below the visibility limit, while one at 150 Hz is plainly visible;
+    draw_visible skips invisible draws and says how many it took."""
+    from thor_twin.diagnosis.selfcheck import MIN_SIGNATURE_GAP, draw_visible, signature_gap
+
+    pulses = ["hia_12g_40ms"]
+    hidden = signature_gap("sensor_mount_resonance", {"f0_hz": 3000.0, "zeta": 0.1}, pulses)
+    seen = signature_gap("sensor_mount_resonance", {"f0_hz": 150.0, "zeta": 0.1}, pulses)
+    assert hidden < MIN_SIGNATURE_GAP < seen, (hidden, seen)
+    params, draws, sig = draw_visible("sensor_mount_resonance", 1, pulses)
+    assert sig >= MIN_SIGNATURE_GAP and draws >= 1
+    assert sig == pytest.approx(signature_gap("sensor_mount_resonance", params, pulses))
+    # with the limit off, the first draw is kept whatever it is
+    assert draw_visible("sensor_mount_resonance", 1, pulses, min_gap=0.0)[1] == 1
+    with pytest.raises(ConfigError, match="min_signature_gap"):
+        from thor_twin.diagnosis.selfcheck import self_check
+        self_check(effects=["channel_gain"], seeds=1, null_cases=0, min_signature_gap=1.5)

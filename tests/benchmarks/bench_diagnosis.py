@@ -45,7 +45,7 @@ def time_one(workers):
     from thor_twin.diagnosis import diagnose
     from thor_twin.diagnosis.selfcheck import make_case
 
-    cal, val, params = make_case("neck_damping", 1)
+    cal, val, params, _, _ = make_case("neck_damping", 1)
     load0, t0 = os.getloadavg()[0], time.perf_counter()
     d = diagnose(cal, val, candidates="all", workers=workers, keep_overlays=False)
     wall = time.perf_counter() - t0
@@ -101,9 +101,10 @@ def main(argv=None) -> int:
     def show(case):
         with log.open("a") as fh:  # progressive record, so that a long run can be read while it goes
             fh.write(json.dumps(case.to_json()) + "\n")
-        print(f"{case.truth:24s} seed {case.seed}: named {case.predicted:34s} shrink {case.shrink * 100:6.1f} % "
-              f"best {case.best} ({case.best_shrink * 100:.1f} %), rank of truth {case.rank_of_truth}, "
-              f"{case.seconds:.0f} s", flush=True)
+        oracle = f"{case.oracle_shrink * 100:.1f} %" if case.oracle_shrink is not None else "-"
+        print(f"{case.truth:24s} seed {case.seed} (draw {case.draws}): named {case.predicted:34s} shrink "
+              f"{case.shrink * 100:6.1f} % (true parameters {oracle}) best {case.best} "
+              f"({case.best_shrink * 100:.1f} %), rank of truth {case.rank_of_truth}, {case.seconds:.0f} s", flush=True)
 
     sc = self_check(effects=effects, seeds=1 if args.quick else 3, null_cases=1 if args.quick else 5,
                     workers=args.workers, on_case=show)
@@ -111,11 +112,16 @@ def main(argv=None) -> int:
     print(sc.summary())
     print(sc.confusion_markdown())
     hr, fa, ms = sc.hit_rate, sc.false_attribution, sc.median_shrink_hits
+    mo = sc.median_oracle_shrink_hits or 0.0
+    redrawn = sum(c.draws - 1 for c in sc.effect_cases if c.draws > 1)
     lines += [f"- Self-check ({len(sc.effect_cases)} effect cases, {len(sc.null_cases)} null cases; calibration "
               f"pulses {', '.join(sc.calibration_pulses)}, validation pulses {', '.join(sc.validation_pulses)}), "
               f"{wall / 60:.1f} min: hit rate **{hr * 100:.1f} %** (target >= 90 %), false attribution on null "
               f"cases **{fa * 100:.1f} %** (target <= 10 %), median validation shrink when right "
-              f"**{(ms or 0) * 100:.1f} %** (target >= 70 %).", "",
+              f"**{(ms or 0) * 100:.1f} %** (target >= 70 %); with the withheld effect at its true "
+              f"parameters the same cases would shrink {mo * 100:.1f} % (the ceiling the lab nuisance "
+              f"leaves). {redrawn} effect draw(s) were replaced because the effect alone moved the rating "
+              f"by less than {sc.min_signature_gap:g} (not identifiable by any method).", "",
               "Confusion matrix (rows: withheld effect; columns: the verdict):", "",
               sc.confusion_markdown(), "",
               f"Cases: docs/figures/diagnosis/{'selfcheck_quick.json' if args.quick else 'selfcheck.json'}.", ""]

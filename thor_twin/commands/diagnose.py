@@ -37,6 +37,9 @@ def _register_diagnose(sub) -> None:
     p.add_argument("--seeds", type=int, default=3, help="self-check: seeds per effect (default 3)")
     p.add_argument("--null-cases", type=int, default=5,
                    help="self-check: cases with no effect (default 5)")
+    p.add_argument("--min-signature-gap", type=float, default=None, metavar="GAP",
+                   help="self-check: redraw effect parameters whose own signature gap (ideal twin with "
+                        "vs without the effect) is below GAP (default 0.01; 0 keeps every draw)")
     p.set_defaults(func=run)
 
 
@@ -51,6 +54,8 @@ def run(args) -> int:
         raise ConfigError("give --calibration BAG... and --validation BAG... (or --self-check)")
     if args.effects:
         raise ConfigError("--effects belongs to --self-check; use --candidates to choose candidates")
+    if args.min_signature_gap is not None:
+        raise ConfigError("--min-signature-gap belongs to --self-check")
     return _run_diagnose(args)
 
 
@@ -104,11 +109,14 @@ def _run_self_check(args) -> int:
 
     def show(case):
         mark = "hit" if case.hit else ("ok" if case.truth == "none" and case.predicted == "unexplained" else "MISS")
-        print(f"{case.truth:24s} seed {case.seed}: named {case.predicted:30s} shrink {case.shrink * 100:5.1f} % "
-              f"({case.seconds:.0f} s) {mark}", file=sys.stderr)
+        drawn = f", draw {case.draws}" if case.draws > 1 else ""
+        print(f"{case.truth:24s} seed {case.seed}{drawn}: named {case.predicted:30s} shrink "
+              f"{case.shrink * 100:5.1f} % ({case.seconds:.0f} s) {mark}", file=sys.stderr)
 
+    extra = {} if args.min_signature_gap is None else {"min_signature_gap": args.min_signature_gap}
     sc = self_check(effects=args.effects, seeds=args.seeds, null_cases=args.null_cases,
-                    candidates=_candidates(args), metric=args.metric, workers=args.workers, on_case=show)
+                    candidates=_candidates(args), metric=args.metric, workers=args.workers, on_case=show,
+                    **extra)
     print(sc.summary())
     print(sc.confusion_markdown())
     if args.json:

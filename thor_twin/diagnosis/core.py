@@ -44,6 +44,8 @@ METRICS = ("iso18571", "cora")
 FIT_OBJECTIVES = ("proxy", "rating")
 # Screening levels along each parameter axis, in the unit cube of its declared range.
 SCREEN_LEVELS = (0.0, 0.25, 0.5, 0.75, 1.0)
+# Space-filling screening points of candidates with two or more parameters (a power of two).
+SCREEN_FILL = 8
 # Candidates fitted with the rating objective after screening (best screened first).
 REFINE_TOP = 5
 # Extra CMA-ES generations beyond the optimizer's minimum budget.
@@ -351,8 +353,15 @@ def _choose_channels(available: list[str], wanted) -> list[str]:
     return out
 
 
-def _screen_points(c: Candidate, levels) -> list[dict]:
-    """The nominal point and a sweep of each parameter over its range (others at nominal)."""
+def _screen_points(c: Candidate, levels, fill: int = SCREEN_FILL) -> list[dict]:
+    """The nominal point, a sweep of each parameter over its range (others at nominal) and, for
+    candidates of two or more parameters, ``fill`` space-filling points (scrambled Sobol, seeded
+    by the candidate's name). The sweeps alone never leave the nominal's cross: a lab whose
+    parameters all lie on the other side of the nominal (a posture with head and thorax both
+    pitched back, where the nominal pitches both forward) had no screening point near it, and
+    the fit that started from the best of them did not get there."""
+    import zlib
+
     nominal = c.space.nominal()
     pts = [dict(nominal)]
     for p in c.space:
@@ -362,6 +371,13 @@ def _screen_points(c: Candidate, levels) -> list[dict]:
             q[p.name] = v
             if q not in pts:
                 pts.append(q)
+    if len(c.space) >= 2 and fill > 0:
+        from scipy.stats import qmc
+
+        sobol = qmc.Sobol(len(c.space), scramble=True, seed=zlib.crc32(c.name.encode()))
+        for u in sobol.random(fill):
+            q = {p.name: p.lo + float(x) * (p.hi - p.lo) for p, x in zip(c.space, u)}
+            pts.append(q)
     return pts
 
 
