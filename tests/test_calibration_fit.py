@@ -161,3 +161,17 @@ def test_load_stages(tmp_path):
             load_stages(f, ["a", "b"], budget=100, optimizer="cmaes", catalog=CATALOG)
     with pytest.raises(ConfigError, match="does not exist"):
         load_stages(tmp_path / "none.yaml", ["a"], 100, "cmaes", catalog=CATALOG)
+
+
+def test_log_scale_parameter_maps_the_unit_interval_by_decades():
+    from thor_twin.calibration.space import Parameter, ParameterSpace
+
+    p = Parameter("sensor_mount_resonance.f0_hz", 50.0, 5000.0, kind="effect", scale="log")
+    assert p.at(0.0) == pytest.approx(50.0) and p.at(1.0) == pytest.approx(5000.0)
+    assert p.at(0.5) == pytest.approx(500.0)          # the geometric middle
+    space = ParameterSpace([p, Parameter("x", 0.0, 2.0)])
+    u = space.to_unit({"sensor_mount_resonance.f0_hz": 500.0, "x": 0.5})
+    assert u == pytest.approx([0.5, 0.25])
+    assert space.from_unit(u)["sensor_mount_resonance.f0_hz"] == pytest.approx(500.0)
+    with pytest.raises(ConfigError, match="log scale needs a positive range"):
+        Parameter("bad", 0.0, 1.0, scale="log")

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from conftest import shared_data
-from thor_twin.errors import ConfigError, InputDataError, SimulationError, UnknownNameError
+from thor_twin.errors import (ConfigError, InputDataError, InstabilityError, SimulationError,
+                              UnknownNameError)
 from thor_twin.pulses import SLED_X, SLED_Z, get_test, sled_input
 from thor_twin.solver import (EFFECTS, SolverSession, calibration_parameters, load_model, simulate,
                               simulate_many)
@@ -216,6 +217,32 @@ def test_meshed_cushion_region_runs():
     assert r.geometry["cushion"]["quads"]
 
 
+MESHED = {"cushion": True, "cushion_model": "meshed"}
+
+
+@pytest.mark.parametrize("name, duration", [("vdt_10g_40ms", 0.06), ("hia_12g_40ms", 0.06),
+                                            ("drop_trapezoid_b", 0.05)])
+def test_meshed_cushion_balances_energy_and_stays_stable(name, duration):
+    # before the fix: vdt 3.9 % balance error (flesh on a fixed mesh segment it had left),
+    # hia_12g_40ms diverged at 49.8 ms, drop_trapezoid_b inverted a quad at 39.0 ms
+    r = simulate(get_test(name).with_(seat=MESHED), duration=duration)
+    assert r.energy_balance_error < 1e-3
+    assert np.max(np.abs(r.energy["external_work"])) > 50.0
+    assert r.metadata["dt_limiting_element"].startswith("mesh cushion_quad")
+
+
+def test_meshed_cushion_inversion_names_the_element_and_time():
+    sess = SolverSession(get_test("vdt_10g_40ms").with_(seat=MESHED))
+    t, ch = sled_input(get_test("vdt_10g_40ms"), 10_000)
+    sess.step({c: v[:5] for c, v in ch.items()})
+    node = sess.asm.body("cushion_node_5_2")
+    sess.q[node, 1] -= 0.03   # below the row under it: its quads turn inside out in the next step
+    # (the first sub-step after sample 4, t = 0.4 ms + dt)
+    with pytest.raises(InstabilityError, match=r"mesh element cushion_quad_\d_\d inverted "
+                                               r"\(det F = -[\d.e-]+\) at t = 0\.000414 s"):
+        sess.step({c: v[5:10] for c, v in ch.items()})
+
+
 # ---------------------------------------------------------------- bad input
 def test_unknown_names_and_ranges_are_clear_errors():
     with pytest.raises(UnknownNameError, match="unknown effect 'helmet'"):
@@ -345,3 +372,17 @@ def test_simulate_many_raises_the_first_failing_runs_error_and_leaves_no_files()
     assert str(par.value) == str(serial.value)
     assert "no_such.parameter" in str(par.value)
     assert leftovers() == before
+
+
+def test_random_mount_resonance_is_drawn_log_uniformly():
+    """f0 spans two decades (50 Hz - 5 kHz): NAME:random draws it log-uniformly, so half the
+    draws lie below the geometric middle (500 Hz) instead of a tenth."""
+    from thor_twin.solver.effects import resolve_effects
+
+    f0 = np.array([resolve_effects({"sensor_mount_resonance": "random"}, seed=s)["sensor_mount_resonance"]["f0_hz"]
+                   for s in range(400)])
+    assert f0.min() >= 50.0 and f0.max() <= 5000.0
+    assert 0.4 < np.mean(f0 < 500.0) < 0.6
+    zeta = [resolve_effects({"sensor_mount_resonance": "random"}, seed=s)["sensor_mount_resonance"]["zeta"]
+            for s in range(400)]
+    assert 0.4 < np.mean(np.array(zeta) < 0.355) < 0.6   # zeta stays uniform on 0.01 .. 0.7

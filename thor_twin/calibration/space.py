@@ -41,7 +41,8 @@ class CatalogEntry:
 
 @dataclass(frozen=True)
 class Parameter:
-    """One factor of a campaign with its search range ``[lo, hi]``."""
+    """One factor of a campaign with its search range ``[lo, hi]``. ``scale`` "log" maps the
+    unit interval to the range logarithmically (a frequency spanning decades), "linear" evenly."""
 
     name: str
     lo: float
@@ -49,6 +50,7 @@ class Parameter:
     kind: str = "model"
     nominal: float | None = None
     unit: str = ""
+    scale: str = "linear"
 
     def __post_init__(self):
         if self.kind not in KINDS:
@@ -60,6 +62,23 @@ class Parameter:
             raise ConfigError(f"parameter {self.name}: empty range {self.lo:g}:{self.hi:g} (lo == hi)")
         if self.lo > self.hi:
             raise ConfigError(f"parameter {self.name}: inverted range {self.lo:g}:{self.hi:g} (lo > hi)")
+        if self.scale not in ("linear", "log"):
+            raise ConfigError(f"parameter {self.name}: unknown scale {self.scale!r} (linear or log)")
+        if self.scale == "log" and not self.lo > 0:
+            raise ConfigError(f"parameter {self.name}: a log scale needs a positive range, "
+                              f"got {self.lo:g}:{self.hi:g}")
+
+    def at(self, u: float) -> float:
+        """The value at ``u`` in [0, 1] of the range (0 = lo, 1 = hi)."""
+        if self.scale == "log":
+            return float(math.exp(math.log(self.lo) + u * (math.log(self.hi) - math.log(self.lo))))
+        return float(self.lo + u * (self.hi - self.lo))
+
+    def unit_of(self, value: float) -> float:
+        """Inverse of :meth:`at`."""
+        if self.scale == "log":
+            return (math.log(value) - math.log(self.lo)) / (math.log(self.hi) - math.log(self.lo))
+        return (value - self.lo) / (self.hi - self.lo)
 
     @property
     def span(self) -> float:
@@ -104,12 +123,11 @@ class ParameterSpace:
     def from_unit(self, u) -> dict[str, float]:
         """Values for a point of the unit cube (clipped into it)."""
         u = np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0)
-        x = self.lo + u * (self.hi - self.lo)
-        return {p.name: float(v) for p, v in zip(self.parameters, x)}
+        return {p.name: p.at(float(v)) for p, v in zip(self.parameters, u)}
 
     def to_unit(self, values: dict) -> np.ndarray:
         x = self.vector(values)
-        return (x - self.lo) / (self.hi - self.lo)
+        return np.array([p.unit_of(float(v)) for p, v in zip(self.parameters, x)])
 
     def vector(self, values: dict) -> np.ndarray:
         missing = [n for n in self.names if n not in values]

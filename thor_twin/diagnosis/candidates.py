@@ -97,7 +97,9 @@ def _param(name: str, kind: str, spec) -> Parameter:
     lo, hi = float(spec.lo), float(spec.hi)
     if not lo < hi:
         raise ConfigError(f"candidate parameter {name}: declared range {lo:g}..{hi:g} is empty")
-    return Parameter(name, lo, hi, kind=kind, nominal=float(spec.nominal), unit=str(spec.unit or ""))
+    scale = "log" if getattr(spec, "draw", "uniform") == "log-uniform" else "linear"
+    return Parameter(name, lo, hi, kind=kind, nominal=float(spec.nominal), unit=str(spec.unit or ""),
+                     scale=scale)
 
 
 def _unknown(name: str, known: list[str]):

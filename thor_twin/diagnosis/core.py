@@ -354,7 +354,8 @@ def _choose_channels(available: list[str], wanted) -> list[str]:
 
 
 def _screen_points(c: Candidate, levels, fill: int = SCREEN_FILL) -> list[dict]:
-    """The nominal point, a sweep of each parameter over its range (others at nominal) and, for
+    """The nominal point, a sweep of each parameter over its range (others at nominal; along a
+    log-scale parameter evenly in log) and, for
     candidates of two or more parameters, ``fill`` space-filling points (scrambled Sobol, seeded
     by the candidate's name). The sweeps alone never leave the nominal's cross: a lab whose
     parameters all lie on the other side of the nominal (a posture with head and thorax both
@@ -366,9 +367,8 @@ def _screen_points(c: Candidate, levels, fill: int = SCREEN_FILL) -> list[dict]:
     pts = [dict(nominal)]
     for p in c.space:
         for u in levels:
-            v = p.lo + float(u) * (p.hi - p.lo)
             q = dict(nominal)
-            q[p.name] = v
+            q[p.name] = p.at(float(u))
             if q not in pts:
                 pts.append(q)
     if len(c.space) >= 2 and fill > 0:
@@ -376,8 +376,7 @@ def _screen_points(c: Candidate, levels, fill: int = SCREEN_FILL) -> list[dict]:
 
         sobol = qmc.Sobol(len(c.space), scramble=True, seed=zlib.crc32(c.name.encode()))
         for u in sobol.random(fill):
-            q = {p.name: p.lo + float(x) * (p.hi - p.lo) for p, x in zip(c.space, u)}
-            pts.append(q)
+            pts.append(c.space.from_unit(u))
     return pts
 
 

@@ -88,7 +88,8 @@ EFFECTS: dict[str, EffectSpec] = {e.name: e for e in (
                "seat bounce"),
     EffectSpec("sensor_mount_resonance",
                "accelerometer mount resonance (second-order, f0, zeta) on every accelerometer",
-               {"f0_hz": ParamSpec("Hz", 300.0, 50.0, 5000.0, A + "; 5000 = negligible"),
+               {"f0_hz": ParamSpec("Hz", 300.0, 50.0, 5000.0, A + "; 5000 = negligible; drawn "
+                                   "log-uniformly (two decades)", draw="log-uniform"),
                 "zeta": ParamSpec("1", 0.05, 0.01, 0.7, A)},
                "sensor", "ringing at f0 on accelerations only (narrow band), load cells unchanged"),
     EffectSpec("helmet_mass",
@@ -128,8 +129,9 @@ def resolve_effects(effects, seed=None) -> dict[str, dict[str, float]]:
     """Effects as given to simulate (None, a list of names, or {name: {param: value} | None |
     "random"}) -> {name: {param: value}} with every parameter present and checked.
 
-    "random" draws every parameter uniformly in its range from ``seed`` (one stream per
-    effect); a partial dict fills the rest with nominal values."""
+    "random" draws every parameter in its range from ``seed`` (one stream per effect; uniformly,
+    or log-uniformly where the parameter says so); a partial dict fills the rest with nominal
+    values."""
     if not effects:
         return {}
     if isinstance(effects, str):
@@ -146,7 +148,7 @@ def resolve_effects(effects, seed=None) -> dict[str, dict[str, float]]:
             if given != "random":
                 raise ConfigError(f"effect {name}: {given!r} is neither parameters nor 'random'")
             rng = np.random.default_rng([int(seed or 0), zlib.crc32(name.encode())])
-            values = {k: float(rng.uniform(p.lo, p.hi)) for k, p in spec.params.items()}
+            values = {k: p.sample(rng) for k, p in spec.params.items()}
         elif given:
             if not isinstance(given, dict):
                 raise ConfigError(f"effect {name}: parameters must be a mapping, got {given!r}")

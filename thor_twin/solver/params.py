@@ -7,13 +7,32 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class ParamSpec:
-    """One parameter: SI unit, nominal value, accepted range [lo, hi] and where it comes from."""
+    """One parameter: SI unit, nominal value, accepted range [lo, hi] and where it comes from.
+    ``draw``: how a random value is drawn in the range (``NAME:random``): "uniform", or
+    "log-uniform" for a scale such as a frequency spanning decades (needs lo > 0)."""
 
     unit: str
     nominal: float
     lo: float
     hi: float
     source: str
+    draw: str = "uniform"
+
+    def __post_init__(self):
+        from ..errors import ConfigError
+
+        if self.draw not in ("uniform", "log-uniform"):
+            raise ConfigError(f"parameter draw {self.draw!r}: 'uniform' or 'log-uniform'")
+        if self.draw == "log-uniform" and not self.lo > 0:
+            raise ConfigError(f"log-uniform draw needs a positive range, got [{self.lo:g}, {self.hi:g}]")
+
+    def sample(self, rng) -> float:
+        """One random value in the range from numpy Generator ``rng`` (one uniform draw)."""
+        import math
+
+        if self.draw == "log-uniform":
+            return float(math.exp(rng.uniform(math.log(self.lo), math.log(self.hi))))
+        return float(rng.uniform(self.lo, self.hi))
 
     def check(self, name: str, value) -> float:
         from ..errors import ConfigError
@@ -28,5 +47,8 @@ class ParamSpec:
         return v
 
     def to_dict(self) -> dict:
-        return {"unit": self.unit, "nominal": self.nominal, "lo": self.lo, "hi": self.hi,
-                "source": self.source}
+        d = {"unit": self.unit, "nominal": self.nominal, "lo": self.lo, "hi": self.hi,
+             "source": self.source}
+        if self.draw != "uniform":
+            d["draw"] = self.draw
+        return d
