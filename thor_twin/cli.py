@@ -54,3 +54,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"thor-twin {args.command}: interrupted", file=sys.stderr)
         return 130
     return int(rc or 0)
+
+
+if __name__ == "__main__":  # python -m thor_twin.cli (python -m thor_twin does the same)
+    raise SystemExit(main())
