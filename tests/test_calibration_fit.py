@@ -167,7 +167,7 @@ def test_log_scale_parameter_maps_the_unit_interval_by_decades():
     from thor_twin.calibration.space import Parameter, ParameterSpace
 
     p = Parameter("sensor_mount_resonance.f0_hz", 50.0, 5000.0, kind="effect", scale="log")
-    assert p.at(0.0) == pytest.approx(50.0) and p.at(1.0) == pytest.approx(5000.0)
+    assert p.at(0.0) == 50.0 and p.at(1.0) == 5000.0    # exactly the ends: values get range-checked
     assert p.at(0.5) == pytest.approx(500.0)          # the geometric middle
     space = ParameterSpace([p, Parameter("x", 0.0, 2.0)])
     u = space.to_unit({"sensor_mount_resonance.f0_hz": 500.0, "x": 0.5})

@@ -71,7 +71,8 @@ class Parameter:
     def at(self, u: float) -> float:
         """The value at ``u`` in [0, 1] of the range (0 = lo, 1 = hi)."""
         if self.scale == "log":
-            return float(math.exp(math.log(self.lo) + u * (math.log(self.hi) - math.log(self.lo))))
+            v = math.exp(math.log(self.lo) + u * (math.log(self.hi) - math.log(self.lo)))
+            return float(min(max(v, self.lo), self.hi))  # exp(log(50)) is 49.999...
         return float(self.lo + u * (self.hi - self.lo))
 
     def unit_of(self, value: float) -> float:

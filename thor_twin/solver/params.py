@@ -31,7 +31,8 @@ class ParamSpec:
         import math
 
         if self.draw == "log-uniform":
-            return float(math.exp(rng.uniform(math.log(self.lo), math.log(self.hi))))
+            v = math.exp(rng.uniform(math.log(self.lo), math.log(self.hi)))
+            return float(min(max(v, self.lo), self.hi))
         return float(rng.uniform(self.lo, self.hi))
 
     def check(self, name: str, value) -> float:
