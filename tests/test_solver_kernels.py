@@ -318,3 +318,128 @@ def test_numba_cache_stamp_is_current():
 
     assert integrator.SOURCES_STAMP == stamp(), "update SOURCES_STAMP in kernels/integrator.py"
     assert static_kernels.SOURCES_STAMP == stamp(), "update SOURCES_STAMP in kernels/static.py"
+
+
+# ---------------------------------------------------------------- meshed cushion
+def _curve_area_py(xs, ys, x):
+    """Exact integral from 0 to x >= 0 of the piecewise-linear curve (trapezoids between its
+    points, so that the energy's derivative is the curve itself)."""
+    u = [0.0] + [p for p in xs if 0.0 < p < x] + [x]
+    return sum(0.5 * (curve_eval_py(xs, ys, a) + curve_eval_py(xs, ys, b)) * (b - a)
+               for a, b in zip(u, u[1:]))
+
+
+def _bumpy_surface(n=7, seed=3):
+    rng = np.random.default_rng(seed)
+    xs = np.cumsum(rng.uniform(0.03, 0.05, n)) - 0.1
+    zs = np.clip(rng.normal(0.0, 0.004, n), -0.008, 0.008)
+    return xs, zs
+
+
+def test_surface_gap_matches_python_reference_and_its_gradient():
+    from thor_twin.solver.kernels.mesh import surface_gap, surface_gap_py
+
+    xs, zs = _bumpy_surface()
+    q = np.zeros((len(xs), 3))
+    q[:, 0], q[:, 1] = xs, zs
+    nodes = np.arange(len(xs), dtype=np.int64)
+    pts = list(zip(xs, zs))
+    h = 1e-7
+    for px in np.concatenate([RNG.uniform(xs[0] - 0.02, xs[-1] + 0.02, 60), xs,
+                              0.5 * (xs[1:] + xs[:-1])]):
+        pz = 0.02 + RNG.normal(0, 0.01)
+        g, m, i0, w0, w1, w2 = surface_gap(q, nodes, px, pz)
+        assert g == pytest.approx(surface_gap_py(pts, (px, pz)), abs=1e-12)
+        assert 0.0 <= min(w0, w1, w2) and max(w0, w1, w2) <= 1.0 and w0 + w1 + w2 == pytest.approx(1.0)
+        if min(abs(px - xs[0]), abs(px - xs[-1])) < 1e-6:
+            continue   # at an end node the slope changes to the flat extension
+        # dg/dp = (-m, 1); dg/dx_n = w_n (m, -1) for the three nodes, 0 for the others
+        gx = (surface_gap_py(pts, (px + h, pz)) - surface_gap_py(pts, (px - h, pz))) / (2 * h)
+        assert gx == pytest.approx(-m, abs=1e-5)
+        w = np.zeros(len(xs))
+        w[i0:i0 + 3] = (w0, w1, w2)
+        for k in range(len(xs)):
+            for c, ref in ((0, w[k] * m), (1, -w[k])):
+                qp = [list(p) for p in pts]
+                qm = [list(p) for p in pts]
+                qp[k][c] += h
+                qm[k][c] -= h
+                num = (surface_gap_py(qp, (px, pz)) - surface_gap_py(qm, (px, pz))) / (2 * h)
+                assert num == pytest.approx(ref, abs=1e-5)
+    # a flat, evenly meshed surface is flat exactly
+    q[:, 1] = -0.099
+    for px in np.linspace(xs[0], xs[-1], 37):
+        assert surface_gap(q, nodes, px, 0.0)[:2] == pytest.approx((0.099, 0.0), abs=1e-15)
+
+
+def test_flesh_on_the_mesh_surface_forces_are_the_foam_energy_gradient():
+    b = _builder()
+    xs, zs = _bumpy_surface()
+    nodes = [b.add_body(f"cushion_node_{i}_1", FREE, mass=0.02, inertia=1e-6, cg=(x, z))
+             for i, (x, z) in enumerate(zip(xs, zs))]
+    b.mesh_top = nodes
+    a = b.add_body("pelvis", FREE, mass=20.0, inertia=0.1, cg=(0.02, 0.06), angle=0.2)
+    b.foam("flesh", a, 0, (0.03, 0.025), (0.0, 0.0), (0.0, 1.0), "pelvis_flesh", surface_kind=1)
+    fp = load_model().parts["pelvis_flesh"]
+    xc = [x for x, _ in fp["curves"][0]]
+    yc = [y for _, y in fp["curves"][0]]
+    la = b.fam["foam"].flts[0][0:2]
+    from thor_twin.solver.kernels.mesh import surface_gap_py
+
+    def energy(q):  # plain Python: quasi-static loading curve over the gap along z
+        p = q[a, :2] + _rot(la, q[a, 2])
+        c = fp["thickness"] - surface_gap_py([tuple(q[n, :2]) for n in nodes], p)
+        if c <= 0:
+            return 0.0
+        return fp["area"] * fp["qs_scale"] * fp["thickness"] * _curve_area_py(xc, yc, c / fp["thickness"])
+
+    q0 = np.array(b.q0, dtype=float)
+    for k in range(6):
+        q = q0.copy()
+        q[a, 0] += -0.1 + 0.04 * k    # along the surface, over several spans and an end
+        q[a, 1] -= 0.004 * (k % 3)
+        f, _ = _forces(b, q)
+        assert 0 < f[a, 1] < 2e4   # loaded, not bottomed out
+        g = _num_grad(energy, q, nodes + [a], h=1e-7)
+        assert np.allclose(f[1:], -g[1:], rtol=1e-5, atol=1e-4 * f[a, 1])
+        assert np.allclose(f[1:, :2].sum(axis=0), 0.0, atol=1e-9)   # action = reaction
+
+
+def test_mesh_forces_are_the_gradient_of_the_quad_energy():
+    from thor_twin.solver.assemble import _build_cushion
+
+    b = _builder()
+    _build_cushion(b, load_model(), -0.099, {"thickness": 0.04, "stiffness_scale": 1.0})
+    cp = load_model().parts["seat_cushion"]
+    xc = [x for x, _ in cp["curves"][0]]
+    yc = [y for _, y in cp["curves"][0]]
+    mesh = b.fam["mesh"]
+    e0 = yc[1] / xc[1]
+
+    def w_dir(e):  # strain energy density of one principal direction, quasi-static loading
+        if e >= 0:
+            return 0.5 * e0 * e * e
+        return _curve_area_py(xc, yc, -e)
+
+    def energy(q):  # plain Python: one-point quads (principal stretches of F) + hourglass
+        total = 0.0
+        for ints, fl in zip(mesh.ints, mesh.flts):
+            xn = q[ints[:4], :2]
+            grad = np.array(fl[8:16]).reshape(4, 2)
+            F = xn.T @ grad
+            s1, s2 = np.linalg.svd(F, compute_uv=False)
+            total += fl[16] * (w_dir(s1 - 1) + w_dir(s2 - 1))
+            hg = np.array(fl[25:29]) @ xn
+            total += 0.5 * fl[22] * float(hg @ hg)
+        return total
+
+    q0 = np.array(b.q0, dtype=float)
+    free = [i for i, k in enumerate(b.kinds) if k == FREE]
+    q = q0.copy()
+    q[free, :2] += RNG.normal(0, 0.0008, (len(free), 2))
+    top = b.mesh_top[3:7]
+    q[top, 1] -= np.array([0.002, 0.005, 0.008, 0.004])   # a dent: compression beyond the plateau
+    f, _ = _forces(b, q)
+    g = _num_grad(energy, q, free, h=1e-8)
+    assert np.allclose(f[free, :2], -g[free, :2], rtol=1e-4, atol=2e-3)
+    assert np.max(np.abs(f[free, :2])) > 1.0

@@ -344,6 +344,9 @@ class SolverSession:
         t = (k - 1 + (self.status[4] + 1) / self.n_sub) / self.output_rate if k > 0 else 0.0
         if fam_code == 8:
             what = f"body {self.asm.body_names[idx]} diverged"
+        elif integ.FAMILIES[fam_code] == "mesh" and not (self.tables[43][idx, 2] > 0.0):
+            what = (f"mesh element {self.asm.families['mesh'].names[idx]} inverted (det F = "
+                    f"{self.tables[43][idx, 2]:.3g})")
         else:
             fam = integ.FAMILIES[fam_code]
             what = f"{fam} element {self.asm.families[fam].names[idx]} gave a non-finite force"

@@ -214,9 +214,8 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
             p[part] = dict(p[part], area=p[part]["area"] / 3.0)
             x0_, z0_ = bld.pt(pt)
             for j, dxp in enumerate((-0.05, 0.0, 0.05)):
-                xs_ = [bld.q0[n][0] for n in bld.mesh_top]
-                seg = int(np.clip(np.searchsorted(xs_, x0_ + dxp) - 1, 0, len(xs_) - 2))
-                bld.foam(f"{part}_{j}" if j else part, b[body], seg, (x0_ + dxp, z0_),
+                # against the whole top surface (the kernel finds the point under it each step)
+                bld.foam(f"{part}_{j}" if j else part, b[body], 0, (x0_ + dxp, z0_),
                          (0.0, pan_z), (0.0, 1.0), part, surface_kind=1,
                          extra=pelvis_extra if part == "pelvis_flesh" else thigh_extra)
                 # bottoming through a crushed cushion: the flesh meets the pan itself
@@ -359,6 +358,12 @@ def _finish(bld, b, rig, model, effects, seated, pretension):
     nz = mass > 0
     inv[nz] = 1.0 / mass[nz]
     kind = np.array(bld.kinds, dtype=np.int64)
+    for i, name in enumerate(bld.names):
+        if name.startswith("cushion_node") and kind[i] == FREE:
+            # the meshed cushion's nodes move along the seat normal only: a crushed zero-Poisson
+            # foam quad has almost no lateral stiffness, and free x let the flesh load fold the
+            # top row inside out (docs/MODEL.md, meshed cushion)
+            inv[i, 0] = 0.0
     rows, r = {}, 0
     for fam in ("axial", "rotational", "bushing", "beam", "foam", "contact", "belt", "mesh"):
         for n in bld.fam[fam].names:
@@ -370,6 +375,7 @@ def _finish(bld, b, rig, model, effects, seated, pretension):
         if kind[i] == FREE:
             mask[i, :] = True
             if bld.names[i].startswith("cushion_node"):
+                mask[i, 0] = False
                 mask[i, 2] = False
     if rig == "neck_pendulum":
         gravity = (0.0, G0)        # head-neck hangs below the pendulum: g towards the head

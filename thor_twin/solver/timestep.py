@@ -85,7 +85,7 @@ def element_time_steps(asm: Assembly) -> dict[str, float]:
         k = ff[e, 7] * slope * ff[e, 8] * max(1.0, ff[e, 9]) / ff[e, 6] + ff[e, 19]
         im = _inv_m(asm, a, ff[e, 0], ff[e, 1]) + (_inv_m(asm, s) if fi[e, 3] == 0 else 0.0)
         if fi[e, 3] == 1:
-            im += max(float(asm.inv_mass[n, 0]) for n in t[39])
+            im += max(float(asm.inv_mass[n, 1]) for n in t[39])
         out[f"foam {name}"] = _dt(k, im)
     ci, cf = t[27], t[28]
     for e, name in enumerate(fam["contact"].names):
@@ -100,15 +100,55 @@ def element_time_steps(asm: Assembly) -> dict[str, float]:
         im = max(_inv_m(asm, int(x)) for x in bodies)
         out[f"belt {name}"] = _dt(2.0 * k, im, lf[e, 2])
     mq, mf = t[40], t[41]
+    if len(fam["mesh"].names):
+        share = np.zeros(len(asm.kind))
+        for e in range(mq.shape[0]):
+            share[mq[e, :4]] += 1.0
     for e, name in enumerate(fam["mesh"].names):
-        slope = max(_slope_max(asm, mq[e, 4]), _slope_max(asm, mq[e, 5]))
-        ux, uz = mf[e, 2] - mf[e, 0], mf[e, 3] - mf[e, 1]
-        wx, wz = mf[e, 6] - mf[e, 0], mf[e, 7] - mf[e, 1]
-        width = mf[e, 16] / max(abs(ux * wz - uz * wx), 1e-12)
-        k = 2.0 * (slope * mf[e, 17] * width + mf[e, 22])
-        im = max(_inv_m(asm, int(n)) for n in mq[e, :4])
-        out[f"mesh {name}"] = _dt(k, im)
+        out[f"mesh {name}"] = _mesh_dt(asm, mq[e], mf[e], share)
     return out
+
+
+def _mesh_dt(asm: Assembly, ints, flts, share) -> float:
+    """Stable step of one foam quad: the highest frequency of its 8x8 stiffness (one-point
+    strain with the largest tangent modulus of its curves, shear modulus E/2 as for zero
+    Poisson's ratio, plus the hourglass stiffness) on its share of the node masses (each node's
+    mass split evenly between the quads that hold it, so that no assembled frequency exceeds the
+    largest element one), over the degrees of freedom that move (free nodes, free components)."""
+    slope = max(_slope_max(asm, ints[4]), _slope_max(asm, ints[5]))
+    e_t = max(slope * flts[17] * max(1.0, flts[18]), flts[21])
+    vol = flts[16]
+    grad = flts[8:16].reshape(4, 2)
+    gam = flts[25:29]
+    bmat = np.zeros((3, 8))
+    for i in range(4):
+        bmat[0, 2 * i] = grad[i, 0]
+        bmat[1, 2 * i + 1] = grad[i, 1]
+        bmat[2, 2 * i] = grad[i, 1]
+        bmat[2, 2 * i + 1] = grad[i, 0]
+    k = vol * bmat.T @ np.diag([e_t, e_t, 0.5 * e_t]) @ bmat
+    hg = np.zeros((8, 8))
+    hg[0::2, 0::2] = np.outer(gam, gam)
+    hg[1::2, 1::2] = np.outer(gam, gam)
+    k = k + flts[22] * hg
+    inv_m = np.zeros(8)
+    for i in range(4):
+        n = int(ints[i])
+        if asm.kind[n] == 0:
+            inv_m[2 * i:2 * i + 2] = asm.inv_mass[n, :2] * share[n]
+    live = inv_m > 0
+    if not live.any():
+        return math.inf
+    sq = np.sqrt(inv_m[live])
+    a = sq[:, None] * k[np.ix_(live, live)] * sq[None, :]
+    w2 = float(np.max(np.linalg.eigvalsh(a)))
+    if w2 <= 0:
+        return math.inf
+    w = math.sqrt(w2)
+    # hourglass viscosity (coefficient khg * damping_time on the hourglass mode)
+    c_hg = flts[22] * flts[23]
+    zeta = c_hg * float(np.sum((hg[np.ix_(live, live)].diagonal()) * inv_m[live])) / (2 * w)
+    return 2.0 / w * (math.sqrt(1 + zeta * zeta) - zeta)
 
 
 def stable_time_step(asm: Assembly) -> tuple[float, str]:

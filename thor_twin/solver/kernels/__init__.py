@@ -2,7 +2,8 @@
 
 numba's on-disk cache (cache=True) is invalidated only when the file of the cached function
 changes, not when a kernel it calls (in another file) changes. integrator.py and static.py
-therefore carry ``SOURCES_STAMP``, the hash of the kernel files they call:
+therefore carry ``SOURCES_STAMP``, the hash of the kernel files they call (and of
+integrator.py, whose ``compute_forces`` static.py compiles in):
 ``tests/test_solver_kernels.py`` fails when it is stale, and updating it (``stamp()``) changes
 those files so that numba recompiles them.
 
@@ -23,9 +24,12 @@ _DEPENDENCIES = ("beams.py", "belts.py", "contact.py", "curves.py", "foam.py", "
 
 
 def stamp() -> str:
-    """Hash of the kernel sources that integrator.py / static.py compile in."""
+    """Hash of the kernel sources that integrator.py / static.py compile in, and of
+    integrator.py itself (static.py compiles its ``compute_forces`` in) without its stamp line."""
     h = hashlib.sha256()
     here = Path(__file__).parent
     for name in _DEPENDENCIES:
         h.update((here / name).read_bytes())
+    lines = (here / "integrator.py").read_text().splitlines(keepends=True)
+    h.update("".join(x for x in lines if not x.startswith("SOURCES_STAMP =")).encode())
     return h.hexdigest()[:16]

@@ -22,6 +22,7 @@ from numba import njit
 
 from .contact import apply_pair, elastic_slip, to_frame
 from .curves import curve_eval, curve_integral
+from .mesh import surface_gap
 from .rigid import point_offset
 
 FOAM_F = ("lax", "laz", "p0x", "p0z", "nx", "nz", "thickness", "area", "qs_scale", "rate_scale",
@@ -101,10 +102,10 @@ def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flt, st, c, dt, fi
 @njit(cache=True, _nrt=False)
 def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_lograte, rt_cid,
                 seg_nodes, dt, first, energy):
-    """ints: (body a with the bone point, body s with the surface or, for surface kind 1, the
-    segment index, rate table, surface kind: 0 plane fixed in body s, 1 a segment of the top
-    surface of the foam mesh, a chain of node bodies ``seg_nodes`` left to right). State: 0 eps_max, 2 c_prev, 3 filtered rate, 4 Fel_prev,
-    5 tau anchor, 6 Ft_prev, 7 tau_prev, 8 in contact, 9 Fdis_prev."""
+    """ints: (body a with the bone point, body s with the surface (unused for surface kind 1),
+    rate table, surface kind: 0 plane fixed in body s, 1 the top surface of the foam mesh
+    through the chain of node bodies ``seg_nodes`` left to right). State: 0 eps_max, 2 c_prev,
+    3 filtered rate, 4 Fel_prev, 5 tau anchor, 6 Ft_prev, 7 tau_prev, 8 in contact, 9 Fdis_prev."""
     bad = -1
     for e in range(ints.shape[0]):
         a = ints[e, 0]
@@ -114,21 +115,12 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
         px = q[a, 0] + rx
         pz = q[a, 1] + rz
         if ints[e, 3] == 1:
-            # node-to-segment on the segment assigned at build time (ints[e, 1], the one under
-            # the point in the seated posture): no switching, so the force stays smooth
-            iseg = s
-            na = seg_nodes[iseg]
-            nb_ = seg_nodes[iseg + 1]
-            sx = q[nb_, 0] - q[na, 0]
-            sz = q[nb_, 1] - q[na, 1]
-            sl = math.sqrt(sx * sx + sz * sz)
-            nxw, nzw = -sz / sl, sx / sl
-            xi = ((px - q[na, 0]) * sx + (pz - q[na, 1]) * sz) / (sl * sl)
-            xi = min(max(xi, 0.0), 1.0)
-            g = (px - q[na, 0]) * nxw + (pz - q[na, 1]) * nzw
+            # on the top surface of the foam mesh (the quadratic B-spline on its top nodes, see
+            # mesh.surface_gap), gap along the seat normal: the force acts along the gap's
+            # gradient on the body and, by the node weights, on the surface nodes, so that it
+            # is conservative however the body slides or the surface deforms
+            g, m, i0, w0, w1, w2 = surface_gap(q, seg_nodes, px, pz)
             c = h0 - g
-            if first:
-                st[e, 7] = 0.0
             f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flts[e],
                                       st[e], c, dt, first)
             fn = f_el + f_dis
@@ -140,16 +132,21 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
             st[e, 2] = c
             st[e, 4] = f_el
             st[e, 9] = f_dis
-            fx = fn * nxw
-            fz = fn * nzw
+            fx = -fn * m
+            fz = fn
             if fn != 0.0:
                 f[a, 0] += fx
                 f[a, 1] += fz
                 f[a, 2] += rx * fz - rz * fx
-                f[na, 0] -= (1.0 - xi) * fx
-                f[na, 1] -= (1.0 - xi) * fz
-                f[nb_, 0] -= xi * fx
-                f[nb_, 1] -= xi * fz
+                n0 = seg_nodes[i0]
+                n1 = seg_nodes[i0 + 1]
+                n2 = seg_nodes[i0 + 2]
+                f[n0, 0] -= w0 * fx
+                f[n0, 1] -= w0 * fz
+                f[n1, 0] -= w1 * fx
+                f[n1, 1] -= w1 * fz
+                f[n2, 0] -= w2 * fx
+                f[n2, 1] -= w2 * fz
         else:
             lx, lz = to_frame(q, tc, ts, s, px, pz)
             nx, nz = flts[e, 4], flts[e, 5]

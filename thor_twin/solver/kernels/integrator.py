@@ -12,7 +12,7 @@ Family codes used in status reports: 0 axial spring, 1 rotational spring, 2 bush
 from __future__ import annotations
 
 # hash of the kernels compiled into this file (see kernels/__init__.py)
-SOURCES_STAMP = "81dde1d6ffb8bf00"
+SOURCES_STAMP = "143886e4d5b84d5d"
 
 import math
 
@@ -85,7 +85,9 @@ def compute_forces(q, f, inv_mass, kind, tables, dt, first, energy, fieldx, fiel
         return False
     for b in range(q.shape[0]):
         if kind[b] == FREE:
-            f[b, 0] += fieldx / inv_mass[b, 0]
+            # a free body may be held along x (zero inverse mass: the meshed cushion's nodes)
+            if inv_mass[b, 0] > 0.0:
+                f[b, 0] += fieldx / inv_mass[b, 0]
             f[b, 1] += fieldz / inv_mass[b, 1]
     return True
 
@@ -188,7 +190,8 @@ def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, 
                     dq = dt * v[b, c]
                     q[b, c] += dq
                     if c == 0:
-                        energy[3] += 0.5 * (fx_old + fx_new) * dq / inv_mass[b, 0]
+                        if inv_mass[b, 0] > 0.0:
+                            energy[3] += 0.5 * (fx_old + fx_new) * dq / inv_mass[b, 0]
                     elif c == 1:
                         energy[3] += 0.5 * (fz_old + fz_new) * dq / inv_mass[b, 1]
             first_step[0] = False

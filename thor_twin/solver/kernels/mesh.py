@@ -8,6 +8,10 @@ of the 1-D foam (loading at the largest compression so far, hysteretic unloading
 below it), linear with the initial modulus in tension. The first Piola-Kirchhoff stress P = R T
 gives nodal forces ``-V0 P grad N_i``, so the element is conservative up to hysteresis, rate and
 damping. Element energy -> energy[0]; hourglass/viscous damping -> energy[1].
+
+The flesh bears on the top surface through :func:`surface_gap` (kernels/foam.py, surface kind
+1). The assembly holds the nodes' x (zero inverse mass): they move along the seat normal only,
+see docs/MODEL.md (meshed cushion).
 """
 from __future__ import annotations
 
@@ -21,6 +25,98 @@ MESH_F = ("X0", "Z0", "X1", "Z1", "X2", "Z2", "X3", "Z3", "bx0", "bz0", "bx1", "
           "bz2", "bx3", "bz3", "volume", "qs_scale", "rate_scale", "hu", "shape", "modulus",
           "hourglass", "damping_time", "rate_tau", "gx0", "gx1", "gx2", "gx3")
 MESH_STATE_W = 12
+
+
+@njit(cache=True, inline="always")
+def surface_gap(q, nodes, px, pz):
+    """Gap of the point (px, pz) above the top surface of the mesh, measured along the seat
+    normal (z), as the 1-D foam measures it against a flat pan.
+
+    The surface is the quadratic B-spline whose control polygon is the chain of top nodes
+    ``nodes`` (left to right): every interior corner of the polyline is rounded by a parabola
+    from the middle of the segment before it to the middle of the segment after it, the first
+    and last half segments stay straight, and beyond the end nodes the surface keeps their
+    height. It is C1 everywhere, so the gap and its gradient (the force directions) are
+    continuous however the body slides along the surface, and no node acts as a lever (each
+    node's weight lies in [0, 1]). A flat mesh gives a flat surface exactly.
+
+    Returns ``(g, m, i0, w0, w1, w2)``: the gap ``g = pz - Z(px)``, the surface slope
+    ``m = dZ/dx`` at px and the weights ``w`` of the chain nodes ``i0 .. i0 + 2`` in the surface
+    point. Then dg/dp = (-m, 1) and dg/dx_n = -w_n (-m, 1) (the weights sum to 1)."""
+    n = nodes.shape[0]
+    x0 = q[nodes[0], 0]
+    xl = q[nodes[n - 1], 0]
+    if px <= x0:
+        return pz - q[nodes[0], 1], 0.0, 0, 1.0, 0.0, 0.0
+    if px >= xl:
+        return pz - q[nodes[n - 1], 1], 0.0, n - 3, 0.0, 0.0, 1.0
+    xm0 = 0.5 * (x0 + q[nodes[1], 0])
+    xm1 = 0.5 * (q[nodes[n - 2], 0] + xl)
+    if px < xm0 or px > xm1:
+        # straight half segment at an end
+        i = 0 if px < xm0 else n - 2
+        xa = q[nodes[i], 0]
+        za = q[nodes[i], 1]
+        dx = q[nodes[i + 1], 0] - xa
+        dz = q[nodes[i + 1], 1] - za
+        t = (px - xa) / dx
+        m = dz / dx
+        if i == 0:
+            return pz - (za + t * dz), m, 0, 1.0 - t, t, 0.0
+        return pz - (za + t * dz), m, n - 3, 0.0, 1.0 - t, t
+    # parabolic span j (around node j): between the midpoints of its two segments
+    j = 1
+    while j < n - 2 and px > 0.5 * (q[nodes[j], 0] + q[nodes[j + 1], 0]):
+        j += 1
+    xa = q[nodes[j - 1], 0]
+    xb = q[nodes[j], 0]
+    xc = q[nodes[j + 1], 0]
+    za = q[nodes[j - 1], 1]
+    zb = q[nodes[j], 1]
+    zc = q[nodes[j + 1], 1]
+    # X(s) = ca s^2 + cb s + cc on s in [0, 1]; X' = 2 ca s + cb > 0 while the nodes keep order
+    ca = 0.5 * xa - xb + 0.5 * xc
+    cb = xb - xa
+    d = px - 0.5 * (xa + xb)
+    disc = max(cb * cb + 4.0 * ca * d, 0.0)
+    s = 2.0 * d / (cb + math.sqrt(disc))
+    s = min(max(s, 0.0), 1.0)
+    w0 = 0.5 * (1.0 - s) ** 2
+    w2 = 0.5 * s * s
+    w1 = 1.0 - w0 - w2
+    zs = w0 * za + w1 * zb + w2 * zc
+    dxs = 2.0 * ca * s + cb
+    dzs = (s - 1.0) * za + (1.0 - 2.0 * s) * zb + s * zc
+    return pz - zs, dzs / dxs, j - 1, w0, w1, w2
+
+
+def surface_gap_py(points, p):
+    """Plain Python reference of :func:`surface_gap`: the height of the rounded polyline at
+    p[0] found by bisection on its parametric pieces (independent of the closed-form solve)."""
+    xs = [x for x, _ in points]
+    zs = [z for _, z in points]
+    n = len(points)
+    if p[0] <= xs[0]:
+        return p[1] - zs[0]
+    if p[0] >= xs[-1]:
+        return p[1] - zs[-1]
+    pieces = [lambda s: (xs[0] + 0.5 * s * (xs[1] - xs[0]), zs[0] + 0.5 * s * (zs[1] - zs[0]))]
+    for j in range(1, n - 1):
+        def piece(s, j=j):
+            w = (0.5 * (1 - s) ** 2, 0.5 + s - s * s, 0.5 * s * s)
+            return (sum(wi * xs[j - 1 + i] for i, wi in enumerate(w)),
+                    sum(wi * zs[j - 1 + i] for i, wi in enumerate(w)))
+        pieces.append(piece)
+    pieces.append(lambda s: (xs[-2] + 0.5 * (1 + s) * (xs[-1] - xs[-2]),
+                             zs[-2] + 0.5 * (1 + s) * (zs[-1] - zs[-2])))
+    for piece in pieces:
+        if piece(0.0)[0] <= p[0] <= piece(1.0)[0]:
+            lo, hi = 0.0, 1.0
+            for _ in range(80):
+                mid = 0.5 * (lo + hi)
+                lo, hi = (mid, hi) if piece(mid)[0] < p[0] else (lo, mid)
+            return p[1] - piece(0.5 * (lo + hi))[1]
+    raise ValueError("point outside the surface")
 
 
 @njit(cache=True, inline="always")
@@ -66,8 +162,11 @@ def mesh_forces(q, f, nodes, quads, flts, st, out, cx, cy, cs, dt, first, energy
         f22 = (q[n0, 1] * flts[e, 9] + q[n1, 1] * flts[e, 11] + q[n2, 1] * flts[e, 13]
                + q[n3, 1] * flts[e, 15])
         det = f11 * f22 - f12 * f21
-        if not (det > 0.0) and bad < 0:
-            bad = e
+        if not (det > 0.0):
+            # inverted (or NaN): reported through out[e, 2] (the caller names the element)
+            out[e, 2] = det
+            if bad < 0:
+                bad = e
             continue
         # polar decomposition F = R U
         th = math.atan2(f21 - f12, f11 + f22)
