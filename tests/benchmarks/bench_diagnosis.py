@@ -77,7 +77,8 @@ def main(argv=None) -> int:
     from thor_twin.diagnosis.selfcheck import self_check
 
     date = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
-    lines = [SECTION, "", f"{date}; {machine()}; `nice -n 10 .venv/bin/python "
+    niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
+    lines = [SECTION, "", f"{date}; {machine()}; `{niced}.venv/bin/python "
              f"tests/benchmarks/bench_diagnosis.py{' --quick' if args.quick else ''}`. "
              "All data synthetic (lab configurations of the twin), not validation against reality.", ""]
     if not args.skip_timing:
