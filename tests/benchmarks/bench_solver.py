@@ -33,8 +33,11 @@ BEFORE = """Before the performance work (2026-12-13 00:46, the code before commi
 """
 
 NOTE = """How the batch runs: the calling process and one forked helper per further worker take
-the next run from one shared counter; helpers leave each result as a file in /dev/shm, which the
-caller loads between its own runs (`thor_twin.solver.api._forked_batch`). The earlier design, a
+the next run from one shared counter; helpers leave each result as a file in /dev/shm (pickle
+protocol 5, arrays out of band and aligned), which the caller maps copy-on-write between its own
+runs instead of reading and unpickling a copy (`thor_twin.solver.api._forked_batch`; measured
++4 % on the ratio against plain pickle files, 1.86x vs 1.79x, medians of 3 side-by-side pairs).
+The "machine ceiling" row is what two forked halves reach when they keep and return nothing. The earlier design, a
 ProcessPoolExecutor with the caller working too, measured 1.33x with +27 % CPU (2026-12-13
 01:59, load < 1): the helper finished only 76-86 of 200 runs because the caller's executor
 threads, which hand out runs and read back the 1.3 MB results, waited for the GIL that the
@@ -144,6 +147,28 @@ def main():
                  f"load average at each start {', '.join(f'{x:.1f}' for x in loads)}); identical: {same} | >= 1.8x |")
     lines.append(f"| same, CPU time of all processes (parent + workers) | {c1:.1f} s vs {c2:.1f} s "
                  f"(parallel overhead {100 * (c2 / c1 - 1):+.0f} %) | |")
+    # the machine's own ceiling: the same runs split into two forked halves that keep and return
+    # nothing, against the serial loop that keeps nothing either, side by side
+    ceil = []
+    for _ in range(3):
+        api._prepared.cache_clear()
+        t0 = time.perf_counter()
+        for r in runs:
+            simulate(**r)
+        t_serial = time.perf_counter() - t0
+        api._prepared.cache_clear()
+        t0 = time.perf_counter()
+        pid = os.fork()
+        if pid == 0:
+            for r in runs[1::2]:
+                simulate(**r)
+            os._exit(0)
+        for r in runs[0::2]:
+            simulate(**r)
+        os.waitpid(pid, 0)
+        ceil.append(t_serial / (time.perf_counter() - t0))
+    lines.append(f"| machine ceiling: the same runs in two forked halves that return nothing, vs serial, "
+                 f"3 pairs | {statistics.median(ceil):.2f}x (range {min(ceil):.2f}-{max(ceil):.2f}) | |")
     load = os.getloadavg()
     niced = "nice " if os.nice(0) > 0 else ""
     head = (f"## Solver (issue 7)\n\n`{niced}.venv/bin/python tests/benchmarks/bench_solver.py --write --repeat {args.repeat}` — "
