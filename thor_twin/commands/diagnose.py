@@ -29,6 +29,9 @@ def _register_diagnose(sub) -> None:
     p.add_argument("--json", metavar="PATH", help="write the diagnosis (or self-check) JSON here")
     p.add_argument("--report", metavar="DIR", help="write an HTML report with figures into DIR")
     p.add_argument("--workers", type=int, default=None, help="parallel processes (default: all cores)")
+    p.add_argument("--fit-on", choices=("proxy", "rating"), default="proxy",
+                   help="fit objective on the calibration tests: the signal-space residual (default, "
+                        "~5x faster) or the rating itself; validation is always the rating")
     p.add_argument("--overwrite", action="store_true", help="replace existing --json / --report output")
     p.add_argument("--self-check", action="store_true",
                    help="diagnose synthetic lab data with a withheld effect and report the hit rate")
@@ -89,7 +92,7 @@ def _run_diagnose(args) -> int:
     cal = _read(args.calibration)
     val = _read(args.validation)
     d = diagnose(cal, val, candidates=_candidates(args), metric=args.metric, channels=args.channels,
-                 workers=args.workers)
+                 workers=args.workers, fit_on=args.fit_on)
     print(d.summary())
     if args.json:
         with atomic_file(args.json, overwrite=args.overwrite) as fh:
