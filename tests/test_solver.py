@@ -386,3 +386,27 @@ def test_random_mount_resonance_is_drawn_log_uniformly():
     zeta = [resolve_effects({"sensor_mount_resonance": "random"}, seed=s)["sensor_mount_resonance"]["zeta"]
             for s in range(400)]
     assert 0.4 < np.mean(np.array(zeta) < 0.355) < 0.6   # zeta stays uniform on 0.01 .. 0.7
+
+
+@pytest.mark.parametrize("test, posture", [("hia_8g_100ms", None), ("vdt_10g_40ms", {"head_pitch_deg": 8.0}),
+                                           ("nbdl_15g_frontal", None)])
+def test_helmet_offset_is_in_the_head_frame_on_every_rig(test, posture):
+    """helmet_mass's cg_dx / cg_dz are forward of / above the head CG in the head's own frame:
+    the head with the helmet has its CG moved by m_h / (m_0 + m_h) of that offset, turned with the
+    head, whatever reclines or pitches it (the seat back recline was once left out)."""
+    import math
+
+    spec = get_test(test) if posture is None else get_test(test).with_(posture=posture)
+    hm = {"mass": 2.0, "cg_dx": 0.05, "cg_dz": 0.03, "inertia": 0.0}
+    bare = SolverSession(spec).asm
+    helm = SolverSession(spec, effects={"helmet_mass": hm}).asm
+    i = bare.body_names.index("head")
+    x0, z0, a0 = bare.q0[i]
+    x1, z1, a1 = helm.q0[i]
+    assert a1 == a0
+    # the CG shift, turned back into the head frame
+    c, s = math.cos(-a0), math.sin(-a0)
+    dx, dz = c * (x1 - x0) - s * (z1 - z0), s * (x1 - x0) + c * (z1 - z0)
+    share = hm["mass"] / (hm["mass"] + load_model().parts["head"]["mass"])
+    assert dx == pytest.approx(share * hm["cg_dx"], abs=1e-9)
+    assert dz == pytest.approx(share * hm["cg_dz"], abs=1e-9)

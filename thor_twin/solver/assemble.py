@@ -70,7 +70,9 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
             # helmet: extra mass at an offset from the head CG (parallel axis)
             m0, i0, cg0 = p["head"]["mass"], p["head"]["inertia"], p["head"]["cg"]
             mh = hm["mass"]
-            off = _rotv((hm["cg_dx"], hm["cg_dz"]), -head_pitch - thorax_pitch)
+            # cg_dx / cg_dz are in the head's frame: turn them with the head (seat recline and
+            # posture pitches alike)
+            off = _rotv((hm["cg_dx"], hm["cg_dz"]), ang.get("head", 0.0))
             hcg = (cg0[0] + off[0], cg0[1] + off[1])
             mt = m0 + mh
             cg = ((m0 * cg0[0] + mh * hcg[0]) / mt, (m0 * cg0[1] + mh * hcg[1]) / mt)
