@@ -95,8 +95,8 @@ EFFECTS: dict[str, EffectSpec] = {e.name: e for e in (
     EffectSpec("helmet_mass",
                "a helmet on the head: mass at an offset from the head CG (extra inertia)",
                {"mass": ParamSpec("kg", 1.5, 0.0, 3.0, A + " (flight helmets 1-2 kg); 0 = off"),
-                "cg_dx": ParamSpec("m", 0.02, -0.05, 0.08, A + "; forward of the head CG"),
-                "cg_dz": ParamSpec("m", 0.03, -0.03, 0.08, A + "; above the head CG"),
+                "cg_dx": ParamSpec("m", 0.02, -0.05, 0.08, A + "; forward of the head CG, in the head's frame"),
+                "cg_dz": ParamSpec("m", 0.03, -0.03, 0.08, A + "; above the head CG, in the head's frame"),
                 "inertia": ParamSpec("kg*m^2", 0.01, 0.0, 0.04, A + "; about its own CG")},
                "model", "upper/lower neck forces and moments scale up, head acceleration slightly "
                "lower, head rotation larger and slower"),
