@@ -405,13 +405,20 @@ def load_sled_input(test: str = "", source: str = "", rate_hz: float = 10_000.0)
     """The test and its sled channels: the nominal pulse of the matrix test ``test`` (the
     matrix default when empty), or the sled channel of a recorded test ``source`` (a test bag). Returns
     ``(TestSpec, t, {code: values}, source_doc)``."""
-    from .pulses import SLED_X, SLED_Z, default_test_name, get_test, sled_input
+    from .pulses import default_test_name, get_test, sled_input
 
     if not source:
         spec = get_test(test or default_test_name())
         t, sled = sled_input(spec, rate_hz)
         return spec, t, sled, {"kind": "matrix", "test": spec.name}
-    record = read_recorded_test(source)
+    return sled_input_of(read_recorded_test(source), source, test)
+
+
+def sled_input_of(record, source, test: str = ""):
+    """:func:`load_sled_input` for a recorded test already read (``record``, from the bag
+    ``source``): the test (``test``, else the record's metadata) and its sled channels."""
+    from .pulses import SLED_X, SLED_Z, get_test
+
     found = {code: record.find(code) for code in (SLED_X, SLED_Z)}
     if not any(found.values()):
         raise BagError(f"{source}: no sled channel ({SLED_X} or {SLED_Z}) in the recorded test")
@@ -583,7 +590,7 @@ def replay(bag, against=None, metric: str = "iso18571", report_dir=None, overwri
     reference = read_recorded_test(against) if against else record
     from .solver import simulate
 
-    spec, t, sled, source = load_sled_input("", str(bag), record.rate_hz)
+    spec, t, _, source = sled_input_of(record, str(bag))
     meta = record.metadata or {}
     # A bag the twin itself recorded is replayed with the settings it names (so it reproduces
     # itself); any other test (lab, ISO-MME, volunteer) is a real test to the twin: its effects,
