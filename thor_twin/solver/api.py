@@ -5,7 +5,6 @@ import copy
 import hashlib
 import json
 import math
-import zlib
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -16,7 +15,6 @@ from ..errors import ConfigError, InputDataError, InstabilityError, SimulationEr
 from ..pulses import MAX_PEAK_G, SLED_X, SLED_Z, TestSpec, get_test, sled_input
 from ..units import G0
 from . import assemble
-from .builder import HEAD_NECK_RIGS
 from .effects import EFFECTS, SENSOR_LAYER, resolve_effects
 from .kernels import integrator as integ
 from .kernels.static import static_solve
@@ -161,7 +159,7 @@ class SolverSession:
     whole SimulationResult (sensor layer applied when lab / sensor effects are on)."""
 
     def __init__(self, test, effects=None, params=None, lab=False, seed=None, output_rate=10_000,
-                 dt=None, _trigger_override=None):
+                 dt=None):
         self.spec = get_test(test)
         if not (isinstance(output_rate, (int, float)) and 100 <= output_rate <= 1e6):
             raise ConfigError(f"output_rate {output_rate!r} Hz outside 100 .. 1e6")

@@ -6,9 +6,7 @@ import math
 
 import numpy as np
 
-from ..errors import ConfigError
-from .builder import (G0, HEAD_NECK_RIGS, SEATED_RIGS, Assembly, Builder,
-                      flexion_curve_to_internal)
+from .builder import G0, SEATED_RIGS, Assembly, Builder, flexion_curve_to_internal
 from .kernels.rigid import FIXED, FREE, PRESCRIBED
 from .model import Model
 
@@ -21,7 +19,6 @@ TORSO_POINTS = ("pitch_change_joint", "t12_accel", "ufj_top", "ufj_bottom", "lum
 NECK_HEAD_BODIES = ("neck_base", "neck_disc_1", "neck_disc_2", "neck_disc_3", "neck_top", "head")
 NECK_HEAD_POINTS = ("oc_joint", "upper_neck_load_cell", "chin", "head_spring_front",
                     "head_spring_rear")
-ZETA_MOUNT = 0.1
 MIN_NODE_MASS = 0.02  # kg, mass scaling of the meshed cushion
 
 
@@ -36,7 +33,6 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
     (already validated)."""
     p = model.parts
     bld = Builder(model, rig, posture, seat)
-    bld.body_angle = {}
     head_pitch = math.radians(float(posture.get("head_pitch_deg", 0.0)))
     thorax_pitch = math.radians(float(posture.get("thorax_pitch_deg", 0.0)))
     if "posture" in effects:
@@ -138,7 +134,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
                  unload=-1, wrap_friction=nk["cable_friction"], pretension=nk["cable_preload"],
                  meta={"cable": side, "stop_length": stop_len})
     if not seated:
-        return _finish(bld, b, rig, model, effects, seated, pretension)
+        return _finish(bld, rig, seated)
 
     # ---------------- torso
     ch = p["chest"]
@@ -259,7 +255,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
         k_belt = straps * hn["webbing_stiffness"] / length
         bld.belt(name, path, k_belt, hn["damping"], pretension=straps * pretension, slack=slack,
                  meta={"straps": straps})
-    return _finish(bld, b, rig, model, effects, seated, pretension)
+    return _finish(bld, rig, seated)
 
 
 def _rotv(v, ang):
@@ -352,7 +348,7 @@ def _build_cushion(bld, model, pan_z, cushion):
     return pan_z
 
 
-def _finish(bld, b, rig, model, effects, seated, pretension):
+def _finish(bld, rig, seated):
     tables = bld.tables()
     nb = len(bld.names)
     mass = np.array(bld.masses, dtype=np.float64)
@@ -393,9 +389,8 @@ def _finish(bld, b, rig, model, effects, seated, pretension):
         belt_slack[i] = meta.get("slack", 0.0)
     asm = Assembly(rig=rig, body_names=list(bld.names), q0=q0, mass=mass, inv_mass=inv, kind=kind,
                    tables=tables, families=bld.fam, rows=rows,
-                   presc_names=[bld.names[i] for i in presc],
                    presc_idx=np.array(presc, dtype=np.int64), gravity=gravity, input_axes=axes,
-                   sensors={}, geometry={}, static_dof_mask=mask, belt_pretension=belt_pre,
+                   static_dof_mask=mask, belt_pretension=belt_pre,
                    belt_slack=belt_slack)
     asm.points = dict(bld.points)
     asm.builder = bld

@@ -19,12 +19,11 @@ from .kernels.contact import CONTACT_F
 from .kernels.curves import cumulative, pack_curves
 from .kernels.foam import FOAM_F, FOAM_STATE_W
 from .kernels.mesh import MESH_F, MESH_STATE_W
-from .kernels.rigid import FIXED, FREE, PRESCRIBED
+from .kernels.rigid import FIXED, FREE
 from .kernels.springs import AXIAL_F, BUSH_F, OUT_W, ROT_F, STATE_W
 from .model import Model
 
 SEATED_RIGS = ("hia", "vdt", "drop_tower", "landing")
-HEAD_NECK_RIGS = ("nbdl", "neck_pendulum")
 FAMILY_ORDER = ("axial", "rotational", "bushing", "beam", "foam", "contact", "belt", "mesh")
 G0 = 9.80665
 
@@ -61,16 +60,12 @@ class Assembly:
     tables: tuple
     families: dict             # family -> Family (names, meta)
     rows: dict                 # element name -> row of the element output history
-    presc_names: list
     presc_idx: np.ndarray
     gravity: tuple             # field of gravity in the sled frame (x, z up), m/s^2
     input_axes: dict           # sled channel -> (component, sign) of the field
-    sensors: dict
-    geometry: dict
     static_dof_mask: np.ndarray
     belt_pretension: dict      # belt element index -> pretension (N) to reach after seating
     belt_slack: dict
-    notes: list = field(default_factory=list)
 
     def body(self, name):
         return self.body_names.index(name)
@@ -93,7 +88,7 @@ class Builder:
         self.posture = posture
         self.seat = seat
         self.points = {k: tuple(v) for k, v in self.p["points"].items()}
-        self.outlines = {}
+        self.body_angle = {}    # body -> angle (rad) the posture rotations gave it
 
     # --------------------------------------------------------------- geometry
     def pt(self, name):

@@ -134,10 +134,6 @@ def describe(asm) -> dict:
         if not outline:  # neck discs and plates: a small plate across the neck axis
             outline = [[-0.025, 0.0], [0.025, 0.0]]
         segments[body] = {"outline": outline, "mass_kg": float(asm.mass[asm.body(body), 0])}
-    joints = {}
-    for fam in ("bushing", "rotational"):
-        for name in asm.families[fam].names:
-            joints.setdefault(name, None)
     joint_points = {}
     for name in ("oc_joint", "lower_neck_load_cell", "upper_neck_load_cell", "hip", "knee",
                  "shoulder", "lumbar_load_cell", "pitch_change_joint"):
