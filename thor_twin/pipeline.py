@@ -135,7 +135,7 @@ def load_qos_config(path: str | Path | None = None) -> QosConfig:
 
 
 def dumps(doc: dict) -> str:
-    return json.dumps(doc, default=bagio._json_default)
+    return json.dumps(doc, default=bagio.json_default)
 
 
 def loads(text: str, topic: str) -> dict:
@@ -544,7 +544,7 @@ def write_report(evaluation: dict, path, overwrite: bool = False) -> Path:
 
     path = Path(path)
     with atomic_file(path, overwrite=overwrite) as fh:
-        fh.write(json.dumps(evaluation, indent=1, default=bagio._json_default))
+        fh.write(json.dumps(evaluation, indent=1, default=bagio.json_default))
     return path
 
 

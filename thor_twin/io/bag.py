@@ -359,9 +359,6 @@ def json_default(obj):
     raise TypeError(f"metadata value of type {type(obj).__name__} is not JSON-serialisable")
 
 
-_json_default = json_default  # older name, used by thor_twin.pipeline
-
-
 def metadata_json(record: TestRecord, plans: list[TopicPlan] | None = None) -> str:
     """The ``/test/metadata`` JSON of a record (the recorder node publishes the same)."""
     plans = plans if plans is not None else plan_topics(record.codes)
