@@ -118,10 +118,9 @@ def sensor_config(kind: str, seed, metadata: dict):
     the lab's sensors drawn from the solver seed when lab=True, else ideal, plus the
     sensor-layer effects of the run; ``ideal`` / ``lab`` (with this node's seed) override it."""
     from thor_twin.instrumentation import SensorConfig
-    from thor_twin.solver.effects import EFFECTS
+    from thor_twin.solver.effects import SENSOR_LAYER
 
-    effects = {k: v for k, v in (metadata.get("effects") or {}).items()
-               if k in EFFECTS and EFFECTS[k].layer == "sensor"}
+    effects = {k: v for k, v in (metadata.get("effects") or {}).items() if k in SENSOR_LAYER}
     lab = metadata.get("lab") if kind == "auto" else kind == "lab"
     lab_seed = metadata.get("seed") if kind == "auto" else seed
     base = SensorConfig.lab(int(lab_seed or 0)) if lab else SensorConfig.ideal()
