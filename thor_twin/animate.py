@@ -29,7 +29,6 @@ DEFAULT_FPS = 20
 FORMATS = (".gif", ".mp4", ".html")
 SEGMENT_COLORS = {"head": "#f4c27a", "thorax": "#9ecae1", "sternum": "#6baed6", "lumbar": "#c6dbef",
                   "pelvis": "#a1d99b", "thighs": "#fdae6b", "legs": "#fdd0a2", "arms": "#bcbddc"}
-NECK_PREFIX = "neck_"
 BELT_COLOR = "#8b0000"
 SEAT_COLOR = "#555555"
 # The seat as drawn (m, sled frame): pan length forward of the back line, back height.
@@ -46,7 +45,7 @@ class Animation:
     t: np.ndarray                      # frame times (s)
     segments: dict                     # name -> (frames, points, 2) closed outline, world (m)
     neck: np.ndarray                   # (frames, points, 2) polyline through the neck bodies
-    belts: dict                        # name -> (frames, points, 2)
+    belts: dict                        # name -> (frames, points, 2), neck cables left out
     seat: list                         # static polylines [[(x, z), ...], ...]
     pulse: dict                        # {"t", "y", "label", "unit"} the rig input
     channel: dict                      # {"t", "y", "label", "unit", "code"} the chosen channel
@@ -101,7 +100,7 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
     """Re-simulate the test of ``record`` (a TestRecord from a bag) and build the frames."""
     from .diagnosis.inputs import test_spec_of
     from .solver import simulate
-    from .solver.geometry import drawing
+    from .solver.geometry import NECK_PREFIX, drawing
 
     if not (isinstance(frames, int) and 2 <= frames <= 2000):
         raise ConfigError(f"frames = {frames!r}: need 2 .. 2000")
@@ -121,13 +120,15 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
     t_sim = sim.t + float(record.t[0])
     idx = np.unique(np.round(np.linspace(0, t_sim.size - 1, frames)).astype(int))
     drawn = drawing(geo, {n: np.asarray(v)[idx] for n, v in sim.bodies.items()})
+    # the neck cables run inside the neck line
+    belts = {n: b for n, b in drawn["belts"].items() if not n.startswith(NECK_PREFIX)}
     y, unit = _display(ch.values, ch.unit)
     deviation = None
     twin = next((c for c in sim.channels if record.find(c) is ch), None)
     if twin is not None and sim.channels[twin].size == ch.values.size:
         scale = float(np.max(np.abs(ch.values))) or 1.0
         deviation = float(np.max(np.abs(sim.channels[twin] - ch.values)) / scale)
-    return Animation(record.name, spec.rig, t_sim[idx], drawn["segments"], drawn["neck"], drawn["belts"],
+    return Animation(record.name, spec.rig, t_sim[idx], drawn["segments"], drawn["neck"], belts,
                      _seat_lines(geo["seat"]),
                      _pulse_of(record), {"t": record.t, "y": y, "label": ch.code, "unit": unit, "code": ch.code},
                      replay_deviation=deviation,
@@ -166,8 +167,7 @@ class _Painter:
             ax.add_patch(poly)
             self.polys[name] = poly
         (self.neck,) = ax.plot(*anim.neck[0].T, color="#444", lw=4, solid_capstyle="round")
-        self.belts = {n: ax.plot(*b[0].T, color=BELT_COLOR, lw=1.6)[0] for n, b in anim.belts.items()
-                      if not n.startswith(NECK_PREFIX)}
+        self.belts = {n: ax.plot(*b[0].T, color=BELT_COLOR, lw=1.6)[0] for n, b in anim.belts.items()}
         self.clock = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=9)
         self.cursors = []
         for row, series in enumerate((anim.pulse, anim.channel)):
@@ -245,7 +245,7 @@ def animation_json(anim: Animation, fps: float, max_series_points: int = 600) ->
             "bounds": anim.bounds(), "frame": "sled frame, x forward, z up (m)",
             "colors": {n: SEGMENT_COLORS.get(n, "#dddddd") for n in anim.segments},
             "segments": {n: _r(v) for n, v in anim.segments.items()}, "neck": _r(anim.neck),
-            "belts": {n: _r(v) for n, v in anim.belts.items() if not n.startswith(NECK_PREFIX)},
+            "belts": {n: _r(v) for n, v in anim.belts.items()},
             "seat": [_r(p) for p in anim.seat], "pulse": series(anim.pulse), "channel": series(anim.channel),
             "source": anim.metadata.get("tracks"), "replay_deviation": anim.replay_deviation}
 
