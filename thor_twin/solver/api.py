@@ -245,10 +245,7 @@ class SolverSession:
             # the T1 point (photo target) follows the given x, z; the body turns about it
             tb = asm.presc_idx[0]
             x0, z0, a0 = asm.q_static[tb]
-            d0, e0, _ = asm.q0[tb]
-            px, pz = asm.points["t1_accel"]
-            c0, s0 = math.cos(-asm.q0[tb, 2]), math.sin(-asm.q0[tb, 2])
-            lx, lz = c0 * (px - d0) - s0 * (pz - e0), s0 * (px - d0) + c0 * (pz - e0)
+            lx, lz = asm.local(tb, asm.points["t1_accel"])
             phi = a0 + vals[2] / ROTATION_SIGN
             t1x = x0 + math.cos(a0) * lx - math.sin(a0) * lz
             t1z = z0 + math.sin(a0) * lx + math.cos(a0) * lz

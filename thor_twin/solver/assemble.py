@@ -6,7 +6,9 @@ import math
 
 import numpy as np
 
-from .builder import G0, SEATED_RIGS, Assembly, Builder, flexion_curve_to_internal
+from ..units import G0
+from .builder import (SEATED_RIGS, Assembly, Builder, _rot, flexion_curve_to_internal,
+                      path_length, rotate_about)
 from .kernels.rigid import FIXED, FREE, PRESCRIBED
 from .model import Model
 
@@ -68,7 +70,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
             mh = hm["mass"]
             # cg_dx / cg_dz are in the head's frame: turn them with the head (seat recline and
             # posture pitches alike)
-            off = _rotv((hm["cg_dx"], hm["cg_dz"]), ang.get("head", 0.0))
+            off = _rot(hm["cg_dx"], hm["cg_dz"], ang.get("head", 0.0))
             hcg = (cg0[0] + off[0], cg0[1] + off[1])
             mt = m0 + mh
             cg = ((m0 * cg0[0] + mh * hcg[0]) / mt, (m0 * cg0[1] + mh * hcg[1]) / mt)
@@ -176,11 +178,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
     pan_z = rs["seat_pan_z"]
     if recline:
         # the shoulder-strap anchor sits on the reclined back at shoulder height
-        ax_, az_ = rs["shoulder_anchor"]
-        px_, pz_ = bld.pt("lfj_bottom")
-        c_, s_ = math.cos(recline), math.sin(recline)
-        rs = dict(rs, shoulder_anchor=(px_ + c_ * (ax_ - px_) - s_ * (az_ - pz_),
-                                       pz_ + s_ * (ax_ - px_) + c_ * (az_ - pz_)))
+        rs = dict(rs, shoulder_anchor=rotate_about(rs["shoulder_anchor"], bld.pt("lfj_bottom"), recline))
     cushion = effects.get("seat_cushion")
     cushion_model = str(seat.get("cushion_model", "1d"))
     if seat.get("cushion") and not cushion:
@@ -250,17 +248,10 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
              hn["lap_straps"]),
             ("belt_crotch", [(0, tuple(rs["crotch_anchor"])), (b["pelvis"], bld.pt("buckle"))],
              hn["crotch_straps"])):
-        length = sum(math.hypot(path[i + 1][1][0] - path[i][1][0], path[i + 1][1][1] - path[i][1][1])
-                     for i in range(len(path) - 1))
-        k_belt = straps * hn["webbing_stiffness"] / length
+        k_belt = straps * hn["webbing_stiffness"] / path_length(path)
         bld.belt(name, path, k_belt, hn["damping"], pretension=straps * pretension, slack=slack,
                  meta={"straps": straps})
     return _finish(bld, rig, seated)
-
-
-def _rotv(v, ang):
-    c, s = math.cos(ang), math.sin(ang)
-    return c * v[0] - s * v[1], s * v[0] + c * v[1]
 
 
 def _series_cushion(p, model, cushion):

@@ -25,12 +25,24 @@ from .model import Model
 
 SEATED_RIGS = ("hia", "vdt", "drop_tower", "landing")
 FAMILY_ORDER = ("axial", "rotational", "bushing", "beam", "foam", "contact", "belt", "mesh")
-G0 = 9.80665
 
 
 def _rot(px, pz, ang):
+    """(px, pz) turned by ang (rad, counter-clockwise)."""
     c, s = math.cos(ang), math.sin(ang)
     return c * px - s * pz, s * px + c * pz
+
+
+def rotate_about(point, pivot, ang):
+    """``point`` turned about ``pivot`` by ang (rad, counter-clockwise)."""
+    rx, rz = _rot(point[0] - pivot[0], point[1] - pivot[1], ang)
+    return pivot[0] + rx, pivot[1] + rz
+
+
+def path_length(path):
+    """Length of a polyline given as [(body, (x, z)), ...] (the points where they are now)."""
+    return sum(math.hypot(path[i + 1][1][0] - path[i][1][0], path[i + 1][1][1] - path[i][1][1])
+               for i in range(len(path) - 1))
 
 
 def flexion_curve_to_internal(points):
@@ -70,6 +82,12 @@ class Assembly:
     def body(self, name):
         return self.body_names.index(name)
 
+    def local(self, b, world):
+        """Body-local coordinates of a sled-frame point, for body ``b`` (index) where the assembly
+        put it (q0, as :meth:`Builder.local`)."""
+        x0, z0, a0 = self.q0[b]
+        return _rot(world[0] - x0, world[1] - z0, -a0)
+
 
 class Builder:
     def __init__(self, model: Model, rig: str, posture: dict, seat: dict):
@@ -99,15 +117,10 @@ class Builder:
 
     def rotate_group(self, pivot, ang, point_names, body_names):
         """Posture: rotate points and body CGs about a pivot by ang (internal, ccw)."""
-        px, pz = pivot
         for n in point_names:
-            x, z = self.points[n]
-            rx, rz = _rot(x - px, z - pz, ang)
-            self.points[n] = (px + rx, pz + rz)
+            self.points[n] = rotate_about(self.points[n], pivot, ang)
         for n in body_names:
-            cg = self.p[n]["cg"]
-            rx, rz = _rot(cg[0] - px, cg[1] - pz, ang)
-            self.p[n]["cg"] = [px + rx, pz + rz]
+            self.p[n]["cg"] = list(rotate_about(self.p[n]["cg"], pivot, ang))
             self.body_angle[n] = self.body_angle.get(n, 0.0) + ang
 
     def add_body(self, name, kind=FREE, mass=None, inertia=None, cg=None, angle=0.0):
@@ -220,10 +233,9 @@ class Builder:
                          dict(meta or {}, part=part))
 
     def belt(self, name, path, stiffness, damping, load=-1, unload=-1, wrap_friction=0.0,
-             pretension=0.0, slack=0.0, stop_k=0.0, meta=None):
+             pretension=0.0, slack=0.0, meta=None):
         pts = [(b, *self.local(b, p)) for b, p in path]
-        length = sum(math.hypot(path[i + 1][1][0] - path[i][1][0], path[i + 1][1][1] - path[i][1][1])
-                     for i in range(len(path) - 1))
+        length = path_length(path)
         self.belt_pts.append(pts)
         return self._add("belt", name, [load, unload, 0],
                          [length, stiffness, damping, 1.0, 1.0, wrap_friction, 0.01, pretension],

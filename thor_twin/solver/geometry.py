@@ -3,8 +3,6 @@ body-local coordinates (they move with the simulated bodies on every rig), seat 
 sled frame; :func:`drawing` places them for given body tracks."""
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 FRAME = ("sled frame, x forward, z up (m); theta counter-clockwise seen from the dummy's right "
@@ -44,11 +42,7 @@ _NECK_ENDS = ("lower_neck_load_cell", "oc_joint")
 
 def _local(asm, body, world):
     """Body-local coordinates of a point given where the assembly has it (sled frame)."""
-    b = asm.body(body)
-    x0, z0, a0 = asm.q0[b]
-    c, s = math.cos(-a0), math.sin(-a0)
-    dx, dz = world[0] - x0, world[1] - z0
-    return [c * dx - s * dz, s * dx + c * dz]
+    return list(asm.local(asm.body(body), world))
 
 
 def _outline(asm, body, vertices, design_points):
