@@ -96,3 +96,21 @@ def test_mp4(twin_bag, tmp_path):
     out = tmp_path / "a.mp4"
     animate_bag(twin_bag, out, frames=3, fps=5)
     assert iio.imread(out, index=None, plugin="FFMPEG").shape[0] == 3
+
+
+def test_synthetic_bag_is_labelled_synthetic(twin_bag):
+    from thor_twin.animate import _Painter, animation_html
+    from thor_twin.io.bag import read_test_bag
+
+    rec = read_test_bag(twin_bag)
+    assert not rec.metadata.get("synthetic")
+    plain = build_animation(rec, frames=2)
+    rec.metadata["synthetic"] = True     # as every bag of the reference library says
+    synth = build_animation(rec, frames=2)
+
+    def heading(anim):
+        return animation_html(anim, 10).split("<h1", 1)[1].split("</h1>", 1)[0]
+
+    assert "synthetic" not in heading(plain) and "synthetic" in heading(synth)
+    assert "synthetic" in _Painter(synth).fig.axes[0].get_title()
+    assert "synthetic" not in _Painter(plain).fig.axes[0].get_title()

@@ -57,6 +57,11 @@ class Animation:
     def n_frames(self) -> int:
         return int(self.t.size)
 
+    @property
+    def title(self) -> str:
+        """Test name and rig, with "synthetic" when the bag says so (the reference library)."""
+        return f"{self.name} ({self.rig}{', synthetic' if self.metadata.get('synthetic') else ''})"
+
     def bounds(self, margin: float = 0.06):
         pts = [a.reshape(-1, 2) for a in self.segments.values()] + [self.neck.reshape(-1, 2)]
         pts += [np.asarray(p, dtype=float) for p in self.seat]
@@ -156,7 +161,7 @@ class _Painter:
         ax.set_aspect("equal")
         ax.set_xticks([])
         ax.set_yticks([])
-        ax.set_title(f"{anim.name} ({anim.rig}), sagittal view", fontsize=8)
+        ax.set_title(f"{anim.title}, sagittal view", fontsize=8)
         for line in anim.seat:
             p = np.asarray(line)
             ax.plot(p[:, 0], p[:, 1], color=SEAT_COLOR, lw=3, solid_capstyle="round")
@@ -318,7 +323,7 @@ def animation_html(anim: Animation, fps: float) -> str:
         "#wrap{display:flex;gap:12px}#view{width:520px;height:480px;border:1px solid #ddd;background:#fff}"
         "svg.chart{width:400px;height:150px;border:1px solid #eee;display:block;margin-bottom:8px}"
         ".note{color:#666;font-size:.85em}</style></head><body>\n"
-        f"<h1 style=\"font-size:1.3em\">{escape(anim.name)} ({escape(anim.rig)})</h1>\n"
+        f"<h1 style=\"font-size:1.3em\">{escape(anim.title)}</h1>\n"
         "<div><button id=\"play\">play</button> <input id=\"slider\" type=\"range\" min=\"0\" value=\"0\" "
         "style=\"width:420px\"> <span id=\"clock\"></span></div>\n"
         "<div id=\"wrap\"><svg id=\"view\" xmlns=\"http://www.w3.org/2000/svg\"></svg>"

@@ -28,6 +28,6 @@ def run(args) -> int:
                        overwrite=args.overwrite)
     dev = (f"; re-simulated {anim.channel['code']} departs from the bag by "
            f"{anim.replay_deviation * 100:.3g} % of its peak" if anim.replay_deviation is not None else "")
-    print(f"wrote {args.out}: {anim.n_frames} frames of {anim.name} ({anim.rig}), "
+    print(f"wrote {args.out}: {anim.n_frames} frames of {anim.title}, "
           f"{anim.t[0] * 1e3:.0f}..{anim.t[-1] * 1e3:.0f} ms at {args.fps:g} fps; tracks re-simulated{dev}")
     return 0
