@@ -280,6 +280,18 @@ def test_bad_pulses_are_refused():
         simulate("nbdl_15g_frontal")
 
 
+def test_a_step_block_with_channels_of_unequal_length_names_the_channel():
+    """SolverSession.step checks every input channel before it uses any (a short one used to
+    surface as numpy's broadcasting ValueError)."""
+    sess = SolverSession("vdt_10g_40ms")
+    with pytest.raises(InputDataError, match=f"input channel {SLED_Z}: 4 samples, expected 5"):
+        sess.step({SLED_X: np.zeros(5), SLED_Z: np.zeros(4)})
+    nbdl = SolverSession("nbdl_15g_frontal")
+    t1 = {"11SPIN0100THDSX0": np.zeros(5), "11SPIN0100THDSZ0": np.zeros(5), "11SPIN0100THANY0": np.zeros(3)}
+    with pytest.raises(InputDataError, match="input channel 11SPIN0100THANY0: 3 samples, expected 5"):
+        nbdl.step(t1)
+
+
 def test_model_file_validation(tmp_path):
     from thor_twin.solver.model import MODEL_FILE
 

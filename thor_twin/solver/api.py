@@ -22,7 +22,10 @@ from .model import load_model
 from .outputs import ROTATION_SIGN, body_tracks, channels_from_history, new_reference
 from .timestep import stable_time_step
 
+# the nbdl rig's input, the T1 motion: match keys (any object type and filter class) and the
+# codes the twin reports them under
 T1_INPUT = ("11SPIN0100??DSX?", "11SPIN0100??DSZ?", "11SPIN0100??ANY?")
+T1_CODES = tuple(key[:10] + "TH" + key[12:15] + "0" for key in T1_INPUT)
 # part-to-part scatter of a physical dummy (relative standard deviation), assumed
 LAB_SCATTER = {"neck.puck_stiffness_scale": 0.03, "oc_joint.stiffness_scale": 0.03,
                "pelvis_flesh.qs_scale": 0.05, "thigh_flesh.qs_scale": 0.05,
@@ -229,19 +232,25 @@ class SolverSession:
     # -- rig input -> field and prescribed motion
     def _input_arrays(self, block: dict, n: int):
         asm = self.asm
+        for code, v in block.items():
+            v = np.asarray(v, dtype=np.float64)
+            if v.shape != (n,):
+                raise InputDataError(f"input channel {code}: {v.size} samples, expected {n}")
+            if not np.all(np.isfinite(v)):
+                i = int(np.argmax(~np.isfinite(v)))
+                raise InputDataError(f"input channel {code} has NaN/Inf at sample {self.k + i}")
         gx, gz = asm.gravity
-        ax = np.zeros(n)
-        az = np.zeros(n)
         presc = np.zeros((n, len(asm.presc_idx), 3))
         if asm.rig == "nbdl":
+            keys = {}
+            for c in block:
+                keys.setdefault(ChannelCode.parse(c).match_key, c)
             vals = []
-            for pattern in T1_INPUT:
-                key = ChannelCode.parse(pattern.replace("?", "X")).match_key[:10] + pattern[10:]
-                hit = [c for c in block if ChannelCode.parse(c).match_key == key]
-                if not hit:
-                    raise InputDataError(f"nbdl rig: the input lacks the T1 channel {pattern} "
+            for key in T1_INPUT:
+                if key not in keys:
+                    raise InputDataError(f"nbdl rig: the input lacks the T1 channel {key} "
                                          f"(has {', '.join(sorted(block)) or 'nothing'})")
-                vals.append(np.asarray(block[hit[0]], dtype=np.float64))
+                vals.append(np.asarray(block[keys[key]], dtype=np.float64))
             # the T1 point (photo target) follows the given x, z; the body turns about it
             tb = asm.presc_idx[0]
             x0, z0, a0 = asm.q_static[tb]
@@ -267,16 +276,9 @@ class SolverSession:
         comp[cx_] = comp[cx_] + sx * sled[SLED_X]
         comp[cz_] = comp[cz_] + sz * sled[SLED_Z]
         ax, az = comp
-        for code, v in list(sled.items()) + [(c, block[c]) for c in block if c not in sled]:
-            v = np.asarray(v, dtype=np.float64)
-            if v.shape != (n,):
-                raise InputDataError(f"input channel {code}: {v.size} samples, expected {n}")
-            if not np.all(np.isfinite(v)):
-                i = int(np.argmax(~np.isfinite(v)))
-                raise InputDataError(f"input channel {code} has NaN/Inf at sample {self.k + i}")
-        if np.max(np.abs(np.concatenate([ax, az]))) > MAX_PEAK_G * G0:
-            raise SimulationError(f"sled input peaks at {np.max(np.abs(np.concatenate([ax, az]))) / G0:.0f} g: "
-                                  f"absurd (> {MAX_PEAK_G:.0f} g)")
+        peak = np.max(np.abs(np.concatenate([ax, az])))
+        if peak > MAX_PEAK_G * G0:
+            raise SimulationError(f"sled input peaks at {peak / G0:.0f} g: absurd (> {MAX_PEAK_G:.0f} g)")
         if asm.rig == "nbdl" and np.max(np.abs(presc[:, 0, :2] - asm.q_static[asm.presc_idx[0], :2])) > 2.0:
             raise SimulationError("nbdl rig: prescribed T1 displacement above 2 m is absurd")
         return gx - ax, gz - az, presc, sled
@@ -380,7 +382,7 @@ class SolverSession:
             "synthetic": synthetic, "effects": self.effects, "params": self.params,
             "seed": self.seed, "config_hash": self.config_hash(),
             "input_channels": [c for c in channels if c.startswith("10SLED")] if asm.rig != "nbdl"
-            else ["11SPIN0100THDSX0", "11SPIN0100THDSZ0", "11SPIN0100THANY0"] + self._nbdl_sled,
+            else list(T1_CODES) + self._nbdl_sled,
             "test_spec": self.spec.to_dict(), "output_rate_hz": self.output_rate,
             "dt_s": self.dt, "dt_stable_s": asm.dt_crit, "dt_limiting_element": asm.dt_limiting,
             "posture": self.posture, "trigger_offset_s": self.trigger_s,
@@ -441,15 +443,14 @@ def _input_block(spec: TestSpec, t: np.ndarray, input, rate: float, trigger_s: f
     if spec.rig == "nbdl":
         from scipy.interpolate import CubicSpline
 
-        for pattern in T1_INPUT:
-            key = pattern[:10] + "??" + pattern[12:15] + "?"
+        for key, code in zip(T1_INPUT, T1_CODES):
             src = keys.get(key)
             if src is None:
-                raise InputDataError(f"nbdl rig: the input lacks the T1 channel {pattern} "
+                raise InputDataError(f"nbdl rig: the input lacks the T1 channel {key} "
                                      f"(has {', '.join(sorted(data))})")
             y = CubicSpline(t_in, data[src])(np.clip(te, t_in[0], t_in[-1]))
             y[te > t_in[-1]] = data[src][-1]
-            out["11SPIN0100TH" + pattern[12:15] + "0"] = y
+            out[code] = y
         # optional sled (frame) acceleration: the T1 motion is then relative to the sled
         for code in (SLED_X, SLED_Z):
             src = keys.get(ChannelCode.parse(code).match_key)
