@@ -12,11 +12,10 @@ Family codes used in status reports: 0 axial spring, 1 rotational spring, 2 bush
 from __future__ import annotations
 
 # hash of the kernels compiled into this file (see kernels/__init__.py)
-SOURCES_STAMP = "143886e4d5b84d5d"
+SOURCES_STAMP = "debce0047f46df44"
 
 import math
 
-import numpy as np
 from numba import njit
 
 from .beams import beam_forces
@@ -24,7 +23,7 @@ from .belts import belt_forces
 from .contact import contact_forces
 from .foam import foam_forces
 from .mesh import mesh_forces
-from .rigid import FREE, PRESCRIBED, body_trig
+from .rigid import FREE, body_trig
 from .springs import axial_forces, bushing_forces, rotational_forces
 
 FAMILIES = ("axial", "rotational", "bushing", "beam", "foam", "contact", "belt", "mesh", "body")
@@ -75,7 +74,7 @@ def compute_forces(q, f, inv_mass, kind, tables, dt, first, energy, fieldx, fiel
                       first, energy, scratch[0], scratch[1])
     if idx >= 0 and fam < 0:
         fam, bad = 6, idx
-    idx = mesh_forces(q, f, me_nodes, me_quads, me_f, me_s, me_o, cx, cy, cs, dt, first, energy)
+    idx = mesh_forces(q, f, me_quads, me_f, me_s, me_o, cx, cy, cs, dt, first, energy)
     if idx >= 0 and fam < 0:
         fam, bad = 7, idx
     if fam >= 0:

@@ -139,9 +139,8 @@ def _foam_biot(cx, cy, cs, cid_qs, cid_rate, log_rate_hi, e, rate, emax, loading
 
 
 @njit(cache=True, _nrt=False)
-def mesh_forces(q, f, nodes, quads, flts, st, out, cx, cy, cs, dt, first, energy):
+def mesh_forces(q, f, quads, flts, st, out, cx, cy, cs, dt, first, energy):
     """quads: (node bodies n0..n3 counter-clockwise, quasi-static curve, high-rate curve).
-    ``nodes`` lists the top-surface node bodies (used by the foam contact), unused here.
     State: 0 emax, 1 filtered rate, 2 W_prev.. (2-3 principal strains prev), 4-5 hourglass q
     prev, 6 Pel work helper, 7 hourglass damping prev x, 8 z, 9/10 biot prev, 11 theta_prev."""
     bad = -1

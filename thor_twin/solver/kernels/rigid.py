@@ -1,6 +1,6 @@
 """Planar rigid bodies: state (x, z, phi) per body in the sled frame (x forward, z up, phi
 counter-clockwise seen from the dummy's right = extension positive), points fixed in bodies,
-forces applied at points, and the explicit central-difference update.
+forces applied at points (the central-difference update itself is in integrator.advance).
 
 Body kinds: 0 free (integrated), 1 prescribed (moved by the rig input), 2 fixed to the sled.
 """
@@ -37,29 +37,3 @@ def apply_force(f, b, rx, rz, fx, fz):
     f[b, 0] += fx
     f[b, 1] += fz
     f[b, 2] += rx * fz - rz * fx
-
-
-@njit(cache=True)
-def central_difference_step(q, v, f, inv_mass, kind, dt, first, ke_out):
-    """v(n+1/2) = v(n-1/2) + dt a(n); x(n+1) = x(n) + dt v(n+1/2) for free bodies.
-
-    ``first``: start from v(0) with a half step (v(1/2) = v(0) + dt/2 a(0)). Returns the kinetic
-    energy at time n from v(n) = v(n-1/2) + dt/2 a(n) (translation and rotation) in ke_out[0].
-    """
-    ke = 0.0
-    nb = q.shape[0]
-    for b in range(nb):
-        if kind[b] != FREE:
-            continue
-        for k in range(3):
-            a = f[b, k] * inv_mass[b, k]
-            if first:
-                vn = v[b, k]
-                v[b, k] = vn + 0.5 * dt * a
-            else:
-                vn = v[b, k] + 0.5 * dt * a
-                v[b, k] = v[b, k] + dt * a
-            if inv_mass[b, k] > 0.0:
-                ke += 0.5 * vn * vn / inv_mass[b, k]
-            q[b, k] += dt * v[b, k]
-    ke_out[0] = ke

@@ -15,10 +15,9 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
-from .curves import account_work, curve_eval, hysteretic
+from .curves import account_work, hysteretic
 from .rigid import apply_force, point_offset
 
 # column layouts (documented once, used by the builder)
@@ -185,9 +184,3 @@ def bushing_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         out[e, 4] = q[b, 1] + rbz
         out[e, 5] = math.sqrt(fbx * fbx + fbz * fbz)
     return bad
-
-
-def empty_tables(n_int, n_flt):
-    """Zero-element tables of a family (numba needs typed arrays even when a family is absent)."""
-    return (np.zeros((0, n_int), dtype=np.int64), np.zeros((0, n_flt)), np.zeros((0, STATE_W)),
-            np.zeros((0, OUT_W)))

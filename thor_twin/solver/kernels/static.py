@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernels compiled into this file (see kernels/__init__.py)
-SOURCES_STAMP = "143886e4d5b84d5d"
+SOURCES_STAMP = "debce0047f46df44"
 
 import numpy as np
 from numba import njit
