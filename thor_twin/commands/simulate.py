@@ -1,7 +1,7 @@
 """thor-twin simulate: run the THOR-50M twin on a test of the matrix and write a bag.
 
 ``thor-twin simulate TEST [--effect NAME[:random|:k=v,...]]... [--set PARAM=VALUE]... [--lab]
-[--seed N] --out BAG [--json]``. Another module may register ``animate`` (see thor_twin.cli).
+[--seed N] --out BAG [--json]``.
 """
 from __future__ import annotations
 
