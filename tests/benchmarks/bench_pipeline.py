@@ -142,7 +142,10 @@ def main(argv=None) -> int:
             doc = doc[:start] + text + (doc[end + 1:] if end >= 0 else "")
         else:
             doc = doc.rstrip("\n") + "\n\n" + text
-        path.write_text(doc)
+        from thor_twin.io.atomic import atomic_file
+
+        with atomic_file(path, overwrite=True) as fh:
+            fh.write(doc)
     return 0 if all(r["rc"] == 0 and r.get("lost", 1) == 0 for r in plain + busy) else 1
 
 
