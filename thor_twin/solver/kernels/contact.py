@@ -13,7 +13,7 @@ import math
 
 from numba import njit
 
-from .rigid import apply_force, point_offset
+from .rigid import apply_force, point_offset, to_body
 
 CONTACT_F = ("lax", "laz", "radius", "p0x", "p0z", "nx", "nz", "stiffness", "damping", "mu",
              "k_tangential")
@@ -22,11 +22,7 @@ CONTACT_F = ("lax", "laz", "radius", "p0x", "p0z", "nx", "nz", "stiffness", "dam
 @njit(cache=True, inline="always")
 def to_frame(q, tc, ts, s, px, pz):
     """World point -> coordinates in body s's frame."""
-    c = tc[s]
-    sn = ts[s]
-    dx = px - q[s, 0]
-    dz = pz - q[s, 1]
-    return c * dx + sn * dz, -sn * dx + c * dz
+    return to_body(tc, ts, s, px - q[s, 0], pz - q[s, 1])
 
 
 @njit(cache=True, inline="always")
@@ -51,13 +47,8 @@ def elastic_slip(st, ia, tau, fn, mu, kt):
 def apply_pair(q, f, tc, ts, a, s, px, pz, fn, ft, nx, nz):
     """Normal + tangential force (in body s's frame along n and t = (nz, -nx)) on body a at the
     world point (px, pz), and the reaction on body s at the same point."""
-    c = tc[s]
-    sn = ts[s]
     tx, tz = nz, -nx
-    flx = fn * nx + ft * tx
-    flz = fn * nz + ft * tz
-    fx = c * flx - sn * flz
-    fz = sn * flx + c * flz
+    fx, fz = point_offset(tc, ts, s, fn * nx + ft * tx, fn * nz + ft * tz)
     apply_force(f, a, px - q[a, 0], pz - q[a, 1], fx, fz)
     apply_force(f, s, px - q[s, 0], pz - q[s, 1], -fx, -fz)
     return fx, fz
@@ -116,10 +107,9 @@ def contact_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
             bad = e
         if fn != 0.0 or ft != 0.0:
             # contact point on the circle's surface
-            c = tc[s]
-            sn = ts[s]
-            px = cxw - flts[e, 2] * (c * nx - sn * nz)
-            pz = czw - flts[e, 2] * (sn * nx + c * nz)
+            nwx, nwz = point_offset(tc, ts, s, nx, nz)
+            px = cxw - flts[e, 2] * nwx
+            pz = czw - flts[e, 2] * nwz
             fx, fz = apply_pair(q, f, tc, ts, a, s, px, pz, fn, ft, nx, nz)
         else:
             px, pz, fx, fz = cxw, czw, 0.0, 0.0

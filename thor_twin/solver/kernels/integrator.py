@@ -12,7 +12,7 @@ Family codes used in status reports: 0 axial spring, 1 rotational spring, 2 bush
 from __future__ import annotations
 
 # hash of the kernels compiled into this file (see kernels/__init__.py)
-SOURCES_STAMP = "debce0047f46df44"
+SOURCES_STAMP = "48845789a250fa7a"
 
 import math
 

@@ -24,11 +24,21 @@ def body_trig(q, tc, ts):
 
 @njit(cache=True, inline="always")
 def point_offset(tc, ts, b, lx, lz):
-    """World offset (from the body's reference point) of the body-fixed point (lx, lz);
-    ``tc``, ``ts``: cos / sin of the body angles (:func:`body_trig`)."""
+    """World offset (from the body's reference point) of the body-fixed point (lx, lz), i.e. any
+    vector given in body b's frame turned into the sled frame; ``tc``, ``ts``: cos / sin of the
+    body angles (:func:`body_trig`)."""
     c = tc[b]
     s = ts[b]
     return c * lx - s * lz, s * lx + c * lz
+
+
+@njit(cache=True, inline="always")
+def to_body(tc, ts, b, wx, wz):
+    """Components in body b's frame of the sled-frame vector (wx, wz) (the inverse of
+    :func:`point_offset`)."""
+    c = tc[b]
+    s = ts[b]
+    return c * wx + s * wz, -s * wx + c * wz
 
 
 @njit(cache=True, inline="always")

@@ -18,7 +18,7 @@ import math
 from numba import njit
 
 from .curves import account_work, hysteretic
-from .rigid import apply_force, point_offset
+from .rigid import apply_force, point_offset, to_body
 
 # column layouts (documented once, used by the builder)
 AXIAL_F = ("lax", "laz", "lbx", "lbz", "length0", "damping", "load_scale", "unload_scale",
@@ -126,10 +126,7 @@ def bushing_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         rbx, rbz = point_offset(tc, ts, b, flts[e, 2], flts[e, 3])
         dx = q[b, 0] + rbx - q[a, 0] - rax
         dz = q[b, 1] + rbz - q[a, 1] - raz
-        c = tc[a]
-        s = ts[a]
-        dlx = c * dx + s * dz
-        dlz = -s * dx + c * dz
+        dlx, dlz = to_body(tc, ts, a, dx, dz)
         dth = q[b, 2] - q[a, 2] - flts[e, 10]
         kx, kz, kr = flts[e, 4], flts[e, 5], flts[e, 8]
         if first:
@@ -168,8 +165,9 @@ def bushing_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         flz = fz_el + fdz
         mr = m_el + mdr
         # force on b in the sled frame (restoring), equal and opposite on a
-        fbx = -(c * flx - s * flz)
-        fbz = -(s * flx + c * flz)
+        fax, faz = point_offset(tc, ts, a, flx, flz)
+        fbx = -fax
+        fbz = -faz
         m_frame = (kz - kx) * dlx * dlz
         if not (math.isfinite(fbx) and math.isfinite(fbz) and math.isfinite(mr)) and bad < 0:
             bad = e

@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernels compiled into this file (see kernels/__init__.py)
-SOURCES_STAMP = "debce0047f46df44"
+SOURCES_STAMP = "48845789a250fa7a"
 
 import numpy as np
 from numba import njit
