@@ -317,7 +317,7 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
 
         ranked_results = [results[ci] for ci in sorted(results, key=lambda ci: -results[ci].shrink)]
         floor = _floor(ranked_results, repeat_floor)
-        verdict = _verdict(ranked_results, baseline.gap_validation, floor, base_val_ratings, codes, val)
+        verdict = _verdict(ranked_results, baseline.gap_validation, floor, before_units, codes)
         overlays = {}
         if keep_overlays:
             after_vals = None
@@ -400,31 +400,25 @@ def _fit(work: _Work, c: Candidate, x0: dict, campaign, seed: int, fit_on: str =
 
 def _units(ratings, codes) -> np.ndarray:
     """Per (test, channel) gaps of a list of TestRatings, in (test, code) order."""
-    return np.array([[1.0 - float(r.channels[_rated_code(r, c)].score) for c in codes] for r in ratings])
+    return np.array([[1.0 - float(r.channels[_rated_code(r.channels, c)].score) for c in codes] for r in ratings])
 
 
-def _rated_code(rating, code: str) -> str:
-    if code in rating.channels:
+def _rated_code(channels, code: str) -> str:
+    """The key of ``channels`` (a test's rated channels) that is ``code`` or matches it by
+    ``match_key`` (the rating keys channels by the reference's code)."""
+    if code in channels:
         return code
     key = ChannelCode.parse(code).match_key
-    for k in rating.channels:
+    for k in channels:
         if ChannelCode.parse(k).match_key == key:
             return k
     raise KeyError(code)
 
 
-def _objective_units(result, test_names, codes) -> np.ndarray:
-    """Per (test, channel) gaps of an ObjectiveResult."""
-    rows = []
-    for name in test_names:
-        chans = result.tests[name].channels
-        row = []
-        for c in codes:
-            key = c if c in chans else next(k for k in chans
-                                             if ChannelCode.parse(k).match_key == ChannelCode.parse(c).match_key)
-            row.append(1.0 - float(chans[key]["score"]))
-        rows.append(row)
-    return np.array(rows)
+def _objective_units(result, codes) -> np.ndarray:
+    """Per (test, channel) gaps of an ObjectiveResult, in (test, code) order."""
+    return np.array([[1.0 - float(ts.channels[_rated_code(ts.channels, c)]["score"]) for c in codes]
+                     for ts in result.tests.values()])
 
 
 def metric_weights(result) -> dict[str, float]:
@@ -444,7 +438,7 @@ def metric_weights(result) -> dict[str, float]:
 
 def _channel_where(rating, code, window_edges, band_edges):
     """(localisation, component gaps) of one channel of one TestRating."""
-    cr = rating.channels[_rated_code(rating, code)]
+    cr = rating.channels[_rated_code(rating.channels, code)]
     res = cr.result
     t = np.asarray(res.t)
     loc = _where.localise(t, res.reference, res.comparison, window_edges=window_edges,
@@ -525,7 +519,7 @@ def _candidate_result(c: Candidate, values, cal_gap, val_result, gap_before, bef
     if isinstance(val_result, DivergedPoint):
         after_units = np.ones_like(before_units)
     else:
-        after_units = _objective_units(val_result, list(val_result.tests), codes)
+        after_units = _objective_units(val_result, codes)
     boot = _noise.bootstrap_improvement(before_units, after_units, seed=seed)
     res = CandidateResult(c.name, c.kind, c.display_params(values), float(cal_gap), float(val_result.gap),
                           shrink_of(gap_before, float(val_result.gap)), fitted, screen_cost, n_eval, boot,
@@ -534,8 +528,8 @@ def _candidate_result(c: Candidate, values, cal_gap, val_result, gap_before, bef
     return res
 
 
-def _verdict(ranked, gap_before, floor, base_val_ratings, codes, val) -> Verdict:
-    before = _units(base_val_ratings, codes).mean(axis=0)
+def _verdict(ranked, gap_before, floor, before_units, codes) -> Verdict:
+    before = before_units.mean(axis=0)
     if not ranked:
         return Verdict(None, False, gap_before, gap_before, 0.0, None, "no candidates")
     best = ranked[0]
