@@ -147,6 +147,27 @@ def test_load_sled_input_matrix_and_bag(tmp_path):
         pipeline.load_sled_input("", str(tmp_path / "missing"))
 
 
+def test_existing_outputs_are_refused_before_the_simulation(tmp_path, monkeypatch, capsys):
+    import thor_twin.solver
+    from thor_twin.cli import main
+    from thor_twin.errors import OutputError
+
+    def simulate(*args, **kwargs):
+        raise AssertionError("simulated before the output was checked")
+
+    monkeypatch.setattr(thor_twin.solver, "simulate", simulate)
+    (tmp_path / "bag").mkdir()
+    assert main(["simulate", "vdt_10g_40ms", "--out", str(tmp_path / "bag")]) == 2
+    assert f"{tmp_path / 'bag'} exists" in capsys.readouterr().err
+    recorded = bagio.write_test_bag(tmp_path / "rec", _record())
+    (tmp_path / "html").mkdir()
+    with pytest.raises(OutputError, match="html exists"):
+        pipeline.replay(recorded, report_dir=tmp_path / "html")
+    (tmp_path / "r.json").write_text("{}")
+    assert main(["replay", str(recorded), "--report", str(tmp_path / "r.json")]) == 2
+    assert "r.json exists" in capsys.readouterr().err
+
+
 def _run(cmd, env=None, **kw):
     full = {**os.environ, "ROS_AUTOMATIC_DISCOVERY_RANGE": "LOCALHOST", **(env or {})}
     return subprocess.run(cmd, cwd=REPO, env=full, capture_output=True, text=True, timeout=120, **kw)

@@ -585,7 +585,12 @@ def replay(bag, against=None, metric: str = "iso18571", report_dir=None, overwri
     ``against`` (default: ``bag`` itself). A bag the twin recorded is replayed with the settings
     its metadata names; any other test with the baseline twin. Returns the evaluation (as the
     rating node's, with ``replay`` details); ``report_dir`` also writes the HTML rating report
-    (time histories with corridors, scores, injury criteria side by side)."""
+    (time histories with corridors, scores, injury criteria side by side); an existing one is
+    refused (unless ``overwrite``) before the replay."""
+    if report_dir is not None:
+        from .io.atomic import check_target
+
+        check_target(report_dir, overwrite)
     record = read_recorded_test(bag)
     reference = read_recorded_test(against) if against else record
     from .solver import simulate

@@ -24,8 +24,11 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
+    from ..io.atomic import check_target
     from ..pipeline import replay, summary_lines, write_report
 
+    if args.report:
+        check_target(args.report)   # before the replay, not after it
     evaluation = replay(args.bag, against=args.against, metric=args.metric, report_dir=args.html,
                         overwrite=args.overwrite)
     if args.report:

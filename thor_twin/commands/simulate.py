@@ -63,6 +63,7 @@ def parse_set(text: str):
 
 def run(args) -> int:
     from ..errors import ConfigError
+    from ..io.atomic import check_target
     from ..io.bag import write_test_bag
     from ..solver import simulate
 
@@ -75,6 +76,7 @@ def run(args) -> int:
     params = dict(parse_set(s) for s in args.params)
     if args.lab and args.seed is None:
         raise ConfigError("--lab needs --seed N (the lab's nuisance is drawn from it)")
+    check_target(args.out, args.overwrite)   # before the simulation, not after it
     res = simulate(args.test, effects=effects or None, params=params or None, duration=args.duration,
                    output_rate=args.rate, lab=args.lab, seed=args.seed)
     record = res.to_record()
