@@ -53,6 +53,8 @@ def _local_point(asm, body, point):
 def _body_kinematics(asm, hq, hv, ha, dt_out, ref):
     """q, v, a per body; prescribed bodies get v, a from backward differences of their path
     (causal, so a streamed run equals a batch run sample for sample)."""
+    if not len(asm.presc_idx):
+        return hq, hv, ha
     qa, va, aa = hq, hv.copy(), ha.copy()
     for b in asm.presc_idx:
         qb = np.concatenate([ref["q_prev"][:, b, :], qa[:, b, :]], axis=0)
@@ -60,6 +62,35 @@ def _body_kinematics(asm, hq, hv, ha, dt_out, ref):
         va[:, b, :] = vb[1:]
         aa[:, b, :] = np.diff(vb, axis=0) / dt_out
     return qa, va, aa
+
+
+def _sites(asm) -> dict:
+    """The sensor sites of the assembly (body index and body-local point of each accelerometer,
+    load cell and chest deflection end, element rows of load cells and belt tensions) and the
+    channel map's order: fixed for an assembly, so found once and kept on it, not again for
+    every block of a stream (the channel map lookup alone was a third of a 1-sample step)."""
+    sites = getattr(asm, "channel_sites", None)
+    if sites is not None:
+        return sites
+    present = set(asm.body_names)
+    acc = {stem: _local_point(asm, body, point) for stem, (body, point) in ACCELEROMETERS.items()
+           if body in present and (asm.seated or stem != "11SPIN1200TH")}
+    cells = {}
+    for stem, (cell, frame_body, point) in LOAD_CELLS.items():
+        rows = [asm.rows[n] for fam in asm.families.values()
+                for n, meta in zip(fam.names, fam.meta) if meta.get("load_cell") == cell]
+        if rows:
+            cells[stem] = (rows, _local_point(asm, frame_body, point))
+    hb, ntb = asm.body("head"), asm.body("neck_top")
+    sites = {"acc": acc, "cells": cells, "head": hb, "neck_top": ntb,
+             "oc_theta0": asm.q0[hb, 2] - asm.q0[ntb, 2],
+             "t1": _local_point(asm, "thorax", "t1_accel"),
+             "chest": ((_local_point(asm, "sternum", "sternum_accel"),
+                        _local_point(asm, "thorax", "sternum_spine")) if asm.seated else None),
+             "tensions": {code: asm.rows[name] for code, name in TENSIONS.items() if name in asm.rows},
+             "order": [s.code for s in load_channel_map()]}
+    asm.channel_sites = sites
+    return sites
 
 
 def new_reference(hq):
@@ -73,16 +104,13 @@ def channels_from_history(asm, hq, hv, ha, ho, field, sled, dt_out, ref):
     {code: values}. ``ref`` (from :func:`new_reference` on the first block) carries the t0
     values (zero offsets, initial positions) and the last samples of the previous block."""
     q, v, a = _body_kinematics(asm, hq, hv, ha, dt_out, ref)
+    sites = _sites(asm)
     q0 = ref["q0"]
     out = {}
-    present = set(asm.body_names)
     for code, values in sled.items():
         out[code] = np.asarray(values, dtype=np.float64)
     fx, fz = field
-    for stem, (body, point) in ACCELEROMETERS.items():
-        if body not in present or (not asm.seated and stem == "11SPIN1200TH"):
-            continue
-        b, lx, lz = _local_point(asm, body, point)
+    for stem, (b, lx, lz) in sites["acc"].items():
         phi = q[:, b, 2]
         w = v[:, b, 2]
         al = a[:, b, 2]
@@ -94,28 +122,22 @@ def channels_from_history(asm, hq, hv, ha, ho, field, sled, dt_out, ref):
         zero = ref["acc0"].setdefault(stem, (lxs[0], lzs[0]))
         out[stem + "ACX0"] = lxs - zero[0]
         out[stem + "ACZ0"] = -(lzs - zero[1])
-    hb = asm.body("head")
+    hb = sites["head"]
     out["11HEAD0000THAVY0"] = ROTATION_SIGN * v[:, hb, 2]
     out["11HEAD0000THAAY0"] = ROTATION_SIGN * a[:, hb, 2]
     out["11HEAD0000THANY0"] = ROTATION_SIGN * (q[:, hb, 2] - q0[hb, 2])
     out["11HEAD0000THDSX0"] = q[:, hb, 0] - q0[hb, 0]
     out["11HEAD0000THDSZ0"] = -(q[:, hb, 1] - q0[hb, 1])
-    tb, lx, lz = _local_point(asm, "thorax", "t1_accel")
+    tb, lx, lz = sites["t1"]
     px, pz = _rotate(lx, lz, q[:, tb, 2])
     px0, pz0 = _rotate(lx, lz, q0[tb, 2])
     out["11SPIN0100THDSX0"] = px + q[:, tb, 0] - (px0 + q0[tb, 0])
     out["11SPIN0100THDSZ0"] = -(pz + q[:, tb, 1] - (pz0 + q0[tb, 1]))
     out["11SPIN0100THANY0"] = ROTATION_SIGN * (q[:, tb, 2] - q0[tb, 2])
     # OC rotation relative to its neutral (the design posture)
-    ntb = asm.body("neck_top")
-    theta0 = asm.q0[hb, 2] - asm.q0[ntb, 2]
-    out["11NECKUP00THANY0"] = ROTATION_SIGN * (q[:, hb, 2] - q[:, ntb, 2] - theta0)
-    for stem, (cell, frame_body, point) in LOAD_CELLS.items():
-        rows = [asm.rows[n] for fam in asm.families.values()
-                for n, meta in zip(fam.names, fam.meta) if meta.get("load_cell") == cell]
-        if not rows:
-            continue
-        fb, lx, lz = _local_point(asm, frame_body, point)
+    ntb = sites["neck_top"]
+    out["11NECKUP00THANY0"] = ROTATION_SIGN * (q[:, hb, 2] - q[:, ntb, 2] - sites["oc_theta0"])
+    for stem, (rows, (fb, lx, lz)) in sites["cells"].items():
         phi = q[:, fb, 2]
         rx, rz = _rotate(lx, lz, phi)
         cx = q[:, fb, 0] + rx
@@ -128,9 +150,8 @@ def channels_from_history(asm, hq, hv, ha, ho, field, sled, dt_out, ref):
         out[stem + "FOX0"] = flx
         out[stem + "FOZ0"] = -flz
         out[stem + "MOY0"] = M
-    if asm.seated:
-        sb, slx, slz = _local_point(asm, "sternum", "sternum_accel")
-        thb, tlx, tlz = _local_point(asm, "thorax", "sternum_spine")
+    if sites["chest"] is not None:
+        (sb, slx, slz), (thb, tlx, tlz) = sites["chest"]
         sx, sz = _rotate(slx, slz, q[:, sb, 2])
         tx, tz = _rotate(tlx, tlz, q[:, thb, 2])
         dx = q[:, sb, 0] + sx - q[:, thb, 0] - tx
@@ -138,12 +159,10 @@ def channels_from_history(asm, hq, hv, ha, ho, field, sled, dt_out, ref):
         dl, _ = _rotate(dx, dz, -q[:, thb, 2])
         zero = ref.setdefault("chest0", dl[0])
         out["11CHST0000THDSX0"] = dl - zero
-    for code, name in TENSIONS.items():
-        if name in asm.rows:
-            out[code] = ho[:, asm.rows[name], 5].copy()
+    for code, row in sites["tensions"].items():
+        out[code] = ho[:, row, 5].copy()
     ref["q_prev"] = np.concatenate([ref["q_prev"], hq[-2:]], axis=0)[-2:]
-    cmap = load_channel_map()
-    return {c: out[c] for c in (s.code for s in cmap) if c in out}
+    return {c: out[c] for c in sites["order"] if c in out}
 
 
 def body_tracks(asm, hq, skip_prefix="cushion_node"):
