@@ -18,7 +18,7 @@ from . import assemble
 from .effects import EFFECTS, SENSOR_LAYER, resolve_effects
 from .kernels import integrator as integ
 from .kernels.static import static_solve
-from .model import load_model
+from .model import load_model, shared_model
 from .outputs import ROTATION_SIGN, body_tracks, channels_from_history, new_reference
 from .timestep import stable_time_step
 
@@ -116,6 +116,7 @@ def _prepared(model_key: str, rig: str, posture_s: str, seat_s: str, pretension:
     asm.dt_crit = dt_crit
     asm.dt_limiting = limiting
     asm.model = model
+    asm.model_hash = model.config_hash()
     return asm
 
 
@@ -173,14 +174,14 @@ class SolverSession:
             raise ConfigError("lab=True needs a seed (the lab's nuisance is drawn from it)")
         self.effects = resolve_effects(effects, seed)
         model_effects = {k: v for k, v in self.effects.items() if EFFECTS[k].layer == "model"}
-        base = load_model()
+        base = shared_model()
         user_params = dict(params or {})
-        base.with_params(user_params)  # validate names and ranges first
+        checked = base.with_params(user_params)  # validate names and ranges first
         posture = _posture(self.spec)
         self.trigger_s = 0.0
         lab_params = {}
         if self.lab:
-            lab_params, dpost, self.trigger_s = _lab_draws(seed, base.with_params(user_params))
+            lab_params, dpost, self.trigger_s = _lab_draws(seed, checked)
             for k, v in dpost.items():
                 posture[k] += v
             for k in user_params:
@@ -397,7 +398,7 @@ class SolverSession:
             geometry=self.geometry(), truth=truth)
 
     def config_hash(self) -> str:
-        blob = _freeze({"model": self.asm.model.config_hash(), "test": self.spec.to_dict(),
+        blob = _freeze({"model": self.asm.model_hash, "test": self.spec.to_dict(),
                         "effects": self.effects, "params": self.params, "lab": self.lab,
                         "seed": self.seed, "rate": self.output_rate, "dt": self.dt})
         return hashlib.sha256(blob.encode()).hexdigest()[:16]

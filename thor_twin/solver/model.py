@@ -140,12 +140,19 @@ def _leaf(where: str, entry) -> tuple:
 
 
 def load_model(path: str | Path | None = None) -> Model:
-    """Load and validate the model file (default thor_twin/model/thor50m.yaml)."""
+    """Load and validate the model file (default thor_twin/model/thor50m.yaml): a copy of its
+    parts that the caller may change."""
+    m = shared_model(path)
+    return Model(copy.deepcopy(m.parts), m.specs, m.rigs, m.sources, m.path, {}, m.calibration)
+
+
+def shared_model(path: str | Path | None = None) -> Model:
+    """The validated model file as cached, not a copy: for reading (values, specs,
+    ``with_params``, which copies), never to be changed."""
     path = Path(path) if path is not None else MODEL_FILE
     if not path.is_file():
         raise ConfigError(f"model file not found: {path}")
-    m = _load_cached(str(path.resolve()), path.stat().st_mtime_ns)
-    return Model(copy.deepcopy(m.parts), m.specs, m.rigs, m.sources, m.path, {}, m.calibration)
+    return _load_cached(str(path.resolve()), path.stat().st_mtime_ns)
 
 
 @lru_cache(maxsize=4)
