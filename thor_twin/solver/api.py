@@ -509,9 +509,9 @@ def simulate_many(runs: list[dict], workers: int | None = None) -> list[Simulati
             raise ConfigError(f"simulate_many: run {i} must be a dict of simulate arguments")
     import os
 
-    if workers is None:
-        workers = min(len(runs), os.cpu_count() or 1)
-    if workers <= 1 or len(runs) <= 1:
+    # no more processes than runs (a helper without a run would only be forked and joined)
+    workers = min(len(runs), (os.cpu_count() or 1) if workers is None else workers)
+    if workers <= 1:
         return [simulate(**r) for r in runs]
     if hasattr(os, "fork"):
         return _forked_batch(runs, workers)
@@ -562,8 +562,11 @@ def _forked_batch(runs: list[dict], workers: int) -> list[SimulationResult]:
             part = os.path.join(folder, f"{i}.part")
             try:
                 _write_result(part, payload)
-            except Exception:  # an exception that does not pickle: keep its text
-                _write_result(part, (False, SimulationError(f"run {i}: {payload[1]!r}")))
+            except Exception as exc:  # a result or error that does not pickle or fit: say so
+                stop_all()
+                what = "its result" if payload[0] else f"its error {payload[1]!r}"
+                _write_result(part, (False, SimulationError(
+                    f"simulate_many: run {i}: {what} could not be handed back by the helper ({exc!r})")))
             os.replace(part, os.path.join(folder, f"{i}.pkl"))
 
     results: list = [None] * n
