@@ -14,7 +14,7 @@ import math
 
 from numba import njit
 
-from .curves import hysteretic
+from .curves import hysteretic, mode_work
 from .rigid import apply_force, point_offset
 
 BEAM_F = ("lax", "laz", "lbx", "lbz", "length0", "beta0", "phia0", "phib0", "k_tension",
@@ -58,31 +58,17 @@ def beam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energy
             st[e, 2] = d
             st[e, 3] = kappa
             st[e, 4] = psi
-            st[e, 5] = n_el
-            st[e, 6] = mb_el
-            st[e, 7] = mp_el
-            st[e, 8] = 0.0
-            st[e, 9] = 0.0
-            st[e, 10] = 0.0
         n_d = flts[e, 12] * (d - st[e, 2]) / dt
         mb_d = flts[e, 13] * (kappa - st[e, 3]) / dt
         mp_d = flts[e, 14] * (psi - st[e, 4]) / dt
+        # state: 0-1 bending envelope, 2-4 deformations (d, kappa, psi), 5-7 elastic, 8-10
+        # viscous loads
+        wn, wnd = mode_work(st, e, 2, 5, 8, d, n_el, n_d)
+        wb, wbd = mode_work(st, e, 3, 6, 9, kappa, mb_el, mb_d)
+        wp, wpd = mode_work(st, e, 4, 7, 10, psi, mp_el, mp_d)
         if not first:
-            energy[0] += (0.5 * (st[e, 5] + n_el) * (d - st[e, 2])
-                          + 0.5 * (st[e, 6] + mb_el) * (kappa - st[e, 3])
-                          + 0.5 * (st[e, 7] + mp_el) * (psi - st[e, 4]))
-            energy[1] += (0.5 * (st[e, 8] + n_d) * (d - st[e, 2])
-                          + 0.5 * (st[e, 9] + mb_d) * (kappa - st[e, 3])
-                          + 0.5 * (st[e, 10] + mp_d) * (psi - st[e, 4]))
-        st[e, 2] = d
-        st[e, 3] = kappa
-        st[e, 4] = psi
-        st[e, 5] = n_el
-        st[e, 6] = mb_el
-        st[e, 7] = mp_el
-        st[e, 8] = n_d
-        st[e, 9] = mb_d
-        st[e, 10] = mp_d
+            energy[0] += wn + wb + wp
+            energy[1] += wnd + wbd + wpd
         n = n_el + n_d
         mb = mb_el + mb_d
         mp = mp_el + mp_d

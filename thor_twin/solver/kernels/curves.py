@@ -158,13 +158,24 @@ def curve_integral(cx, cy, cw, start, cid, x):
 
 
 @njit(cache=True, inline="always", _nrt=False)
+def mode_work(st, e, jd, jel, jdis, d, f_el, f_dis):
+    """One deformation mode of an element with state columns ``jd`` (d), ``jel`` (elastic force)
+    and ``jdis`` (dissipative force): the trapezoidal work of the elastic and dissipative parts
+    since the last step, returned as (w_el, w_dis); then store the new state."""
+    w_el = 0.5 * (st[e, jel] + f_el) * (d - st[e, jd])
+    w_dis = 0.5 * (st[e, jdis] + f_dis) * (d - st[e, jd])
+    st[e, jd] = d
+    st[e, jel] = f_el
+    st[e, jdis] = f_dis
+    return w_el, w_dis
+
+
+@njit(cache=True, inline="always", _nrt=False)
 def account_work(st, e, d, f_el, f_dis, energy, count):
     """Discrete elements with state row (…, d, f_el, f_dis) in columns 2-4: add the trapezoidal
     work of the elastic and dissipative parts since the last step (when ``count``) to
     energy[0] / energy[1], then store the new state."""
+    w_el, w_dis = mode_work(st, e, 2, 3, 4, d, f_el, f_dis)
     if count:
-        energy[0] += 0.5 * (st[e, 3] + f_el) * (d - st[e, 2])
-        energy[1] += 0.5 * (st[e, 4] + f_dis) * (d - st[e, 2])
-    st[e, 2] = d
-    st[e, 3] = f_el
-    st[e, 4] = f_dis
+        energy[0] += w_el
+        energy[1] += w_dis

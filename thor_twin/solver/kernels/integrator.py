@@ -12,7 +12,7 @@ Family codes used in status reports: 0 axial spring, 1 rotational spring, 2 bush
 from __future__ import annotations
 
 # hash of the kernels compiled into this file (see kernels/__init__.py)
-SOURCES_STAMP = "48845789a250fa7a"
+SOURCES_STAMP = "46e88609bc38a729"
 
 import math
 

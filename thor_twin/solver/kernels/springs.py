@@ -17,7 +17,7 @@ import math
 
 from numba import njit
 
-from .curves import account_work, hysteretic
+from .curves import account_work, hysteretic, mode_work
 from .rigid import apply_force, point_offset, to_body
 
 # column layouts (documented once, used by the builder)
@@ -63,8 +63,6 @@ def axial_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energ
         fel += _stop(d, flts[e, 8], flts[e, 9], flts[e, 10])
         if first:
             st[e, 2] = d
-            st[e, 3] = fel
-            st[e, 4] = 0.0
         rate = (d - st[e, 2]) / dt
         fd = flts[e, 5] * rate
         account_work(st, e, d, fel, fd, energy, not first)
@@ -94,8 +92,6 @@ def rotational_forces(q, f, ints, flts, st, out, cx, cy, cs, dt, first, energy):
         mel += _stop(d, flts[e, 4], flts[e, 5], flts[e, 6])
         if first:
             st[e, 2] = d
-            st[e, 3] = mel
-            st[e, 4] = 0.0
         md = flts[e, 1] * (d - st[e, 2]) / dt
         account_work(st, e, d, mel, md, energy, not first)
         m = mel + md
@@ -133,34 +129,19 @@ def bushing_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
             st[e, 0] = dlx
             st[e, 1] = dlz
             st[e, 2] = dth
-            st[e, 3] = kx * dlx
-            st[e, 4] = kz * dlz
-            st[e, 5] = kr * dth
-            st[e, 6] = 0.0
-            st[e, 7] = 0.0
-            st[e, 8] = 0.0
         fx_el = kx * dlx
         fz_el = kz * dlz
         m_el = kr * dth
         fdx = flts[e, 6] * (dlx - st[e, 0]) / dt
         fdz = flts[e, 7] * (dlz - st[e, 1]) / dt
         mdr = flts[e, 9] * (dth - st[e, 2]) / dt
+        # state: 0-2 deformations (dlx, dlz, dth), 3-5 elastic, 6-8 viscous loads
+        wx, wdx = mode_work(st, e, 0, 3, 6, dlx, fx_el, fdx)
+        wz, wdz = mode_work(st, e, 1, 4, 7, dlz, fz_el, fdz)
+        wr, wdr = mode_work(st, e, 2, 5, 8, dth, m_el, mdr)
         if not first:
-            energy[0] += (0.5 * (st[e, 3] + fx_el) * (dlx - st[e, 0])
-                          + 0.5 * (st[e, 4] + fz_el) * (dlz - st[e, 1])
-                          + 0.5 * (st[e, 5] + m_el) * (dth - st[e, 2]))
-            energy[1] += (0.5 * (st[e, 6] + fdx) * (dlx - st[e, 0])
-                          + 0.5 * (st[e, 7] + fdz) * (dlz - st[e, 1])
-                          + 0.5 * (st[e, 8] + mdr) * (dth - st[e, 2]))
-        st[e, 0] = dlx
-        st[e, 1] = dlz
-        st[e, 2] = dth
-        st[e, 3] = fx_el
-        st[e, 4] = fz_el
-        st[e, 5] = m_el
-        st[e, 6] = fdx
-        st[e, 7] = fdz
-        st[e, 8] = mdr
+            energy[0] += wx + wz + wr
+            energy[1] += wdx + wdz + wdr
         flx = fx_el + fdx
         flz = fz_el + fdz
         mr = m_el + mdr

@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernels compiled into this file (see kernels/__init__.py)
-SOURCES_STAMP = "48845789a250fa7a"
+SOURCES_STAMP = "46e88609bc38a729"
 
 import numpy as np
 from numba import njit
