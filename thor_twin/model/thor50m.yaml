@@ -100,7 +100,7 @@ parts:
     sternum_accel: {value: [0.08124, 0.36062], unit: m, source: 'ASSUMED: mid-sternum accelerometer at the sternum CG'}
     sternum_front: {value: [0.125, 0.36], unit: m, source: 'ASSUMED: anterior chest surface under the shoulder straps'}
     ufj_top: {value: [-0.10241, 0.2223], unit: m, source: 'H95 chest-lumbar joint (-114.6, +226.4) mm x lL, +20 mm: top of a 40 mm flex column (assumed length)'}
-    ufj_bottom: {value: [-0.10241, 0.1823], unit: m, source: 'as ufj_top, -20 mm'}
+    ufj_bottom: {value: [-0.10241, 0.1823], unit: m, source: 'as ufj_top, -40 mm (the joint -20 mm)'}
     lumbar_load_cell: {value: [-0.10241, 0.1823], unit: m, source: 'ASSUMED: load cell at the bottom of the UFJ (channel map: below T12 / UFJ)'}
     lfj_top: {value: [-0.07900, 0.0740], unit: m, source: 'H95 lumbar-pelvis joint (-88.4, +60.4) mm x lL, +20 mm: top of a 40 mm flex column (assumed length)'}
     lfj_bottom: {value: [-0.07900, 0.0340], unit: m, source: 'as lfj_top, -40 mm'}

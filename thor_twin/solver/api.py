@@ -26,7 +26,8 @@ from .timestep import stable_time_step
 # codes the twin reports them under
 T1_INPUT = ("11SPIN0100??DSX?", "11SPIN0100??DSZ?", "11SPIN0100??ANY?")
 T1_CODES = tuple(key[:10] + "TH" + key[12:15] + "0" for key in T1_INPUT)
-# part-to-part scatter of a physical dummy (relative standard deviation), assumed
+# the lab's nuisance (lab=True), all assumed - calibrate: part-to-part scatter of a physical
+# dummy (relative standard deviation), posture set-up scatter (deg) and trigger jitter (s)
 LAB_SCATTER = {"neck.puck_stiffness_scale": 0.03, "oc_joint.stiffness_scale": 0.03,
                "pelvis_flesh.qs_scale": 0.05, "thigh_flesh.qs_scale": 0.05,
                "ufj.loading_scale": 0.03, "lfj.loading_scale": 0.03,

@@ -7,8 +7,9 @@ import math
 import numpy as np
 
 from ..units import G0
-from .builder import (SEATED_RIGS, Assembly, Builder, _rot, flexion_curve_to_internal,
+from .builder import (K_TANGENTIAL, SEATED_RIGS, Assembly, Builder, _rot, flexion_curve_to_internal,
                       path_length, rotate_about)
+from .effects import EFFECTS
 from .kernels.rigid import FIXED, FREE, PRESCRIBED
 from .model import Model
 
@@ -21,7 +22,14 @@ TORSO_POINTS = ("pitch_change_joint", "t12_accel", "ufj_top", "ufj_bottom", "lum
 NECK_HEAD_BODIES = ("neck_base", "neck_disc_1", "neck_disc_2", "neck_disc_3", "neck_top", "head")
 NECK_HEAD_POINTS = ("oc_joint", "upper_neck_load_cell", "chin", "head_spring_front",
                     "head_spring_rear")
-MIN_NODE_MASS = 0.02  # kg, mass scaling of the meshed cushion
+# model constants kept in the code, not in thor50m.yaml (docs/MODEL.md), all assumed - calibrate:
+MIN_NODE_MASS = 0.02               # kg, least node mass of the meshed cushion (mass scaling)
+STERNUM_GUIDE_ZETA = 0.2           # damping ratio of the sternum guide bushing (numerical)
+CUSHION_FLESH_DX = (-0.05, 0.0, 0.05)  # m, the three points each flesh bears through on the mesh
+CUSHION_PAN_STIFFNESS = 2.0e5      # N/m, node-on-pan penalty contacts under the meshed cushion
+CUSHION_PAN_DAMPING = 20.0         # N*s/m, the same contacts
+CUSHION_HG_DAMPING_TIME = 2e-4     # s, hourglass viscosity = hourglass stiffness x this time
+CUSHION_RATE_FILTER_TIME = 5e-4    # s, strain-rate averaging of the cushion foam (as the flesh's)
 
 
 def _crit_damping(k, m1, m2, zeta):
@@ -145,9 +153,9 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
               ch["damping"])
     kt = ch["transverse_stiffness"]
     bld.bushing("sternum_guide", b["thorax"], b["sternum"], bld.pt("sternum_accel"),
-                0.0, kt, 0.0, _crit_damping(kt, mass["sternum"], mass["thorax"], 0.2),
+                0.0, kt, 0.0, _crit_damping(kt, mass["sternum"], mass["thorax"], STERNUM_GUIDE_ZETA),
                 ch["rotational_stiffness"],
-                2 * 0.2 * math.sqrt(ch["rotational_stiffness"] * p["sternum"]["inertia"]))
+                2 * STERNUM_GUIDE_ZETA * math.sqrt(ch["rotational_stiffness"] * p["sternum"]["inertia"]))
     spine_damp = effects.get("spine_damping", {})
     for jn, upper, lower, top, bottom in (("ufj", "thorax", "lumbar", "ufj_top", "ufj_bottom"),
                                           ("lfj", "lumbar", "pelvis", "lfj_top", "lfj_bottom")):
@@ -182,7 +190,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
     cushion = effects.get("seat_cushion")
     cushion_model = str(seat.get("cushion_model", "1d"))
     if seat.get("cushion") and not cushion:
-        cushion = {"thickness": 0.04, "stiffness_scale": 1.0}
+        cushion = EFFECTS["seat_cushion"].nominal()   # the test's seat has a cushion: nominal one
     fr = effects.get("seat_friction", {})
     mu_seat = fr.get("mu", 0.0)
     rate_eff = effects.get("pelvis_foam_rate", {})
@@ -191,8 +199,8 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
                     "visc_exponent": rate_eff.get("exponent", 1.0),
                     "hyst_fraction": hyst_eff.get("fraction", 0.0),
                     "hyst_rate_ref": hyst_eff.get("rate_ref", 1.0),
-                    "k_tangential": fr.get("stick_stiffness", 2.0e5)}
-    thigh_extra = {"k_tangential": fr.get("stick_stiffness", 2.0e5)}
+                    "k_tangential": fr.get("stick_stiffness", K_TANGENTIAL)}
+    thigh_extra = {"k_tangential": fr.get("stick_stiffness", K_TANGENTIAL)}
     for part in ("pelvis_flesh", "thigh_flesh", "back_contact"):
         if mu_seat > 0:
             p[part]["friction"] = max(p[part]["friction"], mu_seat)
@@ -209,7 +217,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
         for part, body, pt in (("pelvis_flesh", "pelvis", "ischium"), ("thigh_flesh", "thighs", "thigh_flesh")):
             p[part] = dict(p[part], area=p[part]["area"] / 3.0)
             x0_, z0_ = bld.pt(pt)
-            for j, dxp in enumerate((-0.05, 0.0, 0.05)):
+            for j, dxp in enumerate(CUSHION_FLESH_DX):
                 # against the whole top surface (the kernel finds the point under it each step)
                 bld.foam(f"{part}_{j}" if j else part, b[body], 0, (x0_ + dxp, z0_),
                          (0.0, pan_z), (0.0, 1.0), part, surface_kind=1,
@@ -325,7 +333,8 @@ def _build_cushion(bld, model, pan_z, cushion):
             gam = 0.25 * (hvec - (hvec @ X[:, 0]) * grad[:, 0] - (hvec @ X[:, 1]) * grad[:, 1])
             khg = cp["hourglass"] * e0 * cushion["stiffness_scale"] * width * 4.0
             flts = [*X.ravel(), *grad.ravel(), area * width, cushion["stiffness_scale"], 1.0,
-                    cp["hu"], cp["shape"], e0 * cushion["stiffness_scale"], khg, 2e-4, 5e-4,
+                    cp["hu"], cp["shape"], e0 * cushion["stiffness_scale"], khg,
+                    CUSHION_HG_DAMPING_TIME, CUSHION_RATE_FILTER_TIME,
                     *gam]
             bld._add("mesh", f"cushion_quad_{i}_{j}", [*ns, qs, hi], flts, MESH_F)
     bld.mesh_top = [node[i, nz] for i in range(nx + 1)]
@@ -334,7 +343,8 @@ def _build_cushion(bld, model, pan_z, cushion):
     for j in range(1, nz + 1):
         for i in range(nx + 1):
             bld._add("contact", f"cushion_node_{i}_{j}_pan", [node[i, j], 0],
-                     [0.0, 0.0, r_n, 0.0, pan_z - h, 0.0, 1.0, 2.0e5, 20.0, 0.0, 0.0], CONTACT_F)
+                     [0.0, 0.0, r_n, 0.0, pan_z - h, 0.0, 1.0, CUSHION_PAN_STIFFNESS,
+                      CUSHION_PAN_DAMPING, 0.0, 0.0], CONTACT_F)
     bld.cushion_info = {"nodes": node, "nx": nx, "nz": nz}
     return pan_z
 

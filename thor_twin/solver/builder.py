@@ -25,6 +25,9 @@ from .model import Model
 
 SEATED_RIGS = ("hia", "vdt", "drop_tower", "landing")
 FAMILY_ORDER = ("axial", "rotational", "bushing", "beam", "foam", "contact", "belt", "mesh")
+# N/m, stick stiffness of the Coulomb friction of flesh layers and penalty contacts (assumed -
+# calibrate; the seat_friction effect's nominal stick_stiffness is the same value)
+K_TANGENTIAL = 2.0e5
 
 
 def _rot(px, pz, ang):
@@ -214,14 +217,14 @@ class Builder:
         ex = extra or {}
         flts = [la[0], la[1], ls[0], ls[1], n[0] / nn, n[1] / nn, fp["thickness"], fp["area"],
                 fp["qs_scale"], fp["rate_scale"], fp["hu"], fp["shape"], fp["friction"],
-                ex.get("k_tangential", 2.0e5), ex.get("visc_coeff", 0.0),
+                ex.get("k_tangential", K_TANGENTIAL), ex.get("visc_coeff", 0.0),
                 ex.get("visc_exponent", 1.0), ex.get("hyst_fraction", 0.0),
                 ex.get("hyst_rate_ref", 1.0), fp["rate_filter_time"], fp["bottom_stiffness"],
                 fp["bottom_strain"], float(tab)]
         return self._add("foam", name, [a, s, tab, surface_kind], flts, FOAM_F,
                          dict(meta or {}, part=part))
 
-    def contact(self, name, a, s, centre, part, surf_point, normal, meta=None, k_t=2.0e5):
+    def contact(self, name, a, s, centre, part, surf_point, normal, meta=None, k_t=K_TANGENTIAL):
         cp = self.p[part]
         la = self.local(a, centre)
         ls = self.local(s, surf_point)
