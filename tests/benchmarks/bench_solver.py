@@ -36,7 +36,8 @@ NOTE = """How the batch runs: the calling process and one forked helper per furt
 the next run from one shared counter; helpers leave each result as a file in /dev/shm (pickle
 protocol 5, arrays out of band and aligned), which the caller maps copy-on-write between its own
 runs instead of reading and unpickling a copy (`thor_twin.solver.api._forked_batch`; measured
-+4 % on the ratio against plain pickle files, 1.86x vs 1.79x, medians of 3 side-by-side pairs).
+once, 2026-12-13 with commit 177f85e, not by this script: +4 % on the ratio against plain pickle
+files, 1.86x vs 1.79x, medians of 3 side-by-side pairs).
 The "machine ceiling" row is what two forked halves reach when they keep and return nothing. The earlier design, a
 ProcessPoolExecutor with the caller working too, measured 1.33x with +27 % CPU (2026-12-13
 01:59, load < 1): the helper finished only 76-86 of 200 runs because the caller's executor
@@ -179,6 +180,8 @@ def main():
     section = head + "\n".join(lines) + "\n\n" + NOTE + "\n" + BEFORE + "\n"  # blank line before the next section
     print(section)
     if args.write:
+        from thor_twin.io.atomic import atomic_file
+
         path = ROOT / "docs" / "BENCHMARKS.md"
         text = path.read_text()
         start = text.find("## Solver (issue 7)")
@@ -187,7 +190,8 @@ def main():
             text = text[:start] + section + (text[end + 1:] if end >= 0 else "")
         else:
             text = text.rstrip("\n") + "\n\n" + section
-        path.write_text(text)
+        with atomic_file(path, overwrite=True) as fh:
+            fh.write(text)
 
 
 if __name__ == "__main__":
