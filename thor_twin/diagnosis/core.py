@@ -7,14 +7,16 @@ Steps of :func:`diagnose`:
 2. baseline: the twin replays each test's own input (``ReplayObjective`` of
    :mod:`thor_twin.calibration.objective`), rated against the test: the gap per test, channel,
    region and rating component, and where in time and frequency it sits (:mod:`.where`);
-3. noise floor (:mod:`.noise`): from repeats when there are some, else lab-nuisance replicas of
-   the baseline;
-4. screening: a 1-D sweep of each candidate parameter over its declared range on the calibration
-   tests, scored by a cheap signal-space proxy (normalised residual energy of the CFC-filtered
+3. noise floor (:mod:`.noise`): from repeats when there are some, else the paired bootstrap of
+   the first-ranked candidate's improvement; lab-nuisance replicas of the baseline give the
+   nuisance gap (the shrink ceiling);
+4. screening: the nominal point, a sweep of each candidate parameter over its declared range and,
+   for candidates of two or more parameters, scrambled-Sobol points, on the calibration tests,
+   scored by a cheap signal-space proxy (normalised residual energy of the CFC-filtered
    channels); it ranks the candidates and gives each a start point;
 5. fit: the best-screened candidates are fitted on the calibration tests with
-   :func:`thor_twin.calibration.objective.fit` (CMA-ES on the rating objective itself), from
-   their screening point;
+   :func:`thor_twin.calibration.objective.fit` (CMA-ES on the screening proxy, or on the rating
+   objective itself with ``fit_on="rating"``), from their screening point;
 6. validation: every candidate is rated on the validation tests at its point; the ranking is by
    validation shrink; a candidate that ranks above the fitted ones without having been fitted is
    fitted too, so the verdict always rests on a fitted, validated shrink;
@@ -46,12 +48,12 @@ FIT_OBJECTIVES = ("proxy", "rating")
 SCREEN_LEVELS = (0.0, 0.25, 0.5, 0.75, 1.0)
 # Space-filling screening points of candidates with two or more parameters (a power of two).
 SCREEN_FILL = 8
-# Candidates fitted with the rating objective after screening (best screened first).
+# Candidates fitted on the calibration tests after screening (best screened first).
 REFINE_TOP = 5
 # Extra CMA-ES generations beyond the optimizer's minimum budget.
 FIT_EXTRA_GENERATIONS = 1
 CMA_SIGMA0 = 0.15
-# Lab-nuisance replicas per validation test for the noise floor (when there are no repeats).
+# Lab-nuisance replicas per validation test for the nuisance gap (when there are no repeats).
 REPLICAS = 1
 # Share of bootstrap resamples that must show an improvement for a verdict.
 P_IMPROVE = 0.95
@@ -112,7 +114,7 @@ class _RatingObjective:
 def _job(work: _Work, job):
     """One parallel job. A candidate point at which the twin diverges (``SimulationError``, e.g.
     a parameter at the end of its declared range) is not an error of the diagnosis: it scores as
-    the worst possible (screening cost inf, evaluation None)."""
+    the worst possible (screening cost inf, evaluation a :class:`DivergedPoint`)."""
     kind, payload = job
     try:
         if kind == "screen":
@@ -186,8 +188,8 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
     ``workers`` processes, closed at the end). ``rate_screened=False`` skips the full rating of
     the calibration tests at the screening point of candidates that were not fitted (their
     ``gap_calibration`` is then NaN; the self-check uses it for speed). ``fit_on``: "proxy" fits
-    the candidates on the signal-space residual of the calibration tests (6x cheaper than a
-    rating), "rating" on the rating objective itself; validation is always the rating.
+    the candidates on the signal-space residual of the calibration tests (cheaper than a rating,
+    docs/DIAGNOSIS.md), "rating" on the rating objective itself; validation is always the rating.
     """
     from ..calibration.campaign import Campaign
     from ..calibration.objective import ReplayObjective

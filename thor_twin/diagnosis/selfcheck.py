@@ -42,8 +42,9 @@ LABEL_KEYS = ("effects", "params", "seed", "config_hash", "lab_seed", "sensor_co
 
 
 def draw_params(effect: str, seed: int) -> dict[str, float]:
-    """Parameters of ``effect`` drawn uniformly within their declared ranges from ``seed``:
-    the solver's own "random" draw, exactly what ``simulate --effect NAME:random`` makes."""
+    """Parameters of ``effect`` drawn within their declared ranges from ``seed`` with each
+    parameter's declared draw (uniform, or log-uniform): the solver's own "random" draw, exactly
+    what ``simulate --effect NAME:random`` makes."""
     from ..solver.effects import resolve_effects
 
     return {k: float(v) for k, v in resolve_effects({effect: "random"}, seed=int(seed))[effect].items()}
