@@ -311,13 +311,19 @@ def test_contact_penalty_and_elastic_slip_friction_reference():
 
 
 def test_numba_cache_stamp_is_current():
-    """integrator.py / static.py must change whenever a kernel they compile in changes
-    (numba's cache only watches the file of the cached function)."""
-    from thor_twin.solver.kernels import integrator, stamp
-    from thor_twin.solver.kernels import static as static_kernels
+    """Every kernel module that compiles in kernels of another module must change whenever any
+    kernel changes (numba's cache only watches the file of the cached function)."""
+    import importlib
 
-    assert integrator.SOURCES_STAMP == stamp(), "update SOURCES_STAMP in kernels/integrator.py"
-    assert static_kernels.SOURCES_STAMP == stamp(), "update SOURCES_STAMP in kernels/static.py"
+    from thor_twin.solver.kernels import stamp, stamped_modules
+
+    stamped = stamped_modules()
+    assert {"integrator.py", "static.py", "springs.py", "foam.py"} <= {p.name for p in stamped}
+    for p in stamped:
+        mod = importlib.import_module(f"thor_twin.solver.kernels.{p.stem}")
+        assert getattr(mod, "SOURCES_STAMP", None) == stamp(), (
+            f"stale SOURCES_STAMP in kernels/{p.name}: run python -c "
+            "'from thor_twin.solver.kernels import write_stamp; write_stamp()'")
 
 
 # ---------------------------------------------------------------- meshed cushion

@@ -1,11 +1,14 @@
 """numba kernels of the solver, one element family per module.
 
 numba's on-disk cache (cache=True) is invalidated only when the file of the cached function
-changes, not when a kernel it calls (in another file) changes. integrator.py and static.py
-therefore carry ``SOURCES_STAMP``, the hash of the kernel files they call (and of
-integrator.py, whose ``compute_forces`` static.py compiles in):
-``tests/test_solver_kernels.py`` fails when it is stale, and updating it (``stamp()``) changes
-those files so that numba recompiles them.
+changes, not when a kernel it calls or inlines from another file changes: the caller's cache
+entry, the old callee compiled in, is loaded as it is (a changed ``curves.curve_eval`` reached
+no simulation through the cached ``springs`` / ``foam`` kernels, even with integrator.py
+recompiled). Every kernel module that compiles in kernels of another one (every module with a
+relative import) therefore carries ``SOURCES_STAMP``, the hash of all kernel modules with their
+stamp lines left out (:func:`stamp`): ``tests/test_solver_kernels.py`` fails when one is stale,
+and :func:`write_stamp` updates them all, which changes those files so that numba recompiles
+them.
 
 The kernels of the time loop allocate nothing and only borrow their arrays, so they are compiled
 with ``_nrt=False`` (numba's reference counting off): with it on, every array passed to a kernel
@@ -17,19 +20,40 @@ GIL (``nogil=True``), so that the caller's other threads (a ROS executor, a prog
 keep running during a 10-30 ms kernel call.
 """
 import hashlib
+import re
 from pathlib import Path
 
-_DEPENDENCIES = ("beams.py", "belts.py", "contact.py", "curves.py", "foam.py", "mesh.py",
-                 "rigid.py", "springs.py")
+_STAMP_LINE = re.compile(r'^SOURCES_STAMP = "[0-9a-f]*"$', re.M)
+
+
+def _modules() -> list[Path]:
+    return sorted(p for p in Path(__file__).parent.glob("*.py") if p.name != "__init__.py")
 
 
 def stamp() -> str:
-    """Hash of the kernel sources that integrator.py / static.py compile in, and of
-    integrator.py itself (static.py compiles its ``compute_forces`` in) without its stamp line."""
+    """Hash of every kernel module's source without its ``SOURCES_STAMP`` line."""
     h = hashlib.sha256()
-    here = Path(__file__).parent
-    for name in _DEPENDENCIES:
-        h.update((here / name).read_bytes())
-    lines = (here / "integrator.py").read_text().splitlines(keepends=True)
-    h.update("".join(x for x in lines if not x.startswith("SOURCES_STAMP =")).encode())
+    for p in _modules():
+        h.update(p.name.encode())
+        h.update(_STAMP_LINE.sub("", p.read_text()).encode())
     return h.hexdigest()[:16]
+
+
+def stamped_modules() -> list[Path]:
+    """The kernel modules that compile in kernels of other modules (a relative import), each of
+    which must carry the current ``SOURCES_STAMP``."""
+    return [p for p in _modules() if re.search(r"^from \.", p.read_text(), re.M)]
+
+
+def write_stamp() -> str:
+    """Set ``SOURCES_STAMP`` in every stamped module to :func:`stamp` (run after editing a
+    kernel); returns the stamp."""
+    s = stamp()
+    for p in stamped_modules():
+        text = p.read_text()
+        new, n = _STAMP_LINE.subn(f'SOURCES_STAMP = "{s}"', text)
+        if n != 1:
+            raise RuntimeError(f"{p}: needs one line SOURCES_STAMP = \"...\" (see kernels/__init__.py)")
+        if new != text:
+            p.write_text(new)
+    return s

@@ -11,8 +11,8 @@ Family codes used in status reports: 0 axial spring, 1 rotational spring, 2 bush
 """
 from __future__ import annotations
 
-# hash of the kernels compiled into this file (see kernels/__init__.py)
-SOURCES_STAMP = "46e88609bc38a729"
+# hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
+SOURCES_STAMP = "bfc4295c2e168e35"
 
 import math
 

@@ -15,6 +15,9 @@ see docs/MODEL.md (meshed cushion).
 """
 from __future__ import annotations
 
+# hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
+SOURCES_STAMP = "bfc4295c2e168e35"
+
 import math
 
 from numba import njit

@@ -8,8 +8,8 @@ pretension.
 """
 from __future__ import annotations
 
-# hash of the kernels compiled into this file (see kernels/__init__.py)
-SOURCES_STAMP = "46e88609bc38a729"
+# hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
+SOURCES_STAMP = "bfc4295c2e168e35"
 
 import numpy as np
 from numba import njit
