@@ -17,7 +17,7 @@ friction -> energy[2].
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "bfc4295c2e168e35"
+SOURCES_STAMP = "888897b6c5399d78"
 
 import math
 
@@ -26,7 +26,7 @@ from numba import njit
 from .contact import apply_pair, elastic_slip, to_frame
 from .curves import curve_eval, curve_integral
 from .mesh import surface_gap
-from .rigid import point_offset
+from .rigid import apply_force, point_offset
 
 FOAM_F = ("lax", "laz", "p0x", "p0z", "nx", "nz", "thickness", "area", "qs_scale", "rate_scale",
           "hu", "shape", "mu", "k_tangential", "visc_coeff", "visc_exponent", "hyst_fraction",
@@ -59,8 +59,10 @@ def foam_stress_loading(cx, cy, cs, rt_start, rt_lograte, rt_cid, table, eps, ra
 
 
 @njit(cache=True, _nrt=False)
-def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flt, st, c, dt, first):
-    """Normal force of the foam law (elastic part, dissipative part) at compression c (m)."""
+def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flt, st, c, dt, first, energy):
+    """Normal force of the foam law (elastic part, dissipative part) at compression c (m); adds
+    their trapezoidal work on the compression since the last step to energy[0] / energy[1] and
+    stores c and both parts (state 2, 4, 9)."""
     h0 = flt[6]
     area = flt[7]
     tab_first = rt_start[int(flt[21])]
@@ -99,6 +101,14 @@ def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flt, st, c, dt, fi
         f_dis = area * sv
         if f_el + f_dis < 0.0:
             f_dis = -f_el
+    cp = max(c, 0.0)
+    cp_prev = max(st[2], 0.0)
+    if not first:
+        energy[0] += 0.5 * (st[4] + f_el) * (cp - cp_prev)
+        energy[1] += 0.5 * (st[9] + f_dis) * (cp - cp_prev)
+    st[2] = c
+    st[4] = f_el
+    st[9] = f_dis
     return f_el, f_dis
 
 
@@ -125,22 +135,12 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
             g, m, i0, w0, w1, w2 = surface_gap(q, seg_nodes, px, pz)
             c = h0 - g
             f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flts[e],
-                                      st[e], c, dt, first)
+                                      st[e], c, dt, first, energy)
             fn = f_el + f_dis
-            cp = max(c, 0.0)
-            cp_prev = max(st[e, 2], 0.0)
-            if not first:
-                energy[0] += 0.5 * (st[e, 4] + f_el) * (cp - cp_prev)
-                energy[1] += 0.5 * (st[e, 9] + f_dis) * (cp - cp_prev)
-            st[e, 2] = c
-            st[e, 4] = f_el
-            st[e, 9] = f_dis
             fx = -fn * m
             fz = fn
             if fn != 0.0:
-                f[a, 0] += fx
-                f[a, 1] += fz
-                f[a, 2] += rx * fz - rz * fx
+                apply_force(f, a, rx, rz, fx, fz)
                 n0 = seg_nodes[i0]
                 n1 = seg_nodes[i0 + 1]
                 n2 = seg_nodes[i0 + 2]
@@ -160,24 +160,13 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
                 st[e, 7] = tau
                 st[e, 5] = tau
             f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flts[e],
-                                      st[e], c, dt, first)
+                                      st[e], c, dt, first, energy)
             fn = f_el + f_dis
-            cp = max(c, 0.0)
-            cp_prev = max(st[e, 2], 0.0)
             if st[e, 8] == 0.0 or c <= 0.0:
                 st[e, 5] = tau
             ft = elastic_slip(st[e], 5, tau, fn, flts[e, 12], flts[e, 13])
-            if first:
-                st[e, 4] = f_el
-                st[e, 9] = f_dis
-                st[e, 6] = ft
-            else:
-                energy[0] += 0.5 * (st[e, 4] + f_el) * (cp - cp_prev)
-                energy[1] += 0.5 * (st[e, 9] + f_dis) * (cp - cp_prev)
+            if not first:
                 energy[2] -= 0.5 * (st[e, 6] + ft) * (tau - st[e, 7])
-            st[e, 2] = c
-            st[e, 4] = f_el
-            st[e, 9] = f_dis
             st[e, 6] = ft
             st[e, 7] = tau
             st[e, 8] = 1.0 if c > 0.0 else 0.0
