@@ -10,7 +10,7 @@ through deformation. Contact energy (penalty storage, damping and friction) goes
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "888897b6c5399d78"
+SOURCES_STAMP = "6d4ad8447dd8f5fe"
 
 import math
 

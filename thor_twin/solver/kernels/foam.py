@@ -17,7 +17,7 @@ friction -> energy[2].
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "888897b6c5399d78"
+SOURCES_STAMP = "6d4ad8447dd8f5fe"
 
 import math
 
@@ -35,12 +35,12 @@ FOAM_STATE_W = 12
 
 
 @njit(cache=True, _nrt=False)
-def foam_stress_loading(cx, cy, cs, rt_start, rt_lograte, rt_cid, table, eps, rate, qs_scale,
-                        rate_scale):
-    """Loading stress of rate table ``table`` at strain eps and strain rate (1/s)."""
+def foam_stress_loading(cx, cy, cs, rt_start, rt_lograte, rt_cid, table, eps, sig0, rate,
+                        qs_scale, rate_scale):
+    """Loading stress of rate table ``table`` at strain eps and strain rate (1/s); ``sig0``: the
+    table's first (quasi-static) curve at eps, unscaled."""
     s0 = rt_start[table]
     e0 = rt_start[table + 1]
-    sig0 = curve_eval(cx, cy, cs, rt_cid[s0], eps)
     if e0 - s0 == 1 or rate <= 0.0:
         return qs_scale * sig0
     lr = math.log10(max(rate, 1e-12))
@@ -59,13 +59,14 @@ def foam_stress_loading(cx, cy, cs, rt_start, rt_lograte, rt_cid, table, eps, ra
 
 
 @njit(cache=True, _nrt=False)
-def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flt, st, c, dt, first, energy):
-    """Normal force of the foam law (elastic part, dissipative part) at compression c (m); adds
-    their trapezoidal work on the compression since the last step to energy[0] / energy[1] and
-    stores c and both parts (state 2, 4, 9)."""
+def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, table, flt, st, c, dt, first,
+                energy):
+    """Normal force of the foam law with rate table ``table`` (elastic part, dissipative part) at
+    compression c (m); adds their trapezoidal work on the compression since the last step to
+    energy[0] / energy[1] and stores c and both parts (state 2, 4, 9)."""
     h0 = flt[6]
     area = flt[7]
-    tab_first = rt_start[int(flt[21])]
+    tab_first = rt_start[table]
     if first:
         st[2] = c
         st[3] = 0.0
@@ -78,10 +79,11 @@ def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flt, st, c, dt, fi
     f_dis = 0.0
     if eps > 0.0:
         cid0 = rt_cid[tab_first]
-        sig0 = flt[8] * curve_eval(cx, cy, cs, cid0, eps)
+        qs0 = curve_eval(cx, cy, cs, cid0, eps)
+        sig0 = flt[8] * qs0
         if eps >= st[0]:
             st[0] = eps
-            sig = foam_stress_loading(cx, cy, cs, rt_start, rt_lograte, rt_cid, int(flt[21]), eps,
+            sig = foam_stress_loading(cx, cy, cs, rt_start, rt_lograte, rt_cid, table, eps, qs0,
                                       rate, flt[8], flt[9])
         else:
             w0 = curve_integral(cx, cy, cw, cs, cid0, 0.0)
@@ -134,8 +136,8 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
             # is conservative however the body slides or the surface deforms
             g, m, i0, w0, w1, w2 = surface_gap(q, seg_nodes, px, pz)
             c = h0 - g
-            f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flts[e],
-                                      st[e], c, dt, first, energy)
+            f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, ints[e, 2],
+                                      flts[e], st[e], c, dt, first, energy)
             fn = f_el + f_dis
             fx = -fn * m
             fz = fn
@@ -159,8 +161,8 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
             if first:
                 st[e, 7] = tau
                 st[e, 5] = tau
-            f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, flts[e],
-                                      st[e], c, dt, first, energy)
+            f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, ints[e, 2],
+                                      flts[e], st[e], c, dt, first, energy)
             fn = f_el + f_dis
             if st[e, 8] == 0.0 or c <= 0.0:
                 st[e, 5] = tau
