@@ -10,7 +10,7 @@ through deformation. Contact energy (penalty storage, damping and friction) goes
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6d4ad8447dd8f5fe"
+SOURCES_STAMP = "49bc99b13e07b6d9"
 
 import math
 
@@ -92,11 +92,7 @@ def contact_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         if st[e, 6] == 0.0 or p <= 0.0:
             st[e, 3] = tau  # (re)gain contact: friction starts unloaded
         ft = elastic_slip(st[e], 3, tau, fn, flts[e, 9], flts[e, 10])
-        if first:
-            st[e, 1] = fn_el
-            st[e, 2] = fn_d
-            st[e, 4] = ft
-        else:
+        if not first:
             energy[2] += (0.5 * (st[e, 1] + fn_el) * (pp - pp_prev)
                           + 0.5 * (st[e, 2] + fn_d) * (pp - pp_prev)
                           - 0.5 * (st[e, 4] + ft) * (tau - st[e, 5]))

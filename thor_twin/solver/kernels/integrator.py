@@ -12,7 +12,7 @@ Family codes used in status reports: 0 axial spring, 1 rotational spring, 2 bush
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6d4ad8447dd8f5fe"
+SOURCES_STAMP = "49bc99b13e07b6d9"
 
 import math
 

@@ -16,7 +16,7 @@ see docs/MODEL.md (meshed cushion).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6d4ad8447dd8f5fe"
+SOURCES_STAMP = "49bc99b13e07b6d9"
 
 import math
 
@@ -226,10 +226,6 @@ def mesh_forces(q, f, quads, flts, st, out, cx, cy, cs, dt, first, energy):
         if first:
             st[e, 4] = hx
             st[e, 5] = hz
-            st[e, 9] = t1
-            st[e, 10] = t2
-            st[e, 7] = 0.0
-            st[e, 8] = 0.0
         chg = khg * flts[e, 23]
         dhx = chg * (hx - st[e, 4]) / dt
         dhz = chg * (hz - st[e, 5]) / dt
