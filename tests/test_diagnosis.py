@@ -109,6 +109,7 @@ def test_json_schema(helmet_case):
     assert set(j) >= {"metric", "calibration_tests", "validation_tests", "noise_floor", "baseline",
                       "candidates", "verdict"}
     assert j["metric"] == "iso18571" and isinstance(j["noise_floor"], float)
+    assert j["synthetic"] is True  # from the lab records' metadata, not from their names
     base = j["baseline"]
     assert base["gap_validation"] == pytest.approx(d.verdict.gap_before)
     for ch in base["channels"]:
@@ -132,7 +133,8 @@ def test_report_is_written(helmet_case, tmp_path):
     names = {p.name for p in out.iterdir()}
     assert {"index.html", "diagnosis.json", "gap_map.png", "candidates.png"} <= names
     assert any(n.startswith("overlay_") for n in names)
-    assert "helmet_mass" in (out / "index.html").read_text()
+    html = (out / "index.html").read_text()
+    assert "helmet_mass" in html and "Synthetic lab data" in html
     with pytest.raises(OutputError):
         write_report(d, tmp_path / "rep")
 

@@ -336,7 +336,7 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
     timing["total"] = time.perf_counter() - t_start
     return Diagnosis(metric, [r.name for r in calibration], [r.name for r in validation], floor,
                      method, baseline, ranked_results, verdict, codes, timing, sims, overlays,
-                     nuisance_gap)
+                     nuisance_gap, any(bool(r.metadata.get("synthetic")) for r in calibration + validation))
 
 
 # ---------------------------------------------------------------------------------------------

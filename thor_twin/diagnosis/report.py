@@ -200,7 +200,7 @@ def _html(d: Diagnosis, overlays) -> str:
         for c in v.channels)
     imgs = "".join(f"<h3>{e(_label(code))}</h3><img src='{e(name)}'>" for code, name in overlays)
     synthetic = ""
-    if any("synthetic" in str(t) or "@lab" in str(t) for t in d.calibration_tests + d.validation_tests):
+    if d.synthetic:
         synthetic = "<p class=warn>Synthetic lab data: agreement here is not validation against reality.</p>"
     return f"""<!doctype html><html><head><meta charset="utf-8"><title>thor-twin diagnosis</title>
 <style>body{{font-family:sans-serif;max-width:1150px;margin:auto}} table{{border-collapse:collapse;font-size:13px}}

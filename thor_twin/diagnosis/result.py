@@ -135,6 +135,7 @@ class Diagnosis:
     # for the report: {test name: (reference record, baseline twin record, verdict twin record)}
     overlays: dict = field(default_factory=dict)
     nuisance_gap: float | None = None   # gap of lab-nuisance replicas to the baseline twin
+    synthetic: bool = False             # some test says metadata synthetic: true
 
     def candidate(self, name: str) -> CandidateResult:
         for c in self.candidates:
@@ -143,7 +144,8 @@ class Diagnosis:
         raise KeyError(name)
 
     def to_json(self) -> dict:
-        return {"metric": self.metric, "calibration_tests": list(self.calibration_tests),
+        return {"metric": self.metric, "synthetic": bool(self.synthetic),
+                "calibration_tests": list(self.calibration_tests),
                 "validation_tests": list(self.validation_tests), "noise_floor": _f(self.noise_floor),
                 "noise_method": self.noise_method, "nuisance_gap": _f(self.nuisance_gap),
                 "channels": list(self.channels),
