@@ -11,6 +11,25 @@ import numpy as np
 from numba import njit
 
 
+@njit(cache=True, inline="always", _nrt=False)
+def _segment(cx, s, e, x):
+    """Index i of the segment cx[i] <= x < cx[i + 1] among the points s .. e - 1 (at least two),
+    the first / last segment beyond them."""
+    if x <= cx[s]:
+        return s
+    if x >= cx[e - 1]:
+        return e - 2
+    lo = s
+    hi = e - 1
+    while hi - lo > 1:  # bisection: cx[lo] <= x < cx[hi]
+        mid = (lo + hi) // 2
+        if cx[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return lo
+
+
 @njit(cache=True, _nrt=False)
 def curve_eval(cx, cy, start, cid, x):
     """Value of curve ``cid`` at ``x`` (linear between points, linear extrapolation)."""
@@ -18,20 +37,7 @@ def curve_eval(cx, cy, start, cid, x):
     e = start[cid + 1]
     if e - s == 1:
         return cy[s]
-    if x <= cx[s]:
-        i = s
-    elif x >= cx[e - 1]:
-        i = e - 2
-    else:
-        lo = s
-        hi = e - 1
-        while hi - lo > 1:  # bisection: cx[lo] <= x < cx[hi]
-            mid = (lo + hi) // 2
-            if cx[mid] <= x:
-                lo = mid
-            else:
-                hi = mid
-        i = lo
+    i = _segment(cx, s, e, x)
     t = (x - cx[i]) / (cx[i + 1] - cx[i])
     return cy[i] + t * (cy[i + 1] - cy[i])
 
@@ -144,14 +150,7 @@ def curve_integral(cx, cy, cw, start, cid, x):
     e = start[cid + 1]
     if e - s == 1:
         return cy[s] * (x - cx[s])
-    if x <= cx[s]:
-        i = s
-    elif x >= cx[e - 1]:
-        i = e - 2
-    else:
-        i = s
-        while i < e - 2 and cx[i + 1] <= x:
-            i += 1
+    i = _segment(cx, s, e, x)
     slope = (cy[i + 1] - cy[i]) / (cx[i + 1] - cx[i])
     h = x - cx[i]
     return cw[i] + cy[i] * h + 0.5 * slope * h * h

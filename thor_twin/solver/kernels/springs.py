@@ -14,7 +14,7 @@ cells are sums of these.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "49bc99b13e07b6d9"
+SOURCES_STAMP = "65bb7a04fef8e2aa"
 
 import math
 
