@@ -92,7 +92,7 @@ def _write_family(folder, records):
 
 def _run(name, drop=()):
     t = np.arange(200) / 2000.0
-    rec = TestRecord(name, t, metadata={"test": "nbdl_15g_frontal", "rig": "nbdl"})
+    rec = TestRecord(name, t, metadata={"test": "nbdl_15g_frontal", "rig": "nbdl", "synthetic": True})
     for code, unit in (("11HEAD0000HMANY0", "rad"), ("11SPIN0100HMDSX0", "m"),
                        ("11SPIN0100HMDSZ0", "m"), ("11SPIN0100HMANY0", "rad")):
         if code not in drop:
@@ -125,3 +125,5 @@ def test_bad_volunteer_folders(tmp_path):
         rate_biofidelity(fam, channels=["11SPIN0100HMDSX0"])
     with pytest.raises(ChannelError, match="not among the volunteers"):
         rate_biofidelity(fam, channels=["11HEAD0000HMACX0"])
+    # made-up runs say so in their metadata, and the result says so too (the NBDL family: False)
+    assert rate_biofidelity(fam, channels=["11HEAD0000HMANY0"]).to_json()["synthetic"] is True

@@ -30,14 +30,15 @@ import numpy as np
 
 from .channels import ChannelCode, load_channel_map
 from .errors import ChannelError, ConfigError, FileFormatError, InputDataError
+from .io.nbdl import INPUT_CODES as NBDL_INPUT_CODES
 from .testdata import TestRecord
 
 DEFAULT_TEST = "nbdl_15g_frontal"
 HEAD_REGION = "HEAD"
 TWIN_RATE_HZ = 10_000
 CORRIDOR_K = 1.0
-# The prescribed T1 motion (matched on any test-object type and filter class).
-T1_INPUT = ("11SPIN0100HMDSX0", "11SPIN0100HMDSZ0", "11SPIN0100HMANY0")
+# The prescribed T1 motion, as import-nbdl writes it (matched on any test-object type and filter class).
+T1_INPUT = NBDL_INPUT_CODES
 
 
 # ------------------------------------------------------------------------------- volunteers
@@ -252,6 +253,7 @@ class BiofidelityResult:
     twin_metadata: dict
     volunteers: object = field(repr=False, default=None)   # VolunteerFamily
     frame_check: dict = field(default_factory=dict)
+    synthetic: bool = False   # some volunteer run says metadata synthetic: true
 
     @property
     def iso18571_total(self) -> float:
@@ -277,7 +279,7 @@ class BiofidelityResult:
         cls = next(name for limit, name in BIOFIDELITY_CLASSES if rating > limit)
         return {
             "test": self.test, "volunteers": self.folder, "runs": list(self.runs),
-            "synthetic": False,
+            "synthetic": bool(self.synthetic),
             "iso18571_total": self.iso18571_total, "iso18571_grade": grade(self.iso18571_total),
             "cora_total": self.cora_total,
             "biofidelity_rating": rating, "biofidelity_class": cls,
@@ -395,7 +397,8 @@ def rate_biofidelity(volunteers, channels=None, k: float = CORRIDOR_K, effects=N
                  "config_hash": [s.metadata.get("config_hash") for s in sims],
                  "energy_balance_error_max": float(max(s.energy_balance_error for s in sims))}
     return BiofidelityResult(family.test, str(family.folder), family.names, out, float(k), twin_meta,
-                             family, _frame_check(family))
+                             family, _frame_check(family),
+                             any(bool(r.metadata.get("synthetic")) for r in family.records))
 
 
 # ------------------------------------------------------------------------------- outputs
@@ -500,8 +503,10 @@ def write_report(result: BiofidelityResult, folder, overwrite: bool = False) -> 
         cor = {c: ch.cora_score for c, ch in result.channels.items()}
         save_png(score_bars_figure(cor, result.cora_total, "CORA against the characteristic average"),
                  tmp / "scores_cora.png")
+        data = ("synthetic data (metadata synthetic: true): agreement with it is not validation against "
+                "reality" if result.synthetic else "real data (not synthetic)")
         parts = [html.paragraph(f"{len(result.runs)} volunteer runs ({', '.join(result.runs)}) from "
-                                f"{result.folder}; real data (not synthetic). The twin's head-neck (rig nbdl) "
+                                f"{result.folder}; {data}. The twin's head-neck (rig nbdl) "
                                 "is driven by each run's own T1 motion; nothing is fitted to the volunteers."),
                  html.table(["total", "value"],
                             [("ISO/TS 18571 (against characteristic average)", doc["iso18571_total"]),

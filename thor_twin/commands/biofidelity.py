@@ -34,7 +34,7 @@ def run(args) -> int:
     result = rate_biofidelity(family, channels=args.channels, k=args.k)
     doc = result.to_json()
     print(f"biofidelity of the twin ({doc['test']}) against {len(doc['runs'])} volunteer runs "
-          f"from {doc['volunteers']} (real data)")
+          f"from {doc['volunteers']} ({'SYNTHETIC data' if doc['synthetic'] else 'real data'})")
     print(f"  ISO/TS 18571 total {doc['iso18571_total']:.3f} ({doc['iso18571_grade']}), CORA total "
           f"{doc['cora_total']:.3f}, ISO 9790 style rating {doc['biofidelity_rating']:.2f} / 10 "
           f"({doc['biofidelity_class']}); paired ISO/TS 18571 {doc['iso18571_paired_total']:.3f}")
