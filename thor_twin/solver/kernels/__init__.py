@@ -53,7 +53,7 @@ def write_stamp() -> str:
         text = p.read_text()
         new, n = _STAMP_LINE.subn(f'SOURCES_STAMP = "{s}"', text)
         if n != 1:
-            raise RuntimeError(f"{p}: needs one line SOURCES_STAMP = \"...\" (see kernels/__init__.py)")
+            raise RuntimeError(f'{p}: needs one line SOURCES_STAMP = "..." (see kernels/__init__.py)')
         if new != text:
             p.write_text(new)
     return s

@@ -11,14 +11,14 @@ element is conservative up to its damping and hysteresis.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "65bb7a04fef8e2aa"
+SOURCES_STAMP = "c9915b27bf628e93"
 
 import math
 
 from numba import njit
 
 from .curves import hysteretic, mode_work
-from .rigid import apply_force, point_offset
+from .rigid import apply_force, point_offset, store_load
 
 BEAM_F = ("lax", "laz", "lbx", "lbz", "length0", "beta0", "phia0", "phib0", "k_tension",
           "k_compression", "k_bend", "k_shear", "c_axial", "c_bend", "c_shear", "load_scale",
@@ -88,10 +88,5 @@ def beam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energy
         apply_force(f, a, rax, raz, -fbx, -fbz)
         f[b, 2] += m_b
         f[a, 2] += m_a
-        out[e, 0] = fbx
-        out[e, 1] = fbz
-        out[e, 2] = m_b
-        out[e, 3] = q[b, 0] + rbx
-        out[e, 4] = q[b, 1] + rbz
-        out[e, 5] = n
+        store_load(out, e, fbx, fbz, m_b, q[b, 0] + rbx, q[b, 1] + rbz, n)
     return bad

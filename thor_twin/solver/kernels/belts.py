@@ -13,14 +13,14 @@ summed turning angle of the path. Mode 1 (the static seating solve) pulls with t
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "65bb7a04fef8e2aa"
+SOURCES_STAMP = "c9915b27bf628e93"
 
 import math
 
 from numba import njit
 
 from .curves import account_work, hysteretic
-from .rigid import apply_force, point_offset
+from .rigid import apply_force, point_offset, store_load
 
 BELT_F = ("length0", "stiffness", "damping", "load_scale", "unload_scale", "wrap_friction",
           "v_eps", "pretension")
@@ -90,10 +90,5 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
                 bb = pt_body[p0 + i + 1]
                 apply_force(f, ba, wx[i] - q[ba, 0], wz[i] - q[ba, 1], fx, fz)
                 apply_force(f, bb, wx[i + 1] - q[bb, 0], wz[i + 1] - q[bb, 1], -fx, -fz)
-        out[e, 0] = 0.0
-        out[e, 1] = 0.0
-        out[e, 2] = 0.0
-        out[e, 3] = wx[npt - 1]
-        out[e, 4] = wz[npt - 1]
-        out[e, 5] = tension
+        store_load(out, e, 0.0, 0.0, 0.0, wx[npt - 1], wz[npt - 1], tension)
     return bad

@@ -10,13 +10,13 @@ through deformation. Contact energy (penalty storage, damping and friction) goes
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "65bb7a04fef8e2aa"
+SOURCES_STAMP = "c9915b27bf628e93"
 
 import math
 
 from numba import njit
 
-from .rigid import apply_force, point_offset, to_body
+from .rigid import apply_force, point_offset, store_load, to_body
 
 CONTACT_F = ("lax", "laz", "radius", "p0x", "p0z", "nx", "nz", "stiffness", "damping", "mu",
              "k_tangential")
@@ -112,10 +112,5 @@ def contact_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
             fx, fz = apply_pair(q, f, tc, ts, a, s, px, pz, fn, ft, nx, nz)
         else:
             px, pz, fx, fz = cxw, czw, 0.0, 0.0
-        out[e, 0] = fx
-        out[e, 1] = fz
-        out[e, 2] = 0.0
-        out[e, 3] = px
-        out[e, 4] = pz
-        out[e, 5] = fn
+        store_load(out, e, fx, fz, 0.0, px, pz, fn)
     return bad

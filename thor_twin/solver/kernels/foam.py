@@ -17,7 +17,7 @@ friction -> energy[2].
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "65bb7a04fef8e2aa"
+SOURCES_STAMP = "c9915b27bf628e93"
 
 import math
 
@@ -26,7 +26,7 @@ from numba import njit
 from .contact import apply_pair, elastic_slip, to_frame
 from .curves import curve_eval, curve_integral
 from .mesh import surface_gap
-from .rigid import apply_force, point_offset
+from .rigid import apply_force, point_offset, store_load
 
 FOAM_F = ("lax", "laz", "p0x", "p0z", "nx", "nz", "thickness", "area", "qs_scale", "rate_scale",
           "hu", "shape", "mu", "k_tangential", "visc_coeff", "visc_exponent", "hyst_fraction",
@@ -178,10 +178,5 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
                 fx, fz = 0.0, 0.0
         if not (math.isfinite(fx) and math.isfinite(fz)) and bad < 0:
             bad = e
-        out[e, 0] = fx
-        out[e, 1] = fz
-        out[e, 2] = 0.0
-        out[e, 3] = px
-        out[e, 4] = pz
-        out[e, 5] = fn
+        store_load(out, e, fx, fz, 0.0, px, pz, fn)
     return bad

@@ -47,3 +47,16 @@ def apply_force(f, b, rx, rz, fx, fz):
     f[b, 0] += fx
     f[b, 1] += fz
     f[b, 2] += rx * fz - rz * fx
+
+
+@njit(cache=True, inline="always")
+def store_load(out, e, fx, fz, m, px, pz, scalar):
+    """Output row e of an element family: the load (fx, fz, pure moment m) the element puts on its
+    body b, the sled-frame point (px, pz) it acts at, and the element's scalar (force, tension,
+    moment); load cells are sums of these rows."""
+    out[e, 0] = fx
+    out[e, 1] = fz
+    out[e, 2] = m
+    out[e, 3] = px
+    out[e, 4] = pz
+    out[e, 5] = scalar

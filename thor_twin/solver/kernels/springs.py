@@ -7,21 +7,21 @@ and unloading curves, scales), add linear viscous damping and penalty stops beyo
 ``stop_lo`` / ``stop_hi``. Energy: the elastic part goes to ``energy[0]`` (internal), the viscous
 part to ``energy[1]`` (damping), both by the trapezoidal rule on the element's deformation.
 
-Every kernel writes, per element, the load it puts on its body ``b`` into ``out``:
-``(Fx, Fz, pure moment, x, z of the point of application, scalar)`` in the sled frame — load
-cells are sums of these.
+Every kernel writes, per element, the load it puts on its body ``b`` into ``out``
+(:func:`rigid.store_load`): ``(Fx, Fz, pure moment, x, z of the point of application, scalar)``
+in the sled frame — load cells are sums of these.
 """
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "65bb7a04fef8e2aa"
+SOURCES_STAMP = "c9915b27bf628e93"
 
 import math
 
 from numba import njit
 
 from .curves import account_work, hysteretic, mode_work
-from .rigid import apply_force, point_offset, to_body
+from .rigid import apply_force, point_offset, store_load, to_body
 
 # column layouts (documented once, used by the builder)
 AXIAL_F = ("lax", "laz", "lbx", "lbz", "length0", "damping", "load_scale", "unload_scale",
@@ -74,12 +74,7 @@ def axial_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energ
             bad = e
         apply_force(f, a, rax, raz, force * ux, force * uz)
         apply_force(f, b, rbx, rbz, -force * ux, -force * uz)
-        out[e, 0] = -force * ux
-        out[e, 1] = -force * uz
-        out[e, 2] = 0.0
-        out[e, 3] = q[b, 0] + rbx
-        out[e, 4] = q[b, 1] + rbz
-        out[e, 5] = force
+        store_load(out, e, -force * ux, -force * uz, 0.0, q[b, 0] + rbx, q[b, 1] + rbz, force)
     return bad
 
 
@@ -102,12 +97,7 @@ def rotational_forces(q, f, ints, flts, st, out, cx, cy, cs, dt, first, energy):
             bad = e
         f[a, 2] += m
         f[b, 2] -= m
-        out[e, 0] = 0.0
-        out[e, 1] = 0.0
-        out[e, 2] = -m
-        out[e, 3] = q[b, 0]
-        out[e, 4] = q[b, 1]
-        out[e, 5] = m
+        store_load(out, e, 0.0, 0.0, -m, q[b, 0], q[b, 1], m)
     return bad
 
 
@@ -159,10 +149,6 @@ def bushing_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         apply_force(f, a, rax, raz, -fbx, -fbz)
         f[b, 2] -= mr
         f[a, 2] += mr + m_frame
-        out[e, 0] = fbx
-        out[e, 1] = fbz
-        out[e, 2] = -mr
-        out[e, 3] = q[b, 0] + rbx
-        out[e, 4] = q[b, 1] + rbz
-        out[e, 5] = math.sqrt(fbx * fbx + fbz * fbz)
+        store_load(out, e, fbx, fbz, -mr,
+                   q[b, 0] + rbx, q[b, 1] + rbz, math.sqrt(fbx * fbx + fbz * fbz))
     return bad

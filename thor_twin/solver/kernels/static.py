@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "65bb7a04fef8e2aa"
+SOURCES_STAMP = "c9915b27bf628e93"
 
 import numpy as np
 from numba import njit
