@@ -149,3 +149,23 @@ def test_calibrate_and_sensitivity_commands(lab_data, tmp_path, capsys):
     assert len(s["design"]) == 8 and set(s["percent_changes"]) == {"HIC15", "lumbar_load", "peak:11PELV0000THACZ0"}
     assert all(v > 0 for v in s["baseline"].values())
     assert (tmp_path / "srep" / "surface.png").is_file()
+
+
+def test_report_overlays_filter_with_the_class_the_rating_applied(lab_data):
+    """A test sampled at 2 kHz (the NBDL rate): CFC 1000 is not possible there, so the rating
+    applies CFC 180 to both signals; the report's overlays draw that, instead of failing."""
+    from thor_twin.calibration.report import channels_figure
+    from thor_twin.rating import rate_tests
+    from thor_twin.report.plots import display
+    from thor_twin.signals import cfc_filter
+    from thor_twin.testdata import TestRecord
+
+    rec, _ = lab_data
+    code = "11HEAD0000THACX0"
+    slow = TestRecord("slow", rec.t[::5], metadata=dict(rec.metadata))
+    slow.add(code, rec.values(code)[::5], rec.channels[code].unit)
+    assert rate_tests(slow, slow, channels=[code]).channels[code].cfc == 180
+    fig = channels_figure(slow, {"twin": slow}, {code: (1.0,)}, "2 kHz")
+    drawn = fig.axes[0].lines[0].get_ydata()
+    expect, _ = display(cfc_filter(slow.values(code), slow.dt, 180), slow.channels[code].unit)
+    np.testing.assert_array_equal(drawn, expect)

@@ -38,6 +38,8 @@ def _channel_info(code):
 def channels_figure(reference, curves: dict, scores: dict, title: str):
     """One panel per rated channel: the test and each twin curve, filtered as rated; the panel
     title carries the channel's score for each curve."""
+    from ..signals import feasible_cfc
+
     codes = list(scores)
     ncol = 3 if len(codes) > 4 else max(1, len(codes))
     nrow = math.ceil(len(codes) / ncol)
@@ -46,6 +48,8 @@ def channels_figure(reference, curves: dict, scores: dict, title: str):
     for k, code in enumerate(codes):
         ax = fig.add_subplot(nrow, ncol, k + 1)
         cfc, name = _channel_info(code)
+        if cfc:  # the class the rating applied: the highest possible at the slower record's rate
+            cfc = feasible_cfc(cfc, max(r.dt for r in (reference, *curves.values())))
         ref = _rated_signal(reference, code, cfc)
         twin = {label: _rated_signal(rec, code, cfc) for label, rec in curves.items()}
         unit = reference.channels[code].unit if code in reference.channels else ""
