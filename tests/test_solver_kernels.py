@@ -8,8 +8,9 @@ from thor_twin.solver.builder import Builder
 from thor_twin.solver.kernels import integrator as integ
 from thor_twin.solver.kernels.curves import (curve_eval, curve_eval_py, curve_integral, cumulative,
                                              hysteretic, pack_curves)
-from thor_twin.solver.kernels.rigid import FIXED, FREE
+from thor_twin.solver.kernels.rigid import FREE
 from thor_twin.solver.model import load_model
+from thor_twin.units import G0
 
 RNG = np.random.default_rng(42)
 
@@ -18,14 +19,17 @@ def _builder():
     return Builder(load_model(), "custom", {}, {})
 
 
-def _forces(b, q, first=True, dt=1e-4):
-    t = b.tables()
+def _arrays(b):
+    """(tables, inverse masses, kinds, energy, status) of a built model, as the kernels take them."""
     mass = np.array(b.masses, dtype=float)
     inv = np.where(mass > 0, 1.0 / np.where(mass > 0, mass, 1.0), 0.0)
+    return b.tables(), inv, np.array(b.kinds, dtype=np.int64), np.zeros(4), np.zeros(5, dtype=np.int64)
+
+
+def _forces(b, q, first=True, dt=1e-4):
+    t, inv, kind, e, st = _arrays(b)
     f = np.zeros_like(q)
-    e = np.zeros(4)
-    st = np.zeros(5, dtype=np.int64)
-    ok = integ.compute_forces(q, f, inv, np.array(b.kinds, dtype=np.int64), t, dt, first, e, 0.0, 0.0, st)
+    ok = integ.compute_forces(q, f, inv, kind, t, dt, first, e, 0.0, 0.0, st)
     assert ok
     return f, t
 
@@ -92,14 +96,19 @@ def test_hysteretic_loading_unloading_matches_reference():
     hist_py = [0.0, 0.0]
     path = np.concatenate([np.linspace(0, 0.8, 30), np.linspace(0.8, -0.6, 50), np.linspace(-0.6, 0.9, 60)])
     forces = []
+    elastic = []
+    hist_el = np.zeros(2)
     for d in path:
         a = hysteretic(cx, cy, cs, 0, 1, 1.3, 0.9, d, hist, 0)
         b = _hysteretic_py(L, U, 1.3, 0.9, d, hist_py)
         assert a == pytest.approx(b, abs=1e-9)
         forces.append(a)
-    # a closed loop dissipates: the work over the cycle 0 -> 0.8 -> 0 is positive
-    w = np.sum(0.5 * (np.array(forces[1:]) + forces[:-1]) * np.diff(path))
-    assert w > 0
+        elastic.append(hysteretic(cx, cy, cs, 0, -1, 1.3, 0.9, d, hist_el, 0))
+    # the loops dissipate: the path ends on the loading curve, so the work done beyond that of the
+    # nonlinear elastic element (no unloading curve) is what the loops kept (about 19 against 140)
+    def work(fs):
+        return np.sum(0.5 * (np.array(fs[1:]) + fs[:-1]) * np.diff(path))
+    assert work(forces) - work(elastic) > 0.1 * work(elastic)
 
 
 # ---------------------------------------------------------------- closed forms
@@ -108,16 +117,11 @@ def _spring_mass(k=2.0e4, m=3.0, x0=0.01, dt=2e-5, n_out=4000, rate=10_000.0):
     body = b.add_body("mass", FREE, mass=m, inertia=1.0, cg=(0.5, 0.0))
     cid = b.curve([(-1.0, -k), (0.0, 0.0), (1.0, k)])
     b.axial("spring", 0, body, (0.0, 0.0), (0.5, 0.0), cid)
-    t = b.tables()
+    t, inv, kind, e, st = _arrays(b)
     q = np.array(b.q0, dtype=float)
     q[body, 0] += x0
-    mass = np.array(b.masses, dtype=float)
-    inv = np.where(mass > 0, 1.0 / np.where(mass > 0, mass, 1.0), 0.0)
-    kind = np.array(b.kinds, dtype=np.int64)
     v = np.zeros_like(q)
     f = np.zeros_like(q)
-    e = np.zeros(4)
-    st = np.zeros(5, dtype=np.int64)
     nb = q.shape[0]
     ne = 1
     hq, hv, ha = (np.zeros((n_out, nb, 3)) for _ in range(3))
@@ -152,21 +156,16 @@ def test_spring_mass_period_and_amplitude_match_closed_form():
 def test_free_flight_conserves_energy():
     b = _builder()
     body = b.add_body("ball", FREE, mass=2.0, inertia=0.05, cg=(0.0, 0.0))
-    t = b.tables()
+    t, inv, kind, e, st = _arrays(b)
     q = np.array(b.q0, dtype=float)
-    mass = np.array(b.masses, dtype=float)
-    inv = np.where(mass > 0, 1.0 / np.where(mass > 0, mass, 1.0), 0.0)
-    kind = np.array(b.kinds, dtype=np.int64)
     v = np.zeros_like(q)
     v[body] = (3.0, 5.0, 12.0)
     f = np.zeros_like(q)
-    e = np.zeros(4)
-    st = np.zeros(5, dtype=np.int64)
     n = 3000
     hq, hv, ha = (np.zeros((n, 2, 3)) for _ in range(3))
     ho = np.zeros((n, 0, 6))
     he = np.zeros((n, 5))
-    g = -9.80665
+    g = -G0
     integ.initialize(q, v, f, inv, kind, t, 5e-5, e, 0.0, g, st, hq, hv, ha, ho, he)
     integ.advance(q, v, f, inv, kind, t, 5e-5, 2, e, np.zeros_like(q), np.zeros(n), np.full(n, g),
                   np.zeros(0, dtype=np.int64), np.zeros((n, 0, 3)), 1, np.array([True]), st,
@@ -237,9 +236,11 @@ def test_bushing_and_belt_forces_are_energy_gradients():
 
     for _ in range(5):
         q = q0.copy()
-        q[1:, :2] += RNG.normal(0, 0.003, (2, 2)) + np.array([[0.0, -0.004], [0.004, 0.0]])
+        # c pulled 14 mm along the strap (straight through a's point at q0): taut in every draw
+        q[1:, :2] += RNG.normal(0, 0.003, (2, 2)) + np.array([[0.0, -0.004], [0.01, -0.01]])
         q[1:, 2] += RNG.normal(0, 0.05, 2)
-        f, _ = _forces(b, q)
+        f, t = _forces(b, q)
+        assert t[34][0, 5] > 0.0   # the strap's tension (its output row), else it goes unchecked
         g = _num_grad(energy, q, (a, c))
         assert np.allclose(f[1:], -g[1:], rtol=1e-5, atol=2e-3)
 
@@ -258,16 +259,12 @@ def test_foam_quasi_static_force_matches_reference_and_unloads_with_hu():
         ref = fp["area"] * fp["qs_scale"] * curve_eval_py(xs, ys, comp / fp["thickness"])
         assert f[a, 1] == pytest.approx(ref, rel=1e-9)
     # slow load to 0.6 strain, then unload: below the loading curve, by the HU rule
-    t = b.tables()
-    mass = np.array(b.masses, dtype=float)
-    inv = np.where(mass > 0, 1.0 / np.where(mass > 0, mass, 1.0), 0.0)
-    kind = np.array(b.kinds, dtype=np.int64)
-    e = np.zeros(4)
-    st = np.zeros(5, dtype=np.int64)
+    t, inv, kind, e, st = _arrays(b)
     f = np.zeros_like(q)
     first = True
     unloading = []
-    for comp in np.concatenate([np.linspace(0, 0.018, 400), np.linspace(0.018, 0.006, 300)]):
+    path = np.concatenate([np.linspace(0, 0.018, 400), np.linspace(0.018, 0.006, 300)])
+    for comp in path:
         q[a, 1] = 0.1 - comp
         integ.compute_forces(q, f, inv, kind, t, 1.0, first, e, 0.0, 0.0, st)
         first = False
@@ -279,7 +276,17 @@ def test_foam_quasi_static_force_matches_reference_and_unloads_with_hu():
     ratio = w(eps) / w(0.6)
     ref = fp["area"] * sig0 * (1 - (1 - fp["hu"]) * (1 - ratio ** fp["shape"]))
     assert force == pytest.approx(ref, rel=2e-3)
-    assert e[0] > 0  # the cycle left energy in the foam (dissipated)
+    # internal energy = the work done on the foam along the path (trapezoids of the reference
+    # forces: loading curve up to 0.6, HU unloading below it), about 5x what the loading curve
+    # stores at the end strain: the loop kept the rest
+    h0, area = fp["thickness"], fp["area"] * fp["qs_scale"]
+    ref_f = [area * curve_eval_py(xs, ys, c / h0) for c in path[:400]]
+    wm = _curve_area_py(xs, ys, 0.6)
+    ref_f += [area * curve_eval_py(xs, ys, c / h0)
+              * (1 - (1 - fp["hu"]) * (1 - (_curve_area_py(xs, ys, c / h0) / wm) ** fp["shape"]))
+              for c in path[400:]]
+    ref_w = np.sum(0.5 * (np.array(ref_f[1:]) + ref_f[:-1]) * np.diff(path))
+    assert e[0] == pytest.approx(ref_w, rel=1e-6)
 
 
 def test_contact_penalty_and_elastic_slip_friction_reference():
@@ -287,14 +294,9 @@ def test_contact_penalty_and_elastic_slip_friction_reference():
     a = b.add_body("ball", FREE, mass=1.0, inertia=0.01, cg=(0.0, 0.05))
     b.p["back_contact"] = dict(b.p["back_contact"], friction=0.5, stiffness=1e5, damping=0.0, radius=0.06)
     b.contact("c", a, 0, (0.0, 0.05), "back_contact", (0.0, 0.0), (0.0, 1.0), k_t=1e5)
-    t = b.tables()
+    t, inv, kind, e, st = _arrays(b)
     q = np.array(b.q0, dtype=float)
-    mass = np.array(b.masses, dtype=float)
-    inv = np.where(mass > 0, 1.0 / np.where(mass > 0, mass, 1.0), 0.0)
-    kind = np.array(b.kinds, dtype=np.int64)
     f = np.zeros_like(q)
-    e = np.zeros(4)
-    st = np.zeros(5, dtype=np.int64)
     integ.compute_forces(q, f, inv, kind, t, 1e-4, True, e, 0.0, 0.0, st)
     assert f[a, 1] == pytest.approx(1e5 * 0.01)  # 10 mm penetration
     anchor = 0.0
@@ -307,7 +309,9 @@ def test_contact_penalty_and_elastic_slip_friction_reference():
             ft = math.copysign(500.0, ft)
             anchor = dx + ft / 1e5
         assert f[a, 0] == pytest.approx(ft, rel=1e-9, abs=1e-9)
-    assert e[2] > 0  # sliding dissipated energy
+    # contact work: the tangential spring stores 0.5 * 500 N * 5 mm while sticking, sliding the
+    # other 15 mm at 500 N dissipates 7.5 J (the penetration does not change)
+    assert e[2] == pytest.approx(0.5 * 500.0 * 0.005 + 500.0 * 0.015, rel=1e-9)
 
 
 def test_numba_cache_stamp_is_current():
