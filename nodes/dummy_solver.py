@@ -122,9 +122,7 @@ class DummySolver(LabNode):
         with the session's geometry."""
         if not self.marker_every or self.next_marker >= first + size:
             return
-        from thor_twin.solver.outputs import body_tracks
-
-        tracks = body_tracks(self.session.asm, self.session._blocks[-1][1])
+        tracks = self.session.last_block_tracks()
         while self.next_marker < first + size:
             k = self.next_marker
             bodies = {name: xzt[k - first] for name, xzt in tracks.items()}

@@ -99,14 +99,21 @@ def test_deterministic_and_streaming_is_bit_identical(vdt):
     spec = get_test("vdt_10g_40ms")
     t, ch = sled_input(spec, 10_000)
     sess = SolverSession(spec)
-    blocks = []
+    assert sess.last_block_tracks() == {}
+    blocks, tracks = [], []
     for a, n in ((0, 1), (1, 7), (8, 500), (508, 1492)):
         out = sess.step({k: v[a:a + n] for k, v in ch.items()})
         assert len(out["11LUSP0000THFOZ0"]) == n
         blocks.append(out)
+        tracks.append((a, n, sess.last_block_tracks()))
     streamed = sess.finish()
     for code in vdt.channels:
         assert np.array_equal(vdt.channels[code], streamed.channels[code]), code
+    # the solver node's markers: each block's body tracks are that slice of the whole run's
+    for a, n, block in tracks:
+        assert block.keys() == vdt.bodies.keys()
+        for body, xzt in block.items():
+            assert np.array_equal(xzt, vdt.bodies[body][a:a + n]), body
 
 
 def test_calibration_parameters_exposed():

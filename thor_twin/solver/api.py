@@ -404,6 +404,13 @@ class SolverSession:
                         "seed": self.seed, "rate": self.output_rate, "dt": self.dt})
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
+    def last_block_tracks(self) -> dict:
+        """Body tracks ``{body: (samples, 3) x, z, theta}`` of the block the last ``step`` solved
+        (what the solver node draws as markers); empty before the first step."""
+        if not self._blocks:
+            return {}
+        return body_tracks(self.asm, self._blocks[-1][1])
+
     def geometry(self) -> dict:
         from .geometry import describe
 
