@@ -385,11 +385,21 @@ SLED_ACC = ("10SLED000000ACX?", "10SLED000000ACY?", "10SLED000000ACZ?")
 NIJ_CFC = 600
 BRIC_CFC = 60
 SEAT_CFC = 60
+HIC_WINDOWS = {"HIC15": 0.015, "HIC36": 0.036}
+# The channels (match-key patterns) each criterion of injury_summary reads.
+CRITERION_CHANNELS = {"HIC15": HEAD_ACC, "HIC36": HEAD_ACC, "BrIC": HEAD_AV,
+                      "Nij": tuple(NECK_UP.values()), "BC": tuple(NECK_LO.values()),
+                      "lumbar_load": (LUMBAR_FZ,), "DRI": SLED_ACC, "Brinkley_beta": SLED_ACC}
+
+
+def pattern_key(pattern: str) -> str:
+    """The match key of a channel pattern (test-object type and filter class wildcarded)."""
+    return pattern[:10] + "??" + pattern[12:15] + "?"
 
 
 def _find(record, pattern):
     """The record's channel whose match key equals the pattern's (8 chars wildcards '?')."""
-    key = pattern[:10] + "??" + pattern[12:15] + "?"
+    key = pattern_key(pattern)
     hits = [c for c in record.channels.values() if c.parsed.match_key == key]
     if len(hits) > 1:
         raise ChannelError(f"test {record.name}: {pattern} matches several channels "
@@ -397,18 +407,33 @@ def _find(record, pattern):
     return hits[0] if hits else None
 
 
-def _filtered(record, channel, cfc, channel_map):
+def filtered_channel(record, channel, cfc=None, channel_map=None):
+    """A channel's values as the criteria read them: class ``cfc``, else the channel map's class
+    (by code, else by match key); a channel already filtered (letter A-D) is used as it is."""
+    from .channels import load_channel_map
     from .signals import cfc_filter
 
     if cfc is None:
-        spec = channel_map.by_code.get(channel.code) if channel_map is not None else None
+        cmap = channel_map if channel_map is not None else load_channel_map()
+        spec = cmap.by_code.get(channel.code)
         if spec is None:
             key = channel.parsed.match_key
-            spec = next((s for s in (channel_map or ()) if s.parsed.match_key == key), None)
+            spec = next((s for s in cmap if s.parsed.match_key == key), None)
         cfc = spec.cfc if spec is not None else None
     if channel.parsed.filter_class != "0" or cfc is None:
         return channel.values  # already filtered (filter letter), or no class to apply
     return cfc_filter(channel.values, record.dt, cfc, name=f"{record.name} {channel.code}")
+
+
+def head_resultant_g(record, channel_map=None):
+    """(head acceleration channels, their resultant in g, each filtered as the criteria read
+    it); the resultant is None with fewer than two components."""
+    present = [(c, filtered_channel(record, c, None, channel_map))
+               for c in (_find(record, p) for p in HEAD_ACC) if c is not None]
+    channels = [c for c, _ in present]
+    if len(present) >= 2 or (present and present[0][0].parsed.direction == "R"):
+        return channels, np.sqrt(sum(from_si(v, "g") ** 2 for _, v in present))
+    return channels, None
 
 
 def injury_summary(record, channel_map=None, dummy: str = "THOR") -> dict:
@@ -425,16 +450,14 @@ def injury_summary(record, channel_map=None, dummy: str = "THOR") -> dict:
 
     def get(pattern, cfc=None):
         ch = _find(record, pattern)
-        return (ch, _filtered(record, ch, cfc, cmap)) if ch is not None else (None, None)
+        return (ch, filtered_channel(record, ch, cfc, cmap)) if ch is not None else (None, None)
 
-    heads = [get(p) for p in HEAD_ACC]
-    present = [(c, v) for c, v in heads if c is not None]
-    if len(present) >= 2 or (present and present[0][0].parsed.direction == "R"):
-        acc_g = np.sqrt(sum(from_si(v, "g") ** 2 for _, v in present))
-        for name, w in (("HIC15", 0.015), ("HIC36", 0.036)):
+    heads, acc_g = head_resultant_g(record, cmap)
+    if acc_g is not None:
+        for name, w in HIC_WINDOWS.items():
             r = hic(t, acc_g, w)
             out[name] = {"value": r.value, "limit": 700.0 if w == 0.015 else 1000.0, "t1": r.t1, "t2": r.t2,
-                         "unit": "", "channels": [c.code for c, _ in present],
+                         "unit": "", "channels": [c.code for c in heads],
                          "source": "FMVSS 208 limits HIC15 700, HIC36 1000"}
     else:
         skipped["HIC"] = "needs at least two head acceleration components"

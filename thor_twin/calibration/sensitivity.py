@@ -101,28 +101,23 @@ class OutputModel:
         return compute_outputs(record, self.outputs)
 
 
-# Channels (main location, dimensions) each criterion of injury_summary reads.
-_CRITERION_CHANNELS = {"HIC15": ("HEAD", ("AC",)), "HIC36": ("HEAD", ("AC",)), "BrIC": ("HEAD", ("AV",)),
-                       "Nij": ("NECK", ("FO", "MO")), "BC": ("NECK", ("FO", "MO")),
-                       "lumbar_load": ("LUSP", ("FO",)), "DRI": ("SLED", ("AC",))}
-_HIC_WINDOWS = {"HIC15": 0.015, "HIC36": 0.036}
-
-
 def compute_outputs(record, outputs) -> dict[str, float]:
     """The named outputs of a TestRecord (see the module docstring).
 
     Criteria are those of :func:`thor_twin.injury.injury_summary` (same channels, same CFC
-    policy), computed on a copy of the record that holds only the channels they read, so that a
-    study asking for lumbar load does not pay for HIC and DRI; HIC15 / HIC36 alone use
-    :func:`thor_twin.injury.hic` for just the window asked for.
+    policy), computed on a copy of the record that holds only the channels they read
+    (``injury.CRITERION_CHANNELS``), so that a study asking for lumbar load does not pay for HIC
+    and DRI; HIC15 / HIC36 alone use :func:`thor_twin.injury.hic` for just the window asked for,
+    on :func:`thor_twin.injury.head_resultant_g`. A channel's peak is read after the same
+    filtering (:func:`thor_twin.injury.filtered_channel`).
     """
-    from ..channels import ChannelCode, load_channel_map
-    from ..signals import cfc_filter
+    from ..channels import load_channel_map
+    from ..injury import CRITERION_CHANNELS, HIC_WINDOWS, filtered_channel, pattern_key
 
     out: dict[str, float] = {}
     criteria = [o for o in outputs if ":" not in o]
-    hic_only = [o for o in criteria if o in _HIC_WINDOWS]
-    summary_needed = [o for o in criteria if o not in _HIC_WINDOWS]
+    hic_only = [o for o in criteria if o in HIC_WINDOWS]
+    summary_needed = [o for o in criteria if o not in HIC_WINDOWS]
     cmap = load_channel_map()
     if hic_only:
         out.update(_hic_outputs(record, hic_only, cmap))
@@ -130,9 +125,8 @@ def compute_outputs(record, outputs) -> dict[str, float]:
         from ..injury import injury_summary
         from ..testdata import TestRecord
 
-        wanted = {_CRITERION_CHANNELS[o] for o in summary_needed}
-        keep = {c: ch for c, ch in record.channels.items()
-                if any(ch.parsed.main_location == loc and ch.parsed.dimension in dims for loc, dims in wanted)}
+        wanted = {pattern_key(p) for o in summary_needed for p in CRITERION_CHANNELS[o]}
+        keep = {c: ch for c, ch in record.channels.items() if ch.parsed.match_key in wanted}
         summary = injury_summary(TestRecord(record.name, record.t, keep, record.metadata), channel_map=cmap)
         for name in summary_needed:
             if name not in summary:
@@ -150,12 +144,7 @@ def compute_outputs(record, outputs) -> dict[str, float]:
             from ..errors import ChannelError
 
             raise ChannelError(f"output {name}: test {record.name} has no channel {code}")
-        values = ch.values
-        if ch.parsed.filter_class == "0":
-            key = ChannelCode.parse(code).match_key
-            spec = next((s for s in cmap if s.parsed.match_key == key), None)
-            if spec is not None and spec.cfc:
-                values = cfc_filter(values, record.dt, spec.cfc)
+        values = filtered_channel(record, ch, None, cmap)
         out[name] = float(np.max(np.abs(values)) if kind == "peak" else
                           np.max(values) if kind == "max" else np.min(values))
     return {o: out[o] for o in outputs}
@@ -163,28 +152,14 @@ def compute_outputs(record, outputs) -> dict[str, float]:
 
 def _hic_outputs(record, names, cmap) -> dict[str, float]:
     """HIC over the requested windows on the resultant of the head accelerations, filtered as
-    injury_summary filters them (channel-map class unless the code says it is filtered)."""
-    from ..injury import hic
-    from ..signals import cfc_filter
-    from ..units import from_si
+    injury_summary filters them."""
+    from ..injury import HIC_WINDOWS, head_resultant_g, hic
 
-    heads = [ch for ch in record.channels.values()
-             if ch.parsed.main_location == "HEAD" and ch.parsed.fine_location_1 == "00"
-             and ch.parsed.dimension == "AC" and ch.parsed.direction in "XYZ"]
-    if len(heads) < 2:
+    _, acc_g = head_resultant_g(record, cmap)
+    if acc_g is None:
         raise ConfigError(f"output {names[0]} cannot be computed for test {record.name}: needs at least "
                           "two head acceleration components")
-    total = 0.0
-    for ch in heads:
-        v = ch.values
-        if ch.parsed.filter_class == "0":
-            spec = cmap.by_code.get(ch.code) or next(
-                (s for s in cmap if s.parsed.match_key == ch.parsed.match_key), None)
-            if spec is not None and spec.cfc:
-                v = cfc_filter(v, record.dt, spec.cfc, name=f"{record.name} {ch.code}")
-        total = total + from_si(v, "g") ** 2
-    acc_g = np.sqrt(total)
-    return {name: float(hic(record.t, acc_g, _HIC_WINDOWS[name]).value) for name in names}
+    return {name: float(hic(record.t, acc_g, HIC_WINDOWS[name]).value) for name in names}
 
 
 def _outputs_job(model: OutputModel, values: dict) -> dict:
