@@ -175,18 +175,17 @@ class SensorConfig:
             code = spec.parsed
             rng = np.random.default_rng([int(seed), zlib.crc32(spec.code.encode())])
             full_scale = p.get("full_scale", math.inf)
+            noise, bias_sd = p["noise_rms"], p["bias_sd"]
             if spec.sensor == "load_cell":
+                # the class values are of the force bridges (N); every bridge has the same noise
+                # and zeroing residual as a share of its own range (a moment bridge in N·m)
                 full_scale = _load_cell_scale(code)
+                share = full_scale / p["full_scale"]
+                noise, bias_sd = noise * share, bias_sd * share
             if spec.group == "input":  # sled accelerometer: ±100 g
                 full_scale = 100 * G0
-            noise, bias_sd = p["noise_rms"], p["bias_sd"]
             if spec.sensor == "film" and code.dimension == "AN":
                 noise = p["noise_rms_angle"]
-            if spec.sensor == "load_cell" and code.dimension == "MO":
-                # the class values are of the force bridges (N); a moment bridge has the same noise
-                # and zeroing residual as a share of its range (N·m), not the same number
-                share = LOAD_CELL_MOMENT_FS / LOAD_CELL_FORCE_FS
-                noise, bias_sd = noise * share, bias_sd * share
             bits = p.get("adc_bits")
             step = 2 * full_scale / 2 ** bits if bits and math.isfinite(full_scale) else 0.0
             channels[spec.code] = SensorModel(
