@@ -9,10 +9,12 @@
   range, total rating on the calibration tests and on a held-out pulse; wall time.
 - sobol: Sobol indices of 4 factors, N = 1024 (N·(4 + 2) = 6144 runs + nominal); wall time.
 - posture: the reference study's posture study (Latin hypercube, 20 configurations, head pitch
-  -5..+5 deg, thorax pitch 0..5 deg) on the spinal validation pulse and the drop tests; writes
-  the reports into docs/figures/calibration/ and the numbers into docs/CALIBRATION.md's table.
+  -5..+5 deg, thorax pitch 0..5 deg) on the spinal validation pulse and the drop tests; prints
+  the numbers (percent changes, R²) and, with --write-docs, writes the reports into
+  docs/figures/calibration/ (no doc table is written).
 
---write-docs replaces this benchmark's section of docs/BENCHMARKS.md (and the posture table).
+--write-docs replaces this benchmark's section of docs/BENCHMARKS.md (recovery and Sobol; the
+command line written there is the one that ran).
 """
 from __future__ import annotations
 
@@ -104,13 +106,14 @@ def write_benchmarks(results: dict) -> None:
     path = REPO / "docs" / "BENCHMARKS.md"
     text = path.read_text()
     stamp = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
+    niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
     lines = [SECTION, "", f"Measured {stamp} on {machine()}.",
-             "Command: `.venv/bin/python tests/benchmarks/bench_calibration.py --recovery --sobol --write-docs`.", ""]
+             f"Command: `{niced}.venv/bin/python tests/benchmarks/bench_calibration.py {' '.join(sys.argv[1:])}`.", ""]
     for r in results.get("recovery", []):
         lines += [f"**Parameter recovery** ({'lab sensor noise' if r['noise'] else 'ideal sensors'}; synthetic "
                   f"lab data made by the twin itself): CMA-ES, budget {r['budget']} evaluations "
-                  f"({r['evaluations']} used, {r['simulations']} simulations over "
-                  f"{len(r['calibration_tests'])} calibration tests), {r['where']}: "
+                  f"({r['evaluations']} used; about {r['simulations']} simulations, counted as evaluations × "
+                  f"{len(r['calibration_tests'])} calibration tests + the before/after ratings), {r['where']}: "
                   f"**{r['wall_s']:.1f} s** wall (target ≤ 120 s).", "",
                   "| parameter | true | found | error (% of range) |", "|---|---|---|---|"]
         for k, v in r["true"].items():

@@ -7,8 +7,9 @@
 2. the self-check: every catalog effect x 3 seeds + 5 null cases (``--quick``: 3 effects x 1 seed
    + 1 null case); hit rate, false attribution, median shrink, confusion matrix.
 
-Writes docs/figures/diagnosis/selfcheck.json and the "Gap diagnosis (issue 5)" section of
-docs/BENCHMARKS.md (only that section) unless --no-write. All data is synthetic lab data.
+Writes docs/figures/diagnosis/selfcheck.json, selfcheck.jsonl (one case per line as it ends,
+each marked synthetic) and the "Gap diagnosis (issue 5)" section of docs/BENCHMARKS.md (only
+that section) unless --no-write. All data is synthetic lab data.
 """
 from __future__ import annotations
 
@@ -78,8 +79,9 @@ def main(argv=None) -> int:
 
     date = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
     niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
+    given = " ".join(sys.argv[1:] if argv is None else argv)
     lines = [SECTION, "", f"{date}; {machine()}; `{niced}.venv/bin/python "
-             f"tests/benchmarks/bench_diagnosis.py{' --quick' if args.quick else ''}`. "
+             f"tests/benchmarks/bench_diagnosis.py{' ' + given if given else ''}`. "
              "All data synthetic (lab configurations of the twin), not validation against reality.", ""]
     if not args.skip_timing:
         wall, d, params = time_one(args.workers)
@@ -95,13 +97,16 @@ def main(argv=None) -> int:
     effects = ["neck_damping", "belt_slack", "helmet_mass"] if args.quick else None
     t0 = time.perf_counter()
 
-    log = REPO / "docs" / "figures" / "diagnosis" / ("selfcheck_quick.jsonl" if args.quick else "selfcheck.jsonl")
-    log.parent.mkdir(parents=True, exist_ok=True)
-    log.write_text("")
+    log = None
+    if not args.no_write:  # progressive record, so that a long run can be read while it goes
+        log = REPO / "docs" / "figures" / "diagnosis" / ("selfcheck_quick.jsonl" if args.quick else "selfcheck.jsonl")
+        log.parent.mkdir(parents=True, exist_ok=True)
+        log.write_text("")
 
     def show(case):
-        with log.open("a") as fh:  # progressive record, so that a long run can be read while it goes
-            fh.write(json.dumps(case.to_json()) + "\n")
+        if log is not None:
+            with log.open("a") as fh:
+                fh.write(json.dumps({"synthetic": True, **case.to_json()}) + "\n")
         oracle = f"{case.oracle_shrink * 100:.1f} %" if case.oracle_shrink is not None else "-"
         print(f"{case.truth:24s} seed {case.seed} (draw {case.draws}): named {case.predicted:34s} shrink "
               f"{case.shrink * 100:6.1f} % (true parameters {oracle}) best {case.best} "
