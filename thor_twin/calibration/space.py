@@ -184,20 +184,14 @@ class ParameterSpace:
 def solver_catalog() -> dict[str, CatalogEntry]:
     """Calibration parameters (first), the model file's other parameters, and effect
     parameters (``EFFECT.PARAM``) the solver knows, by dotted name."""
-    from ..solver import calibration_parameters
+    from ..solver import calibration_parameters, load_model
     from ..solver.effects import EFFECTS
 
     out: dict[str, CatalogEntry] = {}
     for name, spec in calibration_parameters().items():
         out[name] = _entry(name, "model", spec)
-    try:  # every other model parameter with a range (the model file's specs)
-        from ..solver import load_model
-
-        for name, spec in load_model().specs.items():
-            if hasattr(spec, "lo") and name not in out:
-                out[name] = _entry(name, "model", spec)
-    except (ImportError, AttributeError):
-        pass
+    for name, spec in load_model().specs.items():  # every other model parameter with a range
+        out.setdefault(name, _entry(name, "model", spec))
     for ename, effect in EFFECTS.items():
         for pname, spec in effect.params.items():
             name = f"{ename}.{pname}"
