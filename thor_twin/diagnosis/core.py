@@ -251,14 +251,13 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
 
         # -- screening
         t0 = time.perf_counter()
-        base_cost = float(campaign.map(_job, [("screen", {})], context=work, desc="screen baseline")[0])
         points, owners = [], []
         for ci, c in enumerate(cands):
             for p in _screen_points(c, screen_levels):
                 points.append(p)
                 owners.append(ci)
         costs = campaign.map(_job, [("screen", p) for p in points], context=work, desc="screen")
-        sims += (len(points) + 1) * len(calibration)
+        sims += len(points) * len(calibration)
         screen = {}
         for ci, p, cost in zip(owners, points, costs):
             if ci not in screen or cost < screen[ci][1]:
@@ -548,7 +547,3 @@ def _verdict(ranked, gap_before, floor, before_units, codes) -> Verdict:
            else f"improves in only {p * 100:.0f} % of bootstrap resamples (< {P_IMPROVE * 100:.0f} %)")
     return Verdict(None, False, gap_before, gap_before, 0.0, best.name,
                    f"no candidate beats the noise floor: best {best.name} — {why}", per_channel)
-
-
-def _finite(x) -> bool:
-    return x is not None and math.isfinite(float(x))
