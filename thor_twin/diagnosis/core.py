@@ -144,11 +144,11 @@ def _screen_cost(work: _Work, values: dict) -> float:
     costs = []
     for i, record in enumerate(work.cal.records):
         twin = work.cal.replay_one(values, i)
+        same_time = twin.t.size == record.t.size and np.allclose(twin.t, record.t)  # once per test
         for code in work.codes:
             ref = work.ref_cal[i][code]
             ch = twin.find(code)
-            y = np.interp(record.t, twin.t, ch.values) if ch.values.size != record.t.size or \
-                not np.allclose(twin.t, record.t) else ch.values
+            y = ch.values if same_time else np.interp(record.t, twin.t, ch.values)
             y = _filtered(y, record.dt, work.cfc[code])
             den = float(np.dot(ref, ref)) or 1e-300
             costs.append(float(np.dot(y - ref, y - ref)) / den)
