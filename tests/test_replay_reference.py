@@ -35,7 +35,11 @@ def test_report_shows_where(evaluation):
     worst = min(ev["rating"]["channels"], key=ev["rating"]["channels"].get)
     assert (out / f"channel_{worst}.png").stat().st_size > 10_000
     assert worst in index and "scores.png" in index
-    assert json.loads((out / "rating.json").read_text())["total"] == pytest.approx(ev["rating"]["total"])
+    data = json.loads((out / "rating.json").read_text())
+    assert data["total"] == pytest.approx(ev["rating"]["total"])
+    # the reference library is synthetic, and the report says so
+    assert data["synthetic"] == {"reference": True, "candidate": False}
+    assert "Synthetic data: " in index and "not validation against reality" in index
 
 
 def test_replay_script_prints_the_baseline_and_refuses_an_existing_report(tmp_path):

@@ -29,6 +29,7 @@ def test_report_folder(tmp_path):
     assert (out / "scores.png").read_bytes()[:4] == b"\x89PNG"
     data = json.loads((out / "rating.json").read_text())
     assert data["total"] == pytest.approx(rating.total)
+    assert data["synthetic"] == {"reference": True, "candidate": True} and "Synthetic data: test, twin" in html
     from thor_twin.errors import OutputError
     with pytest.raises(OutputError, match="refusing to overwrite"):
         write_rating_report(out, rating, ref, cand)

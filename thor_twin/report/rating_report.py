@@ -53,6 +53,10 @@ def write_rating_report(path, rating, reference, candidate, reference_injury=Non
     atomically; returns the folder."""
     path = Path(path)
     content = rating_report_dict(rating, reference_injury, candidate_injury, reference_source, candidate_source)
+    # the reference library and lab/self-check records say so in their metadata
+    synthetic = [r.name for r in (reference, candidate) if (r.metadata or {}).get("synthetic")]
+    content["synthetic"] = {"reference": bool((reference.metadata or {}).get("synthetic")),
+                            "candidate": bool((candidate.metadata or {}).get("synthetic"))}
     with atomic_dir(path, overwrite=overwrite) as tmp:
         (tmp / "rating.json").write_text(json.dumps(content, indent=1))
         labels = (f"test {reference.name}", f"twin {candidate.name}")
@@ -61,6 +65,9 @@ def write_rating_report(path, rating, reference, candidate, reference_injury=Non
                        tmp / "scores.png")
         parts = [html.paragraph(f"Reference: {reference.name} ({reference_source}); twin: {candidate.name} "
                                 f"({candidate_source}); metric {rating.metric}."),
+                 *([html.paragraph(f"Synthetic data: {', '.join(synthetic)} (metadata synthetic: true). "
+                                   "Agreement with synthetic data is not validation against reality.",
+                                   "note")] if synthetic else []),
                  html.heading("Total"),
                  html.table(["metric", "total", "channels", "unmatched reference channels"],
                             [[rating.metric, rating.total, len(rating.channels), ", ".join(rating.unmatched) or "-"]]),
