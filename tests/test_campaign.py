@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -166,3 +167,37 @@ def test_killed_campaign_resumes_and_no_entry_is_corrupt(tmp_path):
         hit, value = cache.get(job_key(j))
         assert hit, j
         assert value == damped_peak(CONTEXT, j)
+
+
+def test_edited_channel_map_is_a_cache_miss(tmp_path, monkeypatch):
+    """The channel map decides which channels are rated and their CFC classes: an edit to it
+    (in the folder that thor_twin.paths.config_dir chooses) must never be served from the cache."""
+    from thor_twin.calibration.campaign import simulation_hash
+
+    configs = tmp_path / "msg_configs"
+    shutil.copytree(REPO / "msg_configs", configs)
+    monkeypatch.setenv("THOR_TWIN_CONFIG_DIR", str(configs))
+    run = {"test": "hia_8g_100ms", "seed": 0}
+    keys = [config_hash(j) for j in JOBS]
+    sim_key = simulation_hash(run)
+    with Campaign(workers=1, cache=tmp_path / "cache") as c:
+        first = c.map(damped_peak, JOBS, context=CONTEXT, keys=keys)
+        assert c.computed == len(JOBS)
+    with Campaign(workers=1, cache=tmp_path / "cache") as c:  # nothing edited: all hits
+        c.map(damped_peak, JOBS, context=CONTEXT, keys=[config_hash(j) for j in JOBS])
+        assert c.computed == 0 and c.cache.hits == len(JOBS)
+    # the head accelerometers' CFC 1000 -> 180: same file size, so a stat stamp would miss it
+    cmap = configs / "channel_map.yaml"
+    text = cmap.read_text()
+    edited = text.replace("cfc: 1000", "cfc: 0180", 1)
+    assert edited != text and len(edited) == len(text)
+    cmap.write_text(edited)
+    assert simulation_hash(run) != sim_key
+    new_keys = [config_hash(j) for j in JOBS]
+    assert not set(new_keys) & set(keys)
+    with Campaign(workers=1, cache=tmp_path / "cache") as c:
+        again = c.map(damped_peak, JOBS, context=CONTEXT, keys=new_keys)
+        assert c.computed == len(JOBS) and c.cache.hits == 0  # every job a miss
+    assert again == first
+    cmap.write_text(text)  # restored: the old entries are found again
+    assert [config_hash(j) for j in JOBS] == keys

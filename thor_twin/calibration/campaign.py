@@ -65,8 +65,11 @@ def canonical_json(obj) -> str:
 
 
 def config_hash(obj) -> str:
-    """sha256 of the canonical JSON of a configuration, plus the model and code versions."""
-    payload = {"config": obj, "model": model_file_hash(), "code": code_version()}
+    """sha256 of the canonical JSON of a configuration, plus every other input that decides a
+    result: the model data files, the configuration folder (msg_configs/: the channel map
+    decides the rated channels and their CFC classes, the test matrix the pulses) and the code."""
+    payload = {"config": obj, "model": model_file_hash(), "configs": config_files_hash(),
+               "code": code_version()}
     return hashlib.sha256(canonical_json(payload).encode()).hexdigest()
 
 
@@ -93,6 +96,22 @@ def model_file_hash() -> str:
         if path.suffix in (".yaml", ".yml", ".toml"):
             h.update(path.name.encode())
             h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def config_files_hash() -> str:
+    """sha256 of every file in the configuration folder that :func:`thor_twin.paths.config_dir`
+    chooses now ($THOR_TWIN_CONFIG_DIR or msg_configs/). Read on every call, not memoised: the
+    folder may be edited between two calls in one process (an edited channel map must be a cache
+    miss at once; an mtime stamp can miss an edit that keeps the size), and the ~35 kB of YAML
+    hash in about 1 ms (measured on the 2-core dev machine), against seconds per simulation."""
+    from ..paths import config_dir
+
+    folder = config_dir()
+    h = hashlib.sha256()
+    for path in sorted(p for p in folder.iterdir() if p.is_file() and not p.name.startswith(".")):
+        h.update(path.name.encode() + b"\0")
+        h.update(hashlib.sha256(path.read_bytes()).digest())
     return h.hexdigest()
 
 
