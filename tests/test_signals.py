@@ -32,6 +32,53 @@ def test_equals_crashmetrics(cfc):
     assert ours.shape == x.shape
 
 
+def _filtfilt_oracle(x, dt, cfc, method, n_pad):
+    """SAE J211-1 Appendix C as scipy states it: the 2-pole stage (b = a0, a1, a2; a = 1, -b1, -b2)
+    run by scipy.signal.filtfilt. J211's inverted-mirror padding 2 x[0] - x[k] is filtfilt's
+    padtype='odd' with padlen = the padding length, and filtfilt starts each pass from
+    lfilter_zi times the pass's first sample, the steady state J211 asks for."""
+    signal = pytest.importorskip("scipy.signal")
+    a0, a1, a2, b1, b2 = cfc_coefficients(dt, cfc, method)
+    if n_pad == 0:
+        return signal.filtfilt([a0, a1, a2], [1.0, -b1, -b2], x, padtype=None)
+    return signal.filtfilt([a0, a1, a2], [1.0, -b1, -b2], x, padtype="odd", padlen=n_pad)
+
+
+@pytest.mark.parametrize("method", ["SAE-J211", "ISO-6487"])
+@pytest.mark.parametrize("cfc", [60, 108, 180, 600, 1000])
+def test_equals_scipy_filtfilt_of_appendix_c_filter(cfc, method):
+    """Exact oracle (crashmetrics only agrees within 1 % at the ends): every sample, ends
+    included, equal to filtfilt to 1e-12 relative to the signal's peak."""
+    signal = pytest.importorskip("scipy.signal")
+    t, x = _pulse(cfc, n=3000)
+    x = x - 7.0 + 3.0 * np.sin(2 * np.pi * 5 * t)  # crosses zero; end slopes non-zero
+    n_pad = 100  # the default 10 ms at 10 kHz
+    ours = cfc_filter(x, DT, cfc, method)
+    oracle = _filtfilt_oracle(x, DT, cfc, method, n_pad)
+    peak = np.max(np.abs(oracle))
+    np.testing.assert_allclose(ours, oracle, rtol=1e-12, atol=1e-12 * peak)
+    # the same filter on a signal we pad ourselves, filtfilt adding no padding of its own
+    a0, a1, a2, b1, b2 = cfc_coefficients(DT, cfc, method)
+    padded = np.concatenate([2 * x[0] - x[n_pad:0:-1], x, 2 * x[-1] - x[-2:-n_pad - 2:-1]])
+    inner = signal.filtfilt([a0, a1, a2], [1.0, -b1, -b2], padded, padtype=None)[n_pad:n_pad + x.size]
+    np.testing.assert_allclose(ours, inner, rtol=1e-12, atol=1e-12 * peak)
+    # the oracle can tell padding apart: filtfilt's default (padlen 6) differs at the ends
+    default = signal.filtfilt([a0, a1, a2], [1.0, -b1, -b2], x)
+    assert np.max(np.abs(default - ours)) > 1e-6 * peak
+
+
+def test_equals_filtfilt_with_other_padding_and_short_records():
+    x = _pulse(5, n=3000)[1]
+    for pad_s, n_pad in ((0.0, 0), (0.003, 30), (0.05, 500)):
+        oracle = _filtfilt_oracle(x, DT, 180, "SAE-J211", n_pad)
+        np.testing.assert_allclose(cfc_filter(x, DT, 180, pad_s=pad_s), oracle, rtol=1e-12,
+                                   atol=1e-12 * np.max(np.abs(oracle)))
+    short = x[:40]  # shorter than 10 ms: padded by n - 1 samples, the most filtfilt allows
+    oracle = _filtfilt_oracle(short, DT, 600, "SAE-J211", short.size - 1)
+    np.testing.assert_allclose(cfc_filter(short, DT, 600), oracle, rtol=1e-12,
+                               atol=1e-12 * np.max(np.abs(oracle)))
+
+
 def test_kernel_equals_plain_python():
     _, x = _pulse(3, n=600)
     for method in ("SAE-J211", "ISO-6487"):

@@ -18,6 +18,11 @@ minimum J211 recommends) of an inverted mirror image about the end point (``2 x[
 which keeps the end value and slope continuous; each pass starts from the steady state of its
 first input sample (all four delay values equal to it: the filter has unit DC gain), so a constant
 signal passes unchanged. The padding is removed afterwards: the output has the input's length.
+
+This is exactly ``scipy.signal.filtfilt(b, a, x, padtype="odd", padlen=n_pad)`` with
+``b = (a0, a1, a2)``, ``a = (1, -b1, -b2)``: scipy's odd extension is the inverted mirror above and
+its start values (``lfilter_zi`` times the first sample of each pass) are the steady state.
+tests/test_signals.py checks every sample, ends included, against it to 1e-12 of the peak.
 """
 from __future__ import annotations
 
