@@ -148,6 +148,10 @@ parts:
     cable_offset: {value: 0.025, unit: m, range: [0.01, 0.05], source: 'ASSUMED: cables 25 mm anterior / posterior of the neck axis'}
     cable_damping: {value: 20.0, unit: N*s/m, range: [0.0, 2000.0], source: 'ASSUMED'}
     cable_friction: {value: 0.6, unit: '1', range: [0.0, 1.2], calibration: true, source: 'PUTNAM: cable-plate friction calibrated 0.6 -> 0.99; nominal the pre-calibration 0.6 (capstan friction in the vertebral guides)'}
+    puck_bending_curve: {value: [], unit: 'rad, N*m', source: 'empty: linear elastic pucks of puck_bending_stiffness'}
+    puck_unloading_curve: {value: [], unit: 'rad, N*m', source: 'empty: no puck hysteresis'}
+    puck_unloading_scale: {value: 1.0, unit: '1', range: [0.2, 5.0], source: 'unloading curve force scale (MAT_SPRING_GENERAL_NONLINEAR style); 1 with no unloading curve'}
+    cable_unloading_curve: {value: [], unit: 'm, N', source: 'empty: elastic cable springs'}
   neck_lower_load_cell:
     kind: mount
     stiffness: {value: 2.0e7, unit: N/m, range: [1.0e6, 1.0e8], source: 'ASSUMED: stiff load-cell mount (neck bracket)'}

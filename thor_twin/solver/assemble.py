@@ -104,6 +104,14 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
     nk = p["neck"]
     chain = ["neck_base", "neck_disc_1", "neck_disc_2", "neck_disc_3", "neck_top"]
     sc = nk["puck_stiffness_scale"]
+    # butyl pucks: a (flexion angle, moment) loading curve with a separate unloading curve
+    # (hysteresis, energy the rubber does not give back) when the model file gives them;
+    # empty curves keep the linear elastic puck of stiffness puck_bending_stiffness
+    puck_load = puck_unload = -1
+    if nk["puck_bending_curve"]:
+        puck_load = bld.curve(flexion_curve_to_internal(nk["puck_bending_curve"]))
+        if nk["puck_unloading_curve"]:
+            puck_unload = bld.curve(flexion_curve_to_internal(nk["puck_unloading_curve"]))
     extra_zeta = effects.get("neck_damping", {}).get("puck_damping_ratio", 0.0)
     for i in range(4):
         na, nb_ = chain[i], chain[i + 1]
@@ -117,7 +125,8 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
         c_b = 2 * zeta * math.sqrt(kb * sc * ib)
         c_sh = 2 * zeta * math.sqrt(kb * nk["puck_shear_factor"] * sc * ib)
         bld.beam(f"neck_puck_{i + 1}", b[na], b[nb_], pa, pb, kax, kax, kb,
-                 kb * nk["puck_shear_factor"], c_ax, c_b, c_sh, scale=sc)
+                 kb * nk["puck_shear_factor"], c_ax, c_b, c_sh, load=puck_load, unload=puck_unload,
+                 unload_scale=nk["puck_unloading_scale"], scale=sc)
     oc = p["oc_joint"]
     ocp = bld.pt("oc_joint")
     kp = oc["pin_stiffness"]
@@ -136,13 +145,20 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
     front = np.array([axis[1], -axis[0]])  # anterior normal of the neck axis
     off = nk["cable_offset"]
     cable_curve = bld.curve(nk["cable_curve"])
+    # spring-cable assemblies: separate unloading curve when given (empty: elastic)
+    cable_unload = bld.curve(nk["cable_unloading_curve"]) if nk["cable_unloading_curve"] else -1
     stop_len = max(x for x, _ in nk["cable_curve"])
     for side, sgn, tower in (("front", 1.0, "head_spring_front"), ("rear", -1.0, "head_spring_rear")):
         path = [(b[n], tuple(np.add(p[n]["cg"], sgn * off * front))) for n in chain[:-1]]
         path.append((b["head"], bld.pt(tower)))
         bld.belt(f"neck_spring_{side}", path, 0.0, nk["cable_damping"], load=cable_curve,
-                 unload=-1, wrap_friction=nk["cable_friction"], pretension=nk["cable_preload"],
+                 unload=cable_unload, wrap_friction=nk["cable_friction"], pretension=nk["cable_preload"],
                  meta={"cable": side, "stop_length": stop_len})
+    if rig == "nbdl" and model.rigs.get("nbdl", {}).get("chin_chest_contact"):
+        # the head-neck rig's (prescribed) thorax carries the upper chest the chin meets in deep
+        # flexion, as on the seated rigs; switched on in the model file (rigs.nbdl)
+        bld.contact("chin_chest", b["head"], b["thorax"], bld.pt("chin"), "chin_contact",
+                    bld.pt("upper_chest"), (0.0, 1.0))
     if not seated:
         return _finish(bld, rig, seated)
 
