@@ -38,9 +38,11 @@ def test_gif_and_html(twin_bag, tmp_path, capsys):
     assert "http://" not in html.replace("http://www.w3.org/2000/svg", "")  # no network
     data = json.loads(re.search(r'id="anim-data">(.*?)</script>', html, re.S).group(1))
     assert len(data["t_ms"]) == 7 and data["channel"]["label"] == "11CHST0000THACX0"
-    for name in ("head", "thorax", "pelvis", "thighs", "legs"):
+    for name in ("head", "neck", "thorax", "pelvis", "thighs", "legs.shank", "legs.foot", "arms.hand"):
         assert len(data["segments"][name]) == 7
-    assert {"belt_shoulder", "belt_lap"} <= set(data["belts"]) and len(data["seat"]) == 3
+    assert {"belt_shoulder", "belt_lap"} <= set(data["belts"])
+    assert {"seat_pan", "seat_back", "foot_rest", "sled_base"} <= set(data["rig"])
+    assert {"oc", "shoulder", "hip", "knee"} <= set(data["joints"]) and len(data["joints"]["knee"]) == 7
     assert data["replay_deviation"] == pytest.approx(0.0, abs=1e-9)   # a twin bag replays exactly
     # existing output refused
     assert main(["animate", str(twin_bag), "--out", str(gif)]) == 2

@@ -43,22 +43,65 @@ def _head_local(sim):
     return np.asarray(sim.geometry["segments"]["head"]["outline"])
 
 
+def _inside(poly, p, tol=1e-9):
+    """p inside the counter-clockwise convex polygon poly (every edge has p on its left)."""
+    e = np.roll(poly, -1, axis=0) - poly
+    w = p - poly
+    return bool(np.all(e[:, 0] * w[:, 1] - e[:, 1] * w[:, 0] >= -tol))
+
+
+# joint -> the shapes it joins (the limbs stay joined at their joint points in every frame)
+JOINED = {"oc": ("head", "neck"), "shoulder": ("thorax", "arms.upper_arm"), "elbow": ("arms.upper_arm", "arms.forearm"),
+          "hip": ("pelvis", "thighs"), "knee": ("thighs", "legs.shank"), "ankle": ("legs.shank", "legs.foot")}
+
+
 @pytest.mark.parametrize("case", list(CASES))
-def test_head_sits_on_the_neck(runs, case):
+def test_head_sits_on_the_neck_and_limbs_join_at_their_joints(runs, case):
     sim = runs[case]
     d = drawing(sim.geometry, sim.bodies)
-    head, neck, thorax = d["segments"]["head"], d["neck"], d["segments"]["thorax"]
+    head, neck = d["segments"]["head"], d["neck"]
     for k in (0, -1):
-        # the head outline is around the head's body position (the old drawing put it 4.4 cm
-        # off on the nbdl rig and 10.6 cm on the seated rigs)
+        # the head's silhouette is around the head's body position (the drawing before the
+        # silhouette put it 4.4 cm off on the nbdl rig and 10.6 cm on the seated rigs)
         gap = np.hypot(*(_area_centroid(head[k]) - sim.bodies["head"][k, :2]))
-        assert gap < 0.035, f"{case}, frame {k}: head outline centroid {gap * 100:.1f} cm from the head CG"
-        # the neck line ends on the head outline's OC vertex and starts on the thorax outline's
-        # lower neck mount vertex (bodies joined by stiff pins: < 2 mm)
-        assert np.hypot(*(neck[k, -1] - head[k, 0])) < 0.002, case
-        assert np.hypot(*(neck[k, 0] - thorax[k, 0])) < 0.002, case
+        assert gap < 0.035, f"{case}, frame {k}: head centroid {gap * 100:.1f} cm from the head CG"
+        # the neck line ends on the OC joint, inside the head (bodies joined by stiff pins: < 2 mm)
+        assert np.hypot(*(neck[k, -1] - d["joints"]["oc"][k])) < 0.002, case
+        assert _inside(head[k], neck[k, -1]), case
+        if "thorax" in d["segments"]:   # the neck starts inside the torso, at its mount
+            assert _inside(d["segments"]["thorax"][k], neck[k, 0]), case
+        for joint, shapes in JOINED.items():
+            for shape in shapes:
+                if shape in d["segments"] and shape != "neck" and joint in d["joints"]:
+                    assert _inside(d["segments"][shape][k], d["joints"][joint][k], tol=1e-4), \
+                        f"{case}, frame {k}: {joint} joint outside {shape}"
     # the neck line passes through the neck bodies bottom to top (7 points: mount, 5 bodies, OC)
     assert neck.shape[1] == 7 and np.all(np.diff(neck[0, :, 1]) > 0), f"{case}: {neck[0]}"
+
+
+def test_seated_dummy_to_scale_in_its_seat(runs):
+    """The seated silhouette: head top about the THOR-50M seated height (0.91 m) above the seat
+    pan, the pelvis on the pan, the feet on the foot rest, the back against the seat back."""
+    sim = runs["seated hia"]
+    geo = sim.geometry
+    d = drawing(geo, {n: v[:1] for n, v in sim.bodies.items()})
+    seg, rig = d["segments"], d["rig"]
+    pan_z = geo["seat"]["seat_pan_z"]
+    seated_height = seg["head"][0, :, 1].max() - pan_z
+    assert 0.85 < seated_height < 0.95, seated_height
+    assert abs(seg["pelvis"][0, :, 1].min() - pan_z) < 0.01
+    foot_rest_top = rig["foot_rest"][:, 1].max()
+    assert abs(seg["legs.foot"][0, :, 1].min() - foot_rest_top) < 0.01
+    assert {"seat_pan", "seat_back", "foot_rest", "sled_base"} <= set(rig)
+    # every shape is a closed convex outline of a sensible size (m^2)
+    for name, poly in seg.items():
+        if name != "neck":
+            assert 3e-4 < _signed_area(poly[0]) < 0.1, name   # counter-clockwise
+
+
+def _signed_area(poly):
+    x, z = poly[:, 0], poly[:, 1]
+    return 0.5 * float((x * np.roll(z, -1) - np.roll(x, -1) * z).sum())
 
 
 def test_outlines_are_rigid_in_their_body_on_every_rig(runs):

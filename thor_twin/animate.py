@@ -27,13 +27,15 @@ DEFAULT_CHANNEL = "11HEAD0000THACX0"
 DEFAULT_FRAMES = 80
 DEFAULT_FPS = 20
 FORMATS = (".gif", ".mp4", ".html")
-SEGMENT_COLORS = {"head": "#f4c27a", "thorax": "#9ecae1", "sternum": "#6baed6", "lumbar": "#c6dbef",
-                  "pelvis": "#a1d99b", "thighs": "#fdae6b", "legs": "#fdd0a2", "arms": "#bcbddc"}
-BELT_COLOR = "#8b0000"
-SEAT_COLOR = "#555555"
-# The seat as drawn (m, sled frame): pan length forward of the back line, back height.
-SEAT_PAN_LENGTH = 0.45
-SEAT_BACK_HEIGHT = 0.75
+BELT_WIDTH_PX = 3.0
+JOINT_RADIUS_M = 0.012
+
+
+def segment_color(name: str) -> str:
+    """Fill colour of a drawn shape (``body`` or ``body.part``), from the drawing's palette."""
+    from .solver.geometry import PALETTE
+
+    return PALETTE.get(name.split(".")[0], "#dddddd")
 
 
 @dataclass
@@ -43,10 +45,12 @@ class Animation:
     name: str
     rig: str
     t: np.ndarray                      # frame times (s)
-    segments: dict                     # name -> (frames, points, 2) closed outline, world (m)
+    segments: dict                     # name -> (frames, points, 2) closed outline, world (m),
+                                       # back to front (geometry.DRAW_ORDER), the neck tube included
     neck: np.ndarray                   # (frames, points, 2) polyline through the neck bodies
     belts: dict                        # name -> (frames, points, 2), neck cables left out
-    seat: list                         # static polylines [[(x, z), ...], ...]
+    rig_shapes: dict                   # name -> (points, 2) static seat and sled frame polygons
+    joints: dict                       # name -> (frames, 2) joint points
     pulse: dict                        # {"t", "y", "label", "unit"} the rig input
     channel: dict                      # {"t", "y", "label", "unit", "code"} the chosen channel
     source: str = "re-simulated"
@@ -64,19 +68,10 @@ class Animation:
 
     def bounds(self, margin: float = 0.06):
         pts = [a.reshape(-1, 2) for a in self.segments.values()] + [self.neck.reshape(-1, 2)]
-        pts += [np.asarray(p, dtype=float) for p in self.seat]
+        pts += [np.asarray(p, dtype=float).reshape(-1, 2) for p in self.rig_shapes.values()]
         allp = np.concatenate(pts)
         lo, hi = allp.min(axis=0) - margin, allp.max(axis=0) + margin
         return float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])
-
-
-def _seat_lines(seat: dict) -> list:
-    if not seat:
-        return []
-    bx, pz, fz = seat["seat_back_x"], seat["seat_pan_z"], seat["floor_z"]
-    return [[(bx, pz), (bx + SEAT_PAN_LENGTH, pz)],
-            [(bx, pz), (bx - 0.08, pz + SEAT_BACK_HEIGHT)],
-            [(bx - 0.15, fz), (bx + SEAT_PAN_LENGTH + 0.5, fz)]]
 
 
 def _display(values, unit):
@@ -134,8 +129,8 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
         scale = float(np.max(np.abs(ch.values))) or 1.0
         deviation = float(np.max(np.abs(sim.channels[twin] - ch.values)) / scale)
     return Animation(record.name, spec.rig, t_sim[idx], drawn["segments"], drawn["neck"], belts,
-                     _seat_lines(geo["seat"]),
-                     _pulse_of(record), {"t": record.t, "y": y, "label": ch.code, "unit": unit, "code": ch.code},
+                     drawn["rig"], drawn["joints"],
+                     pulse=_pulse_of(record), channel={"t": record.t, "y": y, "label": ch.code, "unit": unit, "code": ch.code},
                      replay_deviation=deviation,
                      metadata={"test": spec.name, "source": meta.get("source"), "synthetic": meta.get("synthetic"),
                                "lab": lab, "seed": seed, "effects": meta.get("effects"),
@@ -147,7 +142,7 @@ class _Painter:
     """One matplotlib figure whose artists are moved frame by frame (Agg, no pyplot)."""
 
     def __init__(self, anim: Animation, width_px: int = 720, height_px: int = 360):
-        from matplotlib.patches import Polygon
+        from matplotlib.patches import Circle, Polygon
 
         from .report.plots import TEST_COLOR, new_figure
 
@@ -162,17 +157,21 @@ class _Painter:
         ax.set_xticks([])
         ax.set_yticks([])
         ax.set_title(f"{anim.title}, sagittal view", fontsize=8)
-        for line in anim.seat:
-            p = np.asarray(line)
-            ax.plot(p[:, 0], p[:, 1], color=SEAT_COLOR, lw=3, solid_capstyle="round")
+        for name, poly in anim.rig_shapes.items():   # seat and sled frame, static
+            ax.add_patch(Polygon(poly, closed=True, fc=segment_color("seat" if name.startswith(("seat", "foot"))
+                                                                      else "sled"), ec="#333", lw=0.6))
         self.anim = anim
         self.polys = {}
-        for name, pts in anim.segments.items():
-            poly = Polygon(pts[0], closed=True, fc=SEGMENT_COLORS.get(name, "#dddddd"), ec="#333", lw=0.8)
+        for name, pts in anim.segments.items():   # back to front
+            poly = Polygon(pts[0], closed=True, fc=segment_color(name), ec="#333", lw=0.7, joinstyle="round")
             ax.add_patch(poly)
             self.polys[name] = poly
-        (self.neck,) = ax.plot(*anim.neck[0].T, color="#444", lw=4, solid_capstyle="round")
-        self.belts = {n: ax.plot(*b[0].T, color=BELT_COLOR, lw=1.6)[0] for n, b in anim.belts.items()}
+        self.belts = {n: ax.plot(*b[0].T, color=segment_color("belt"), lw=BELT_WIDTH_PX, solid_capstyle="round")[0]
+                      for n, b in anim.belts.items()}
+        self.joints = {n: Circle(tuple(p[0]), JOINT_RADIUS_M, fc=segment_color("joint"), ec="none", zorder=5)
+                       for n, p in anim.joints.items()}
+        for c in self.joints.values():
+            ax.add_patch(c)
         self.clock = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=9)
         self.cursors = []
         for row, series in enumerate((anim.pulse, anim.channel)):
@@ -189,9 +188,10 @@ class _Painter:
         a = self.anim
         for name, poly in self.polys.items():
             poly.set_xy(a.segments[name][i])
-        self.neck.set_data(*a.neck[i].T)
         for n, line in self.belts.items():
             line.set_data(*a.belts[n][i].T)
+        for n, c in self.joints.items():
+            c.center = tuple(a.joints[n][i])
         for c in self.cursors:
             c.set_xdata([a.t[i] * 1e3] * 2)
         self.clock.set_text(f"t = {a.t[i] * 1e3:6.1f} ms")
@@ -239,7 +239,7 @@ def _r(a, nd=4):
 
 def animation_json(anim: Animation, fps: float, max_series_points: int = 600) -> dict:
     """The data the HTML player draws: frame times, segment outlines, neck, belts (m), seat,
-    and the two time histories (decimated to ``max_series_points``)."""
+    joints, seat and sled frame, and the two time histories (decimated to ``max_series_points``)."""
     def series(s):
         t = np.asarray(s["t"])
         step = max(1, int(np.ceil(t.size / max_series_points)))
@@ -248,10 +248,13 @@ def animation_json(anim: Animation, fps: float, max_series_points: int = 600) ->
 
     return {"name": anim.name, "rig": anim.rig, "fps": fps, "t_ms": _r(anim.t * 1e3, 2),
             "bounds": anim.bounds(), "frame": "sled frame, x forward, z up (m)",
-            "colors": {n: SEGMENT_COLORS.get(n, "#dddddd") for n in anim.segments},
+            "colors": {n: segment_color(n) for n in list(anim.segments) + ["belt", "joint", "seat", "sled"]},
             "segments": {n: _r(v) for n, v in anim.segments.items()}, "neck": _r(anim.neck),
             "belts": {n: _r(v) for n, v in anim.belts.items()},
-            "seat": [_r(p) for p in anim.seat], "pulse": series(anim.pulse), "channel": series(anim.channel),
+            "joints": {n: _r(v) for n, v in anim.joints.items()}, "joint_radius": JOINT_RADIUS_M,
+            "rig": {n: {"points": _r(p), "color": segment_color("seat" if n.startswith(("seat", "foot")) else "sled")}
+                    for n, p in anim.rig_shapes.items()},
+            "pulse": series(anim.pulse), "channel": series(anim.channel),
             "source": anim.metadata.get("tracks"), "replay_deviation": anim.replay_deviation}
 
 
@@ -268,12 +271,13 @@ function el(tag, attrs, parent) {
 }
 const pts = a => a.map(p => `${p[0]},${-p[1]}`).join(' ');
 const sw = (x1 - x0) / 300;
-for (const line of D.seat) el('polyline', {points: pts(line), fill: 'none', stroke: '#555', 'stroke-width': 3 * sw, 'stroke-linecap': 'round'});
+for (const n in D.rig) el('polygon', {points: pts(D.rig[n].points), fill: D.rig[n].color, stroke: '#333', 'stroke-width': 0.6 * sw});
 const polys = {};
-for (const n in D.segments) polys[n] = el('polygon', {fill: D.colors[n], stroke: '#333', 'stroke-width': 0.8 * sw});
-const neck = el('polyline', {fill: 'none', stroke: '#444', 'stroke-width': 4 * sw, 'stroke-linecap': 'round'});
+for (const n in D.segments) polys[n] = el('polygon', {fill: D.colors[n], stroke: '#333', 'stroke-width': 0.7 * sw, 'stroke-linejoin': 'round'});
 const belts = {};
-for (const n in D.belts) belts[n] = el('polyline', {fill: 'none', stroke: '#8b0000', 'stroke-width': 1.6 * sw});
+for (const n in D.belts) belts[n] = el('polyline', {fill: 'none', stroke: D.colors.belt, 'stroke-width': 3 * sw, 'stroke-linecap': 'round'});
+const joints = {};
+for (const n in D.joints) joints[n] = el('circle', {r: D.joint_radius, fill: D.colors.joint});
 function chart(svgId, s) {
   const svg = document.getElementById(svgId), W = 400, H = 150, m = 30;
   const t0 = s.t_ms[0], t1 = s.t_ms[s.t_ms.length - 1];
@@ -291,8 +295,8 @@ const slider = document.getElementById('slider'), clock = document.getElementByI
 slider.max = D.t_ms.length - 1;
 function show(i) {
   for (const n in polys) polys[n].setAttribute('points', pts(D.segments[n][i]));
-  neck.setAttribute('points', pts(D.neck[i]));
   for (const n in belts) belts[n].setAttribute('points', pts(D.belts[n][i]));
+  for (const n in joints) { joints[n].setAttribute('cx', D.joints[n][i][0]); joints[n].setAttribute('cy', -D.joints[n][i][1]); }
   for (const c of cursors) c(D.t_ms[i]);
   clock.textContent = `t = ${D.t_ms[i].toFixed(1)} ms (frame ${i + 1} / ${D.t_ms.length})`;
   slider.value = i;
