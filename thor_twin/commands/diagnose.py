@@ -23,7 +23,14 @@ def _register_diagnose(sub) -> None:
     p.add_argument("--calibration", nargs="+", metavar="BAG", help="tests the candidates are fitted on")
     p.add_argument("--validation", nargs="+", metavar="BAG", help="tests the candidates are scored on")
     p.add_argument("--candidates", nargs="+", metavar="NAME", default=["all"],
-                   help="effects of the catalog and/or calibration:<parameter>, or 'all' (default)")
+                   help="effects of the catalog, calibration:<parameter>, model:<part>.<parameter>, or "
+                        "'all' (default: the whole open world)")
+    p.add_argument("--exclude", nargs="+", metavar="NAME", default=None,
+                   help="drop candidates by name, by model part (every candidate acting on it), by family "
+                        "(model:*, calibration:*, effect:*) or by glob pattern (model:neck.*)")
+    p.add_argument("--max-steps", type=int, default=None, metavar="N",
+                   help="stepwise search: add up to N candidates, each refitted jointly with those "
+                        "before it, while it beats the noise floor (default 3)")
     p.add_argument("--metric", choices=("iso18571", "cora"), default="iso18571")
     p.add_argument("--channels", nargs="+", metavar="CODE", help="rate only these channels")
     p.add_argument("--json", metavar="PATH", help="write the diagnosis (or self-check) JSON here")
@@ -40,6 +47,10 @@ def _register_diagnose(sub) -> None:
     p.add_argument("--seeds", type=int, default=3, help="self-check: seeds per effect (default 3)")
     p.add_argument("--null-cases", type=int, default=5,
                    help="self-check: cases with no effect (default 5)")
+    p.add_argument("--classes", nargs="+", metavar="CLASS", choices=("a", "b", "c", "d", "e"), default=None,
+                   help="self-check classes: a single effects, b two effects at once, c leave-one-out (the "
+                        "effect withheld from the candidates too), d model-part perturbations, e nulls "
+                        "(default: a and e, the issue-5 self-check)")
     p.add_argument("--min-signature-gap", type=float, default=None, metavar="GAP",
                    help="self-check: redraw effect parameters whose own signature gap (ideal twin with "
                         "vs without the effect) is below GAP (default 0.01; 0 keeps every draw)")
@@ -59,6 +70,8 @@ def run(args) -> int:
         raise ConfigError("--effects belongs to --self-check; use --candidates to choose candidates")
     if args.min_signature_gap is not None:
         raise ConfigError("--min-signature-gap belongs to --self-check")
+    if args.classes:
+        raise ConfigError("--classes belongs to --self-check")
     return _run_diagnose(args)
 
 
@@ -82,17 +95,42 @@ def _check_outputs(args):
             raise OutputError(f"{path} exists; refusing to overwrite it (choose another path or pass --overwrite)")
 
 
+def _max_steps(args) -> int:
+    from ..diagnosis.core import MAX_STEPS
+    from ..errors import ConfigError
+
+    n = MAX_STEPS if args.max_steps is None else args.max_steps
+    if n < 1:
+        raise ConfigError(f"--max-steps {n}: the search needs at least one step (N >= 1)")
+    return n
+
+
+def _check_split_paths(args) -> None:
+    """The same bag given as calibration and validation: an error before any bag is read."""
+    from pathlib import Path
+
+    from ..errors import InputDataError
+
+    cal = {str(Path(p).resolve()): p for p in args.calibration}
+    both = [cal[str(Path(p).resolve())] for p in args.validation if str(Path(p).resolve()) in cal]
+    if both:
+        raise InputDataError(f"calibration and validation overlap: {', '.join(both)} given as both "
+                             "(validation must use tests the fit did not see)")
+
+
 def _run_diagnose(args) -> int:
     from ..diagnosis import diagnose, resolve_candidates
     from ..diagnosis.report import write_report
     from ..io.atomic import atomic_file
 
     _check_outputs(args)
-    resolve_candidates(_candidates(args))  # unknown names fail before the bags are read
+    max_steps = _max_steps(args)
+    resolve_candidates(_candidates(args), args.exclude)  # bad names fail before the bags are read
+    _check_split_paths(args)
     cal = _read(args.calibration)
     val = _read(args.validation)
     d = diagnose(cal, val, candidates=_candidates(args), metric=args.metric, channels=args.channels,
-                 workers=args.workers, fit_on=args.fit_on)
+                 workers=args.workers, fit_on=args.fit_on, exclude=args.exclude, max_steps=max_steps)
     print(d.summary())
     if args.json:
         with atomic_file(args.json, overwrite=args.overwrite) as fh:

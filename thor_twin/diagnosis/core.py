@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -40,7 +41,7 @@ from . import inputs as _inputs
 from . import noise as _noise
 from . import where as _where
 from .candidates import Candidate, resolve_candidates
-from .result import Baseline, CandidateResult, ChannelGap, Diagnosis, Verdict, shrink_of
+from .result import Baseline, CandidateResult, ChannelGap, Diagnosis, Step, Verdict, shrink_of
 
 METRICS = ("iso18571", "cora")
 FIT_OBJECTIVES = ("proxy", "rating")
@@ -57,6 +58,26 @@ CMA_SIGMA0 = 0.15
 REPLICAS = 1
 # Share of bootstrap resamples that must show an improvement for a verdict.
 P_IMPROVE = 0.95
+# Step 1 rates the VALIDATE_TOP best-screened candidates on the validation tests (a rating costs
+# several simulations' worth; the open world has ~140 candidates); the rest are "screened only".
+VALIDATE_TOP = 12
+# Later steps refit this many candidates jointly with those already accepted.
+STEP_REFINE_TOP = 3
+MAX_STEPS = 3
+# A fitted parameter within this share of its range from a bound is flagged (issue 11) ...
+AT_BOUND = 0.02
+# ... and the step rests on it when moving it INWARD of its range into the range costs more than
+# REST_SHARE of the step's own proxy improvement (the fit still pulls it against the bound).
+INWARD = 0.10
+REST_SHARE = 0.10
+# Stored screening signatures keep every DECIMATE-th sample of the filtered channels: later
+# steps rank candidates by superposing them on the residual (no new simulations).
+DECIMATE = 4
+# Model-parameter candidates are screened at two probes (unit positions) besides the nominal;
+# a probe within PROBE_MIN of the nominal moves to the middle of the other side.
+MODEL_PROBES = (0.0, 1.0)
+PROBE_MIN = 0.1
+MODEL_GRID = 51
 
 
 class DivergedPoint:
@@ -81,6 +102,9 @@ class _Work:
         self.codes = codes
         self.cfc = cfc            # {code: CFC class or None}
         self.ref_cal = ref_cal    # [{code: filtered test values}] per calibration test
+        # the same, every DECIMATE-th sample, one (channel, sample) array per test
+        self.ref_dec = [np.vstack([ref[c][::DECIMATE] for c in codes]).astype(np.float64) for ref in ref_cal]
+        self.den_dec = [np.maximum((r * r).sum(axis=1), 1e-300) for r in self.ref_dec]
 
     def __call__(self, values) -> float:
         """The signal-space fit objective on the calibration tests: minus the screening proxy
@@ -119,12 +143,14 @@ def _job(work: _Work, job):
     try:
         if kind == "screen":
             return _screen_cost(work, payload)
+        if kind == "sig":
+            return _screen_cost(work, payload, keep=True)
         if kind == "val":
             return work.val.evaluate(payload)
         if kind == "cal":
             return work.cal.evaluate(payload)
     except SimulationError as exc:
-        return math.inf if kind == "screen" else DivergedPoint(str(exc))
+        return {"screen": math.inf, "sig": (math.inf, None)}.get(kind, DivergedPoint(str(exc)))
     if kind == "replica":
         index, seed = payload
         return _replica_gap(work, index, seed)
@@ -138,21 +164,91 @@ def _filtered(values: np.ndarray, dt: float, cfc) -> np.ndarray:
     return values if not cfc else cfc_filter(values, dt, feasible_cfc(cfc, dt))
 
 
-def _screen_cost(work: _Work, values: dict) -> float:
+def _twin_rows(work: _Work, twin, i: int):
+    """The filtered channels of a twin record of calibration test ``i`` on the test's time base,
+    one per compared code (with the test's own filtered values)."""
+    record = work.cal.records[i]
+    same_time = twin.t.size == record.t.size and np.allclose(twin.t, record.t)  # once per test
+    for code in work.codes:
+        ch = twin.find(code)
+        y = ch.values if same_time else np.interp(record.t, twin.t, ch.values)
+        yield work.ref_cal[i][code], _filtered(y, record.dt, work.cfc[code])
+
+
+def _decimated(twin, work: _Work, i: int) -> np.ndarray:
+    """(channel, sample) array of a calibration twin's filtered channels, every DECIMATE-th sample:
+    the signature that later steps superpose."""
+    return np.vstack([y[::DECIMATE] for _, y in _twin_rows(work, twin, i)]).astype(np.float32)
+
+
+def _screen_cost(work: _Work, values: dict, keep: bool = False):
     """Cheap proxy of the calibration gap: mean over tests and channels of the residual energy
-    of the filtered channels, relative to the test's energy (0 = identical)."""
-    costs = []
-    for i, record in enumerate(work.cal.records):
+    of the filtered channels, relative to the test's energy (0 = identical). ``keep``: also the
+    decimated signature per test, ``(cost, [array])``."""
+    costs, sig = [], []
+    for i in range(len(work.cal.records)):
         twin = work.cal.replay_one(values, i)
-        same_time = twin.t.size == record.t.size and np.allclose(twin.t, record.t)  # once per test
-        for code in work.codes:
-            ref = work.ref_cal[i][code]
-            ch = twin.find(code)
-            y = ch.values if same_time else np.interp(record.t, twin.t, ch.values)
-            y = _filtered(y, record.dt, work.cfc[code])
+        rows = []
+        for ref, y in _twin_rows(work, twin, i):
             den = float(np.dot(ref, ref)) or 1e-300
             costs.append(float(np.dot(y - ref, y - ref)) / den)
-    return float(np.mean(costs))
+            if keep:
+                rows.append(y[::DECIMATE])
+        if keep:
+            sig.append(np.vstack(rows).astype(np.float32))
+    cost = float(np.mean(costs))
+    return (cost, sig) if keep else cost
+
+
+def _superposed_cost(work: _Work, resid, base_sig, sig) -> float:
+    """The screening proxy of a candidate point laid over the current model: the residual
+    ``resid`` (test - current twin, decimated) less the point's signature change from the
+    baseline (``sig - base_sig``), superposed as if the two acted independently."""
+    if sig is None:
+        return math.inf
+    costs = []
+    for r, b, y, den in zip(resid, base_sig, sig, work.den_dec):
+        e = r - (y.astype(np.float64) - b)
+        costs.append((e * e).sum(axis=1) / den)
+    return float(np.mean(np.concatenate(costs)))
+
+
+def _superposed_best(c: Candidate, entries, resid, base_sig, work: _Work):
+    """(values, proxy cost) of the best screening point of ``c`` over the current residual.
+
+    Effects and calibration parameters: the best of their screening points (the nominal, where
+    the signature is the baseline's, included). Model parameters: the twin's channels are
+    interpolated quadratically in the parameter through the nominal and the two probes (Lagrange,
+    sample by sample) and the proxy minimised on a grid of MODEL_GRID positions: a fitted point
+    from three simulations per test."""
+    nominal = c.space.nominal()
+    if c.kind != "model":
+        best = (dict(nominal), _superposed_cost(work, resid, base_sig, base_sig))
+        for values, _, sig in entries:
+            cost = _superposed_cost(work, resid, base_sig, sig)
+            if cost < best[1]:
+                best = (values, cost)
+        return best
+    (param,) = c.space.parameters
+    nodes = [(float(param.unit_of(nominal[param.name])), base_sig)]
+    nodes += [(float(param.unit_of(v[param.name])), sig) for v, _, sig in entries if sig is not None]
+    u = np.array([n[0] for n in nodes])
+    grid = np.linspace(u.min(), u.max(), MODEL_GRID) if len(nodes) > 1 else u
+    # Lagrange basis of the nodes on the grid: L[g, j]
+    L = np.ones((grid.size, len(nodes)))
+    for j in range(len(nodes)):
+        for m in range(len(nodes)):
+            if m != j:
+                L[:, j] *= (grid - u[m]) / (u[j] - u[m])
+    cost = np.zeros(grid.size)
+    for ti, (r, b, den) in enumerate(zip(resid, base_sig, work.den_dec)):
+        # e(u) = sum_j L_j (r + b - sig_j): the Gram matrix of those per channel gives every cost
+        D = np.stack([r + b - n[1][ti].astype(np.float64) for n in nodes])      # (node, ch, sample)
+        G = np.einsum("anx,bnx->nab", D, D)
+        cost += (np.einsum("ga,nab,gb->gn", L, G, L) / den).sum(axis=1)
+    cost /= sum(d.size for d in work.den_dec)
+    g = int(np.argmin(cost))
+    return {param.name: param.at(float(grid[g]))}, float(cost[g])
 
 
 def _replica_gap(work: _Work, index: int, seed: int) -> float:
@@ -177,7 +273,8 @@ def _replica_gap(work: _Work, index: int, seed: int) -> float:
 def diagnose(calibration, validation, candidates="all", metric: str = "iso18571", *,
              channels=None, campaign=None, workers: int | None = None, refine_top: int = REFINE_TOP,
              screen_levels=SCREEN_LEVELS, replicas: int = REPLICAS, seed: int = 0,
-             keep_overlays: bool = True, rate_screened: bool = True, fit_on: str = "proxy") -> Diagnosis:
+             keep_overlays: bool = True, rate_screened: bool = True, fit_on: str = "proxy",
+             exclude=None, max_steps: int = MAX_STEPS, validate_top: int = VALIDATE_TOP) -> Diagnosis:
     """Diagnose the gap between the twin and recorded tests.
 
     ``calibration`` / ``validation``: TestRecords (bags, ISO-MME, NBDL or lab records) with their
@@ -203,6 +300,8 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
         raise UnknownNameError(f"unknown fit objective {fit_on!r} (known: {', '.join(FIT_OBJECTIVES)})")
     if not isinstance(refine_top, int) or refine_top < 1:
         raise ConfigError(f"refine_top = {refine_top!r}: fit at least one candidate")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
+        raise ConfigError(f"max_steps = {max_steps!r}: the search needs at least one step (--max-steps N, N >= 1)")
     _inputs.check_records(calibration + validation)
     _inputs.check_split(calibration, validation)
     for r in calibration + validation:
@@ -211,7 +310,7 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
     codes = _inputs.common_channels(calibration + validation, cmap)
     if channels:
         codes = _choose_channels(codes, channels)
-    cands = resolve_candidates(candidates)
+    cands = resolve_candidates(candidates, exclude)
     specs_all = {p.name: p for c in cands for p in c.space}
     from ..calibration.space import ParameterSpace
 
@@ -249,24 +348,26 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
         timing["noise_floor"] = time.perf_counter() - t0
         stage.update(1)
 
-        # -- screening
+        # -- screening: every candidate's signature on the calibration tests
         t0 = time.perf_counter()
         points, owners = [], []
         for ci, c in enumerate(cands):
             for p in _screen_points(c, screen_levels):
                 points.append(p)
                 owners.append(ci)
-        costs = campaign.map(_job, [("screen", p) for p in points], context=work, desc="screen")
+        outs = campaign.map(_job, [("sig", p) for p in points], context=work, desc="screen")
         sims += len(points) * len(calibration)
-        screen = {}
-        for ci, p, cost in zip(owners, points, costs):
-            if ci not in screen or cost < screen[ci][1]:
-                screen[ci] = (p, float(cost))
+        sigs: dict[int, list] = {}
+        for ci, p, (cost, sig) in zip(owners, points, outs):
+            sigs.setdefault(ci, []).append((p, float(cost), sig))
+        base_sig = [_decimated(t, work, i) for i, t in enumerate(base_cal_twins)]
         timing["screen"] = time.perf_counter() - t0
         stage.update(1)
 
-        # -- fit the best-screened candidates on the calibration tests
+        # -- step 1: fit the best-screened candidates on the calibration tests, validate
         t0 = time.perf_counter()
+        resid0 = [r - b for r, b in zip(work.ref_dec, base_sig)]
+        screen = {ci: _superposed_best(cands[ci], sigs[ci], resid0, base_sig, work) for ci in sigs}
         order = sorted(range(len(cands)), key=lambda ci: screen[ci][1])
         fitted: dict[int, tuple[dict, object, int]] = {}
         for ci in order[:refine_top]:
@@ -275,9 +376,9 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
         timing["fit"] = time.perf_counter() - t0
         stage.update(1)
 
-        # -- validation (and calibration gap at the screening point of the others)
         t0 = time.perf_counter()
         results: dict[int, CandidateResult] = {}
+        val_units: dict[int, np.ndarray] = {}
 
         def score(cis):
             nonlocal sims
@@ -298,43 +399,85 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
                     cal_gap = next(out).gap if rate_screened else math.nan
                 if math.isinf(cal_gap):
                     cal_gap = 1.0
-                results[ci] = _candidate_result(cands[ci], vals, cal_gap, v, baseline.gap_validation,
-                                                before_units, codes, ci in fitted, screen[ci][1],
-                                                n_eval, seed)
+                results[ci], val_units[ci] = _candidate_result(
+                    cands[ci], vals, cal_gap, v, baseline.gap_validation, before_units, codes, ci in fitted,
+                    screen[ci][1], n_eval, seed)
 
-        score(list(range(len(cands))))
+        score(order[:max(validate_top, refine_top)])
         # the verdict must rest on a fitted candidate: fit whatever outranks the fitted ones
         while True:
-            ranked = sorted(results, key=lambda ci: -results[ci].shrink)
-            top = ranked[0]
+            top = max(results, key=lambda ci: results[ci].shrink)
             if top in fitted:
                 break
             fitted[top] = _fit(work, cands[top], screen[top][0], campaign, seed, fit_on)
             sims += fitted[top][2] * len(calibration)
             score([top])
+        for ci in range(len(cands)):
+            if ci not in results:
+                results[ci] = _screened_only(cands[ci], screen[ci])
         timing["validate"] = time.perf_counter() - t0
         stage.update(1)
-        stage.close()
 
-        ranked_results = [results[ci] for ci in sorted(results, key=lambda ci: -results[ci].shrink)]
-        floor = _floor(ranked_results, repeat_floor)
-        verdict = _verdict(ranked_results, baseline.gap_validation, floor, before_units, codes)
+        # -- the stepwise search: accept step 1, then add candidates refitted jointly
+        t0 = time.perf_counter()
+        ranked = _rank(results)
+        chosen = _choose(ranked, results, repeat_floor)
+        floor = _floor([results[chosen]], repeat_floor)
+        steps: list[_Accepted] = []
+        stop_reason = ""
+        candidate = _Accepted(chosen, results[chosen].raw_values, results[chosen].gap_validation,
+                              val_units[chosen], dict(results[chosen].improvement))
+        prev_gap, prev_units = baseline.gap_validation, before_units
+        for k in range(max_steps):
+            if k > 0:
+                candidate, n_sims = _next_step(work, campaign, cands, sigs, steps, base_sig, codes,
+                                               prev_units, seed, fit_on)
+                sims += n_sims
+                if candidate is None:
+                    stop_reason = "no candidate left to add"
+                    break
+            improvement = prev_gap - candidate.gap
+            p = candidate.improvement.get("p_improve", 0.0)
+            step_floor = _floor_of(candidate.improvement, repeat_floor)
+            if not (improvement > step_floor and p >= P_IMPROVE):
+                why = (f"improvement {improvement:.4f} <= noise floor {step_floor:.4f}" if improvement <= step_floor
+                       else f"improves in only {p * 100:.0f} % of bootstrap resamples (< {P_IMPROVE * 100:.0f} %)")
+                stop_reason = (f"{'no candidate beats the noise floor' if k == 0 else f'step {k + 1} stops'}: "
+                               f"best {cands[candidate.ci].name} — {why}")
+                break
+            candidate.floor = step_floor
+            steps.append(candidate)
+            prev_gap, prev_units = candidate.gap, candidate.units
+            if k + 1 < max_steps:
+                twins = [cal.replay_one(candidate.values, i) for i in range(len(calibration))]
+                sims += len(calibration)
+                candidate.sig = [_decimated(t, work, i) for i, t in enumerate(twins)]
+        else:
+            stop_reason = f"--max-steps {max_steps} reached"
+        timing["steps"] = time.perf_counter() - t0
+
+        final_values = steps[-1].values if steps else None
+        flags, n_sims = _bound_flags(work, campaign, cands, steps, final_values)
+        sims += n_sims
+        residual, n_sims = _residual(val, codes, final_values, baseline)
+        sims += n_sims
+        verdict = _verdict(cands, steps, flags, baseline.gap_validation, floor, before_units, codes,
+                           nuisance_gap, stop_reason, results[chosen].name,
+                           results[chosen].channels_validation, residual)
+        stage.update(1)
+        stage.close()
         overlays = {}
         if keep_overlays:
-            after_vals = None
-            if verdict.best is not None:
-                best = next(c for c in ranked_results if c.name == verdict.best)
-                after_vals = best.raw_values
+            after_vals = final_values if final_values is not None else results[chosen].raw_values
             for i, r in enumerate(validation):
-                after = val.replay_one(after_vals, i) if after_vals is not None else None
-                overlays[r.name] = (r, base_val_twins[i], after)
+                overlays[r.name] = (r, base_val_twins[i], val.replay_one(after_vals, i))
             sims += len(validation)
     finally:
         if own_campaign:
             campaign.close()
     timing["total"] = time.perf_counter() - t_start
     return Diagnosis(metric, [r.name for r in calibration], [r.name for r in validation], floor,
-                     method, baseline, ranked_results, verdict, codes, timing, sims, overlays,
+                     method, baseline, [results[ci] for ci in ranked], verdict, codes, timing, sims, overlays,
                      nuisance_gap, any(bool(r.metadata.get("synthetic")) for r in calibration + validation))
 
 
@@ -365,6 +508,15 @@ def _screen_points(c: Candidate, levels, fill: int = SCREEN_FILL) -> list[dict]:
     import zlib
 
     nominal = c.space.nominal()
+    if c.kind == "model":
+        (p,) = c.space.parameters
+        u0 = p.unit_of(nominal[p.name])
+        probes = []
+        for u in MODEL_PROBES:
+            if abs(u - u0) < PROBE_MIN:
+                u = 0.5 * (u0 + (1.0 if u0 < 0.5 else 0.0))
+            probes.append({p.name: p.at(float(u))})
+        return probes
     pts = [dict(nominal)]
     for p in c.space:
         for u in levels:
@@ -378,7 +530,7 @@ def _screen_points(c: Candidate, levels, fill: int = SCREEN_FILL) -> list[dict]:
         sobol = qmc.Sobol(len(c.space), scramble=True, seed=zlib.crc32(c.name.encode()))
         for u in sobol.random(fill):
             pts.append(c.space.from_unit(u))
-    return pts
+    return pts[1:]  # the nominal is the baseline twin, simulated once for every candidate
 
 
 def _fit(work: _Work, c: Candidate, x0: dict, campaign, seed: int, fit_on: str = "proxy"):
@@ -503,47 +655,246 @@ def _noise_floor(work, campaign, records, validation, ratings, replicas, seed):
                   f"{replicas} lab-nuisance replica(s) per validation test", float(np.mean(gaps)))
 
 
-def _floor(ranked, repeat_floor) -> float:
-    """The noise floor the verdict applies: the repeat scatter when there are repeats, else the
-    chance half-width (mean - 5 % bound) of the first-ranked candidate's paired bootstrap; never
-    below MIN_FLOOR."""
+def _floor_of(improvement: dict, repeat_floor) -> float:
+    """The noise floor a step's improvement must beat: the repeat scatter when there are
+    repeats, else the chance half-width (mean - 5 % bound) of its paired bootstrap; never below
+    MIN_FLOOR."""
     if repeat_floor is not None:
         return float(repeat_floor)
+    return max(_noise.MIN_FLOOR, float(improvement.get("mean", 0.0) - improvement.get("lo", 0.0)))
+
+
+def _floor(ranked, repeat_floor) -> float:
+    """The noise floor of the first step: :func:`_floor_of` the first-ranked candidate."""
     if not ranked:
-        return _noise.MIN_FLOOR
-    imp = ranked[0].improvement
-    return max(_noise.MIN_FLOOR, float(imp.get("mean", 0.0) - imp.get("lo", 0.0)))
+        return _noise.MIN_FLOOR if repeat_floor is None else float(repeat_floor)
+    return _floor_of(ranked[0].improvement, repeat_floor)
+
+
+def _at_bound(c: Candidate, values: dict) -> list[str]:
+    """Parameters of ``c`` (as users read them) within AT_BOUND of their range's ends."""
+    out = []
+    for p in c.space:
+        if p.name in values:
+            u = p.unit_of(float(values[p.name]))
+            if u < AT_BOUND or u > 1.0 - AT_BOUND:
+                out.append(c.display_name(p.name))
+    return out
 
 
 def _candidate_result(c: Candidate, values, cal_gap, val_result, gap_before, before_units, codes,
-                      fitted, screen_cost, n_eval, seed) -> CandidateResult:
-    if isinstance(val_result, DivergedPoint):
-        after_units = np.ones_like(before_units)
-    else:
-        after_units = _objective_units(val_result, codes)
+                      fitted, screen_cost, n_eval, seed):
+    """(CandidateResult, validation (test, channel) gaps) of a candidate rated on validation."""
+    after_units = _after_units(val_result, before_units, codes)
     boot = _noise.bootstrap_improvement(before_units, after_units, seed=seed)
     res = CandidateResult(c.name, c.kind, c.display_params(values), float(cal_gap), float(val_result.gap),
                           shrink_of(gap_before, float(val_result.gap)), fitted, screen_cost, n_eval, boot,
                           {code: float(after_units[:, j].mean()) for j, code in enumerate(codes)},
-                          dict(values))
-    return res
+                          dict(values), list(c.parts), _at_bound(c, values))
+    return res, after_units
 
 
-def _verdict(ranked, gap_before, floor, before_units, codes) -> Verdict:
-    before = before_units.mean(axis=0)
+def _after_units(val_result, before_units, codes) -> np.ndarray:
+    if isinstance(val_result, DivergedPoint):
+        return np.ones_like(before_units)
+    return _objective_units(val_result, codes)
+
+
+def _screened_only(c: Candidate, screened) -> CandidateResult:
+    values, cost = screened
+    return CandidateResult(c.name, c.kind, c.display_params(values), math.nan, math.nan, math.nan, False,
+                           cost, 0, {}, {}, dict(values), list(c.parts), _at_bound(c, values), validated=False)
+
+
+def _rank(results: dict) -> list[int]:
+    """Candidate indices: those rated on validation by shrink (best first), then the screened-only
+    ones by screening proxy."""
+    rated = sorted((ci for ci in results if results[ci].validated), key=lambda ci: -results[ci].shrink)
+    rest = sorted((ci for ci in results if not results[ci].validated), key=lambda ci: results[ci].screen_gap)
+    return rated + rest
+
+
+def _choose(ranked: list[int], results: dict, repeat_floor) -> int:
+    """The first step's candidate: the best-ranked one, except that a model parameter must beat
+    the best fitted effect or calibration parameter by more than the noise floor to be preferred
+    to it (a catalog entry is the more specific explanation of the same signature, e.g. the
+    neck_damping effect and model:oc_joint.damping act on the same joint)."""
+    top = ranked[0]
+    if results[top].kind != "model":
+        return top
+    floor = _floor_of(results[top].improvement, repeat_floor)
+    for ci in ranked[1:]:
+        r = results[ci]
+        if r.validated and r.fitted and r.kind != "model":
+            if r.gap_validation - results[top].gap_validation <= floor and r.shrink > 0:
+                return ci
+            break
+    return top
+
+
+@dataclass
+class _Accepted:
+    """A step of the search: the candidate added and the joint point with those before it."""
+
+    ci: int
+    values: dict             # values of every accepted candidate's parameters with this one
+    gap: float               # validation gap at values
+    units: np.ndarray        # validation (test, channel) gaps at values
+    improvement: dict        # paired bootstrap of the improvement over the step before
+    evaluations: int = 0
+    floor: float = math.nan
+    sig: list | None = None  # decimated calibration twins at values (next step's screening)
+
+
+def _joint_candidate(cands, cis) -> Candidate:
+    from ..calibration.space import ParameterSpace
+
+    params = [p for ci in cis for p in cands[ci].space]
+    return Candidate("+".join(cands[ci].name for ci in cis), "joint", ParameterSpace(params),
+                     tuple(dict.fromkeys(p for ci in cis for p in cands[ci].parts)))
+
+
+def _next_step(work: _Work, campaign, cands, sigs, steps, base_sig, codes, prev_units, seed, fit_on):
+    """The best next step: every candidate not yet accepted is laid over the current model by
+    superposing its screening signatures on the calibration residual; the STEP_REFINE_TOP best
+    are refitted jointly with the accepted ones (all their parameters free, from the current
+    point) and rated on validation; the one with the lowest validation gap is returned with its
+    paired bootstrap against the step before (None when nothing is left), and the simulations
+    spent."""
+    accepted = [s.ci for s in steps]
+    last = steps[-1]
+    resid = [r - y.astype(np.float64) for r, y in zip(work.ref_dec, last.sig)]
+    ranked = sorted(((_superposed_best(cands[ci], sigs[ci], resid, base_sig, work), ci)
+                     for ci in range(len(cands)) if ci not in accepted and ci in sigs),
+                    key=lambda t: t[0][1])
     if not ranked:
-        return Verdict(None, False, gap_before, gap_before, 0.0, None, "no candidates")
-    best = ranked[0]
-    improvement = gap_before - best.gap_validation
-    p = best.improvement.get("p_improve", 0.0)
-    per_channel = [{"channel": code, "gap_before": float(before[j]),
-                    "gap_after": float(best.channels_validation[code])} for j, code in enumerate(codes)]
-    if improvement > floor and p >= P_IMPROVE:
-        return Verdict(best.name, True, gap_before, best.gap_validation, best.shrink, best.name,
-                       f"validation gap {gap_before:.4f} -> {best.gap_validation:.4f}: improvement "
-                       f"{improvement:.4f} > noise floor {floor:.4f}, improves in {p * 100:.0f} % of "
-                       "bootstrap resamples", per_channel)
-    why = (f"improvement {improvement:.4f} <= noise floor {floor:.4f}" if improvement <= floor
-           else f"improves in only {p * 100:.0f} % of bootstrap resamples (< {P_IMPROVE * 100:.0f} %)")
-    return Verdict(None, False, gap_before, gap_before, 0.0, best.name,
-                   f"no candidate beats the noise floor: best {best.name} — {why}", per_channel)
+        return None, 0
+    sims, fits = 0, []
+    for (vals, _), ci in ranked[:STEP_REFINE_TOP]:
+        joint = _joint_candidate(cands, accepted + [ci])
+        values, cal_gap, n_eval = _fit(work, joint, {**last.values, **vals}, campaign, seed, fit_on)
+        sims += n_eval * len(work.cal.records)
+        fits.append((ci, values, n_eval))
+    rated = campaign.map(_job, [("val", v) for _, v, _ in fits], context=work, desc="validate step")
+    sims += len(fits) * len(work.val.records)
+    best = None
+    for (ci, values, n_eval), v in zip(fits, rated):
+        units = _after_units(v, prev_units, codes)
+        if best is None or float(v.gap) < best.gap:
+            best = _Accepted(ci, dict(values), float(v.gap), units,
+                             _noise.bootstrap_improvement(prev_units, units, seed=seed), n_eval)
+    return best, sims
+
+
+def _bound_flags(work: _Work, campaign, cands, steps, final_values):
+    """{step index: (flagged params, params the step rests on)} at the final joint point. A
+    flagged parameter is one within AT_BOUND of a range bound; the step rests on it when moving
+    it INWARD of its range into the range raises the calibration proxy by more than REST_SHARE
+    of the proxy improvement that the whole search made (the fit still pulls it against the bound:
+    a compensation). Returns (flags, simulations)."""
+    flags, jobs, owners = {}, [], []
+    for k, s in enumerate(steps):
+        c = cands[s.ci]
+        flagged = []
+        for p in c.space:
+            u = p.unit_of(float(final_values[p.name]))
+            if u < AT_BOUND or u > 1.0 - AT_BOUND:
+                flagged.append(p)
+                moved = dict(final_values)
+                moved[p.name] = p.at(min(max(u + (INWARD if u < 0.5 else -INWARD), 0.0), 1.0))
+                jobs.append(("screen", moved))
+                owners.append((k, c.display_name(p.name)))
+        flags[k] = ([c.display_name(p.name) for p in flagged], [])
+    if not jobs:
+        return flags, 0
+    costs = campaign.map(_job, [("screen", {}), ("screen", final_values)] + jobs, context=work,
+                         desc="bound check")
+    base, final = costs[0], costs[1]
+    gain = max(base - final, 1e-12)
+    for (k, name), cost in zip(owners, costs[2:]):
+        if cost - final > REST_SHARE * gain:
+            flags[k][1].append(name)
+    return flags, (len(jobs) + 2) * len(work.cal.records)
+
+
+def _residual(val_obj, codes, final_values, baseline, top: int = 5):
+    """Where the validation gap left after the last step lies: the ``top`` worst channels with
+    their gap, dominant rating component, time window and frequency band (the baseline's when no
+    step was accepted). Returns (rows, simulations)."""
+    if final_values is None:
+        rows = [{"channel": c.channel, "region": c.region, "gap": float(c.gap_validation),
+                 "component": c.component, "window_s": [float(c.window_s[0]), float(c.window_s[1])],
+                 "band_hz": [float(c.band_hz[0]), float(c.band_hz[1])]} for c in baseline.channels]
+        return sorted(rows, key=lambda r: -r["gap"])[:top], 0
+    ratings = [val_obj.rate_one(final_values, i) for i in range(len(val_obj.records))]
+    units = _units(ratings, codes)
+    rows = []
+    for j, code in enumerate(codes):
+        loc, comp = None, {}
+        for r in ratings:
+            l_, c_ = _channel_where(r, code, baseline.window_edges, baseline.band_edges)
+            loc = l_ if loc is None else loc + l_
+            for k, v in c_.items():
+                comp[k] = comp.get(k, 0.0) + v / len(ratings)
+        rows.append({"channel": code, "region": ChannelCode.parse(code).region, "gap": float(units[:, j].mean()),
+                     "component": max(comp, key=comp.get) if comp else None,
+                     "window_s": [float(loc.window_s[0]), float(loc.window_s[1])],
+                     "band_hz": [float(loc.band_hz[0]), float(loc.band_hz[1])]})
+    return sorted(rows, key=lambda r: -r["gap"])[:top], len(val_obj.records)
+
+
+def _change(c: Candidate, values: dict) -> list[dict]:
+    """How a model / calibration parameter must change: nominal -> fitted, which way, how much."""
+    out = []
+    for p in c.space:
+        nom, v = float(p.nominal if p.nominal is not None else 0.5 * (p.lo + p.hi)), float(values[p.name])
+        rel = (v - nom) / abs(nom) if nom else None
+        out.append({"parameter": p.name, "unit": p.unit, "nominal": nom, "fitted": v,
+                    "direction": "increase" if v > nom else ("decrease" if v < nom else "none"),
+                    "relative": rel, "range": [float(p.lo), float(p.hi)]})
+    return out
+
+
+def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisance_gap, stop_reason,
+             best_name, best_channels, residual) -> Verdict:
+    before = before_units.mean(axis=0)
+    if not steps:
+        per_channel = [{"channel": code, "gap_before": float(before[j]),
+                        "gap_after": float(best_channels.get(code, before[j]))} for j, code in enumerate(codes)]
+        return Verdict(None, False, gap_before, gap_before, 0.0, best_name, stop_reason, per_channel,
+                       [], "unexplained", 0.0, residual)
+    final = steps[-1].values
+    out_steps, prev = [], gap_before
+    for k, s in enumerate(steps):
+        c = cands[s.ci]
+        own = {p: final[p] for p in c.space.names}
+        flagged, rests = flags.get(k, ([], []))
+        compensation = bool(rests)
+        imp = prev - s.gap
+        why = (f"validation gap {prev:.4f} -> {s.gap:.4f}: improvement {imp:.4f} > noise floor "
+               f"{s.floor:.4f}, improves in {s.improvement.get('p_improve', 0.0) * 100:.0f} % of bootstrap resamples")
+        change = _change(c, own) if c.kind in ("calibration", "model") else []
+        if compensation:
+            why += (f"; rests on {', '.join(rests)} at the bound of its range: a compensation, not an "
+                    "explanation")
+        elif c.kind == "model":
+            ch = change[0]
+            rel = "" if ch["relative"] is None else f" ({ch['relative'] * 100:+.0f} %)"
+            why += (f"; the gap lies in part {c.parts[0]}: {ch['parameter']} should {ch['direction']} from "
+                    f"{ch['nominal']:.4g} to {ch['fitted']:.4g} {ch['unit']}{rel}")
+        out_steps.append(Step(c.name, "compensation" if compensation else c.kind, c.kind, list(c.parts),
+                              c.display_params(own), flagged, s.gap, (prev - s.gap) / gap_before if gap_before > 0 else 0.0,
+                              not compensation, s.improvement, s.floor, change, why))
+        prev = s.gap
+    gap_after = steps[-1].gap
+    after = steps[-1].units.mean(axis=0)
+    per_channel = [{"channel": code, "gap_before": float(before[j]), "gap_after": float(after[j])}
+                   for j, code in enumerate(codes)]
+    explainable = gap_before - (nuisance_gap if nuisance_gap is not None else 0.0)
+    fraction = (gap_before - gap_after) / explainable if explainable > 0 else None
+    first = out_steps[0]
+    reason = "; then ".join(f"{st.name}: {st.reason}" for st in out_steps)
+    if stop_reason:
+        reason += f" (search ended: {stop_reason})"
+    return Verdict(first.name, first.explained, gap_before, gap_after, shrink_of(gap_before, gap_after),
+                   best_name, reason, per_channel, out_steps, first.kind, fraction, residual)

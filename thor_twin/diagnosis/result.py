@@ -11,6 +11,11 @@ JSON schema (issue 5; extra fields are allowed and marked "extra" in docs/DIAGNO
                      "gap_calibration": float, "gap_validation": float, "shrink": float}],
      "verdict": {"name": str|null, "explained": bool, "gap_before": float, "gap_after": float,
                  "shrink": float}}
+
+Issue 11 adds (every field above kept): ``parts`` and ``at_bound`` on every candidate (kind
+also ``model``); ``verdict.steps`` (the stepwise search, in the order accepted),
+``verdict.explained_fraction``, ``verdict.kind`` (effect | calibration | model | compensation |
+unexplained) and ``verdict.residual`` (where the gap left after the last step lies).
 """
 from __future__ import annotations
 
@@ -78,7 +83,7 @@ class CandidateResult:
     """One candidate, fitted on the calibration tests and scored on the validation tests."""
 
     name: str
-    kind: str                      # "effect" | "calibration"
+    kind: str                      # "effect" | "calibration" | "model"
     params: dict[str, float]
     gap_calibration: float
     gap_validation: float
@@ -89,13 +94,46 @@ class CandidateResult:
     improvement: dict = field(default_factory=dict)   # bootstrap of the validation improvement
     channels_validation: dict[str, float] = field(default_factory=dict)
     raw_values: dict[str, float] = field(default_factory=dict)  # the point in the candidate's space
+    parts: list[str] = field(default_factory=list)      # model parts the candidate changes
+    at_bound: list[str] = field(default_factory=list)   # params within AT_BOUND of a range bound
+    validated: bool = True         # False: screened out, never rated on the validation tests
 
     def to_json(self) -> dict:
         return {"name": self.name, "kind": self.kind, "params": {k: _f(v) for k, v in self.params.items()},
                 "gap_calibration": _f(self.gap_calibration), "gap_validation": _f(self.gap_validation),
                 "shrink": _f(self.shrink), "fitted": self.fitted, "screen_gap": _f(self.screen_gap),
                 "evaluations": self.evaluations,
-                "improvement": {k: _f(v) for k, v in self.improvement.items()}}
+                "improvement": {k: _f(v) for k, v in self.improvement.items()},
+                "parts": list(self.parts), "at_bound": list(self.at_bound), "validated": self.validated}
+
+
+@dataclass
+class Step:
+    """One accepted step of the stepwise search: the candidate added, refitted jointly with those
+    accepted before it, and the validation gap after it."""
+
+    name: str
+    kind: str                      # the candidate's kind, or "compensation" (rests on a bound)
+    candidate_kind: str
+    parts: list[str]
+    params: dict[str, float]       # the candidate's values at the final joint fit
+    at_bound: list[str]
+    gap_after: float               # validation gap once this step is added
+    shrink: float                  # (gap before this step - gap_after) / baseline gap
+    explained: bool                # beats the noise floor and rests on no bound
+    improvement: dict = field(default_factory=dict)   # paired bootstrap vs the step before
+    noise_floor: float = float("nan")
+    change: list[dict] = field(default_factory=list)  # model / calibration: how the part must change
+    reason: str = ""
+
+    def to_json(self) -> dict:
+        return {"name": self.name, "kind": self.kind, "candidate_kind": self.candidate_kind,
+                "parts": list(self.parts), "params": {k: _f(v) for k, v in self.params.items()},
+                "at_bound": list(self.at_bound), "gap_after": _f(self.gap_after), "shrink": _f(self.shrink),
+                "explained": bool(self.explained), "noise_floor": _f(self.noise_floor),
+                "improvement": {k: _f(v) for k, v in self.improvement.items()},
+                "change": [{k: (_f(v) if isinstance(v, float) else v) for k, v in c.items()} for c in self.change],
+                "reason": self.reason}
 
 
 @dataclass
@@ -108,11 +146,19 @@ class Verdict:
     best: str | None = None        # the best-ranked candidate, named even when it does not explain
     reason: str = ""
     channels: list[dict] = field(default_factory=list)   # [{channel, gap_before, gap_after}]
+    steps: list[Step] = field(default_factory=list)
+    kind: str = "unexplained"      # effect | calibration | model | compensation | unexplained
+    explained_fraction: float | None = None   # (before - after) / (before - nuisance gap)
+    residual: list[dict] = field(default_factory=list)   # where the gap after the last step lies
 
     def to_json(self) -> dict:
         return {"name": self.name, "explained": bool(self.explained), "gap_before": _f(self.gap_before),
                 "gap_after": _f(self.gap_after), "shrink": _f(self.shrink), "best_candidate": self.best,
-                "reason": self.reason,
+                "reason": self.reason, "kind": self.kind,
+                "explained_fraction": _f(self.explained_fraction),
+                "steps": [s.to_json() for s in self.steps],
+                "residual": [{k: (_f(v) if isinstance(v, float) else v) for k, v in c.items()}
+                             for c in self.residual],
                 "channels": [{k: (_f(v) if isinstance(v, float) else v) for k, v in c.items()}
                              for c in self.channels]}
 
@@ -170,14 +216,26 @@ class Diagnosis:
             lines.append(f"  where: {c.channel} ({c.region}) gap {c.gap:.3f}, mostly {c.component}, "
                          f"{c.window_s[0] * 1e3:.0f}-{c.window_s[1] * 1e3:.0f} ms, "
                          f"{c.band_hz[0]:g}-{c.band_hz[1]:g} Hz")
-        for c in self.candidates[:5]:
+        for c in [c for c in self.candidates if c.validated][:5]:
             ps = ", ".join(f"{k}={val:.4g}" for k, val in c.params.items())
-            lines.append(f"  {c.name:38s} shrink {c.shrink * 100:6.1f} %  (val gap {c.gap_validation:.4f}; {ps})")
-        if v.explained:
-            lines.append(f"verdict: {v.name} — validation gap {v.gap_before:.4f} -> {v.gap_after:.4f} "
-                         f"(shrink {v.shrink * 100:.1f} %)")
+            bound = f" [at bound: {', '.join(c.at_bound)}]" if c.at_bound else ""
+            lines.append(f"  {c.name:38s} shrink {c.shrink * 100:6.1f} %  (val gap {c.gap_validation:.4f}; "
+                         f"{ps}){bound}")
+        for i, st in enumerate(v.steps, 1):
+            ps = ", ".join(f"{k}={val:.4g}" for k, val in st.params.items())
+            lines.append(f"  step {i}: {st.name} ({st.kind}; parts {', '.join(st.parts) or '-'}) -> val gap "
+                         f"{st.gap_after:.4f} (shrink {st.shrink * 100:+.1f} %; {ps})"
+                         + (f" — at bound {', '.join(st.at_bound)}" if st.at_bound else ""))
+        if v.steps:
+            frac = "" if v.explained_fraction is None else f", {v.explained_fraction * 100:.0f} % of the explainable gap"
+            lines.append(f"verdict: {v.kind} {v.name} — validation gap {v.gap_before:.4f} -> {v.gap_after:.4f} "
+                         f"(shrink {v.shrink * 100:.1f} %{frac}); {v.reason}")
         else:
             lines.append(f"verdict: unexplained — {v.reason}")
+        for r in v.residual[:3]:
+            lines.append(f"  left: {r['channel']} ({r['region']}) gap {r['gap']:.3f}, mostly {r['component']}, "
+                         f"{r['window_s'][0] * 1e3:.0f}-{r['window_s'][1] * 1e3:.0f} ms, "
+                         f"{r['band_hz'][0]:g}-{r['band_hz'][1]:g} Hz")
         return "\n".join(lines)
 
 

@@ -1,0 +1,167 @@
+"""The open-world diagnosis (issue 11): model-part candidates, exclusion, the stepwise search's
+pieces, bounds, and the bad input of the CLI (each a clear error with nothing written)."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from thor_twin.cli import main as cli_main
+from thor_twin.errors import ConfigError, UnknownNameError
+
+
+def test_every_settable_model_parameter_is_a_candidate():
+    from thor_twin.diagnosis.candidates import all_candidate_names, make_candidate
+    from thor_twin.solver.model import load_model
+
+    m = load_model()
+    names = set(all_candidate_names())
+    for dotted, spec in m.specs.items():
+        if dotted in m.calibration:
+            assert f"calibration:{dotted}" in names
+        elif spec.lo < spec.hi:
+            assert f"model:{dotted}" in names, dotted
+        else:  # a one-value range leaves nothing to vary
+            assert f"model:{dotted}" not in names
+    assert sum(n.startswith("model:") for n in names) >= 100
+    c = make_candidate("model:harness.webbing_stiffness")
+    assert c.kind == "model" and c.parts == ("harness",) and c.space.names == ["harness.webbing_stiffness"]
+    assert c.simulate_kwargs({"harness.webbing_stiffness": 2e5}) == {
+        "effects": None, "params": {"harness.webbing_stiffness": 2e5}}
+    assert make_candidate("neck_damping").parts == ("neck", "oc_joint")
+    assert make_candidate("calibration:neck.puck_stiffness_scale").parts == ("neck",)
+    with pytest.raises(UnknownNameError, match="model:harness.webbing_stiffness"):
+        make_candidate("model:harness.webbing_stifness")
+
+
+def test_exclude_by_name_part_family_and_pattern():
+    from thor_twin.diagnosis.candidates import resolve_candidates
+
+    everything = resolve_candidates("all")
+    names = {c.name for c in everything}
+    no_model = {c.name for c in resolve_candidates("all", exclude=["model:*"])}
+    assert no_model == {n for n in names if not n.startswith("model:")}
+    no_neck = {c.name for c in resolve_candidates("all", exclude=["neck"])}
+    assert "neck_damping" not in no_neck and "model:neck.cable_damping" not in no_neck
+    assert "calibration:neck.puck_stiffness_scale" not in no_neck and "helmet_mass" in no_neck
+    only = resolve_candidates(["helmet_mass", "belt_slack"], exclude=["belt_slack"])
+    assert [c.name for c in only] == ["helmet_mass"]
+    assert {c.name for c in resolve_candidates("all", exclude=["effect:*", "calibration:*"])} == \
+        {n for n in names if n.startswith("model:")}
+    with pytest.raises(UnknownNameError, match="matches no candidate.*neck_damping"):
+        resolve_candidates("all", exclude=["neck_dampin"])
+    with pytest.raises(ConfigError, match="leaves no candidate"):
+        resolve_candidates(["helmet_mass"], exclude=["head"])
+
+
+def _work(ref_rows):
+    from thor_twin.diagnosis.core import _Work
+
+    work = _Work.__new__(_Work)
+    work.ref_dec = [np.asarray(ref_rows, dtype=np.float64)]
+    work.den_dec = [np.maximum((work.ref_dec[0] ** 2).sum(axis=1), 1e-300)]
+    return work
+
+
+def test_model_screening_interpolates_to_the_best_value():
+    """A channel that moves quadratically with the parameter: three simulations (nominal and two
+    probes) locate the value that matches the test, through the Lagrange interpolation."""
+    from thor_twin.diagnosis.candidates import make_candidate
+    from thor_twin.diagnosis.core import _screen_points, _superposed_best
+
+    c = make_candidate("model:harness.webbing_stiffness")
+    (p,) = c.space.parameters
+    t = np.linspace(0, 1, 200)
+
+    def twin(u):  # a signal whose amplitude and shape depend on u (quadratically)
+        return np.vstack([(1 + u + 0.5 * u * u) * np.sin(6 * t), u * np.cos(3 * t)]).astype(np.float32)
+
+    u_true = 0.63
+    work = _work(twin(u_true))
+    probes = _screen_points(c, (0.0, 0.25, 0.5, 0.75, 1.0))
+    assert len(probes) == 2 and all(set(q) == {p.name} for q in probes)
+    u0 = p.unit_of(p.nominal)
+    base = [twin(u0)]
+    entries = [(q, 0.0, [twin(p.unit_of(q[p.name]))]) for q in probes]
+    resid = [work.ref_dec[0] - base[0]]
+    values, cost = _superposed_best(c, entries, resid, base, work)
+    assert p.unit_of(values[p.name]) == pytest.approx(u_true, abs=0.02)
+    assert cost < 1e-3
+    # laid over a model that already holds part of the change, the superposition still finds it
+    far = _superposed_best(c, entries, [work.ref_dec[0] - twin(0.9)], base, work)[0]
+    assert p.unit_of(far[p.name]) < u0 + 0.5  # the residual asks for a change the other way
+
+
+def test_probes_move_away_from_a_nominal_at_a_bound():
+    from thor_twin.diagnosis.candidates import make_candidate
+    from thor_twin.diagnosis.core import PROBE_MIN, _screen_points
+
+    c = make_candidate("model:neck.cable_preload")   # nominal 0 = the lower bound
+    (p,) = c.space.parameters
+    us = [p.unit_of(q[p.name]) for q in _screen_points(c, ())]
+    assert all(abs(u - p.unit_of(p.nominal)) >= PROBE_MIN for u in us) and max(us) == 1.0
+
+
+def test_at_bound_flags_parameters_near_their_range_ends():
+    from thor_twin.diagnosis.candidates import make_candidate
+    from thor_twin.diagnosis.core import _at_bound
+
+    c = make_candidate("helmet_mass")
+    vals = {"helmet_mass.mass": 2.99, "helmet_mass.cg_dx": 0.0, "helmet_mass.cg_dz": -0.0295,
+            "helmet_mass.inertia": 0.02}
+    assert _at_bound(c, vals) == ["mass", "cg_dz"]
+    m = make_candidate("calibration:neck.puck_stiffness_scale")
+    assert _at_bound(m, {"neck.puck_stiffness_scale": 4.95}) == ["neck.puck_stiffness_scale"]
+    assert _at_bound(m, {"neck.puck_stiffness_scale": 1.0}) == []
+
+
+def test_change_says_which_way_and_how_much():
+    from thor_twin.diagnosis.candidates import make_candidate
+    from thor_twin.diagnosis.core import _change
+
+    c = make_candidate("model:harness.webbing_stiffness")
+    (ch,) = _change(c, {"harness.webbing_stiffness": 180000.0})
+    assert ch["direction"] == "increase" and ch["relative"] == pytest.approx(0.5)
+    assert ch["nominal"] == pytest.approx(120000.0) and ch["unit"] == "N"
+
+
+def test_max_steps_must_be_at_least_one():
+    from thor_twin.diagnosis import diagnose
+
+    with pytest.raises(ConfigError, match="at least one step"):
+        diagnose([], [], max_steps=0)
+
+
+def _bag(path, name, gain):
+    from thor_twin.io.bag import write_test_bag
+    from thor_twin.pulses import SLED_X, SLED_Z
+    from thor_twin.testdata import TestRecord
+
+    t = np.arange(500) / 10_000.0
+    rec = TestRecord(name, t, metadata={"test": "hia_6g_40ms", "rig": "hia"})
+    rec.add(SLED_X, -60.0 * np.sin(np.pi * t / 0.05), "m/s^2")
+    rec.add(SLED_Z, np.zeros_like(t), "m/s^2")
+    rec.add("11HEAD0000THACX0", gain * np.sin(np.pi * t / 0.05), "m/s^2")
+    write_test_bag(path, rec)
+    return path
+
+
+def test_cli_bad_input_writes_nothing(tmp_path, capsys):
+    a, b = _bag(tmp_path / "a_bag", "a", 1.0), _bag(tmp_path / "b_bag", "b", 1.2)
+    out = tmp_path / "d.json"
+    rep = tmp_path / "rep"
+    base = ["diagnose", "--calibration", str(a), "--validation", str(b), "--json", str(out), "--report", str(rep)]
+    cases = [
+        (["--exclude", "neck_dampin"], "matches no candidate"),
+        (["--exclude", "model:*", "calibration:*", "effect:*"], "leaves no candidate"),
+        (["--max-steps", "0"], "at least one step"),
+    ]
+    for extra, msg in cases:
+        rc = cli_main(base + extra)
+        err = capsys.readouterr().err
+        assert rc == 2 and msg in err, (extra, err)
+        assert not out.exists() and not rep.exists()
+    rc = cli_main(["diagnose", "--calibration", str(a), "--validation", str(tmp_path / "." / "a_bag"),
+                   "--json", str(out)])
+    assert rc == 2 and "overlap" in capsys.readouterr().err and not out.exists()
+    rc = cli_main(base + ["--classes", "a"])
+    assert rc == 2 and "--classes belongs to --self-check" in capsys.readouterr().err
