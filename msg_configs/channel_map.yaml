@@ -15,7 +15,7 @@ channels:
   unit: m/s^2
   cfc: 60
   polarity: +x forward (SAE J211)
-  frame: sled
+  frame: sled_j211
   location: sled carriage
   sensor: accelerometer
   group: input
@@ -28,7 +28,7 @@ channels:
   unit: m/s^2
   cfc: 60
   polarity: +z down (SAE J211)
-  frame: sled
+  frame: sled_j211
   location: sled carriage
   sensor: accelerometer
   group: input
@@ -93,7 +93,7 @@ channels:
   unit: m
   cfc: 60
   polarity: +x forward (SAE J211), in the sled frame from the initial position
-  frame: sled
+  frame: sled_j211
   location: head CG (photo target)
   sensor: film
   group: kinematics
@@ -105,7 +105,7 @@ channels:
   unit: m
   cfc: 60
   polarity: +z down (SAE J211), in the sled frame from the initial position
-  frame: sled
+  frame: sled_j211
   location: head CG (photo target)
   sensor: film
   group: kinematics
@@ -117,7 +117,7 @@ channels:
   unit: rad
   cfc: 60
   polarity: right-hand rule about +y (SAE J211), + extension (chin up), flexion negative
-  frame: sled
+  frame: sled_j211
   location: head
   sensor: film
   group: kinematics
@@ -271,7 +271,7 @@ channels:
   unit: m
   cfc: 60
   polarity: +x forward (SAE J211), in the sled frame from the initial position
-  frame: sled
+  frame: sled_j211
   location: T1 (photo target)
   sensor: film
   group: kinematics
@@ -283,7 +283,7 @@ channels:
   unit: m
   cfc: 60
   polarity: +z down (SAE J211), in the sled frame from the initial position
-  frame: sled
+  frame: sled_j211
   location: T1 (photo target)
   sensor: film
   group: kinematics
@@ -295,7 +295,7 @@ channels:
   unit: rad
   cfc: 60
   polarity: right-hand rule about +y (SAE J211), + rearward pitch (extension), flexion negative
-  frame: sled
+  frame: sled_j211
   location: T1
   sensor: film
   group: kinematics
