@@ -267,11 +267,12 @@ parts:
     radius: {value: 0.03, unit: m, range: [0.005, 0.1], source: 'ASSUMED'}
     friction: {value: 0.5, unit: '1', range: [0.0, 1.5], source: 'ASSUMED'}
   chin_contact:
-    kind: contact
+    kind: chin_contact
     stiffness: {value: 1.0e5, unit: N/m, range: [1.0e3, 1.0e6], source: 'ASSUMED: chin on the upper chest in deep flexion'}
     damping: {value: 100.0, unit: N*s/m, range: [0.0, 5000.0], source: 'ASSUMED'}
     radius: {value: 0.02, unit: m, range: [0.005, 0.1], source: 'ASSUMED'}
     friction: {value: 0.3, unit: '1', range: [0.0, 1.5], source: 'ASSUMED'}
+    head_neck_rig: {value: 0, unit: '1', source: '1: the contact also on the head-neck rig (nbdl), 0: seated rigs only'}
 
   # ---------------------------------------------------------------- harness
   harness:

@@ -154,9 +154,9 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
         bld.belt(f"neck_spring_{side}", path, 0.0, nk["cable_damping"], load=cable_curve,
                  unload=cable_unload, wrap_friction=nk["cable_friction"], pretension=nk["cable_preload"],
                  meta={"cable": side, "stop_length": stop_len})
-    if rig == "nbdl" and model.rigs.get("nbdl", {}).get("chin_chest_contact"):
+    if rig == "nbdl" and p["chin_contact"]["head_neck_rig"]:
         # the head-neck rig's (prescribed) thorax carries the upper chest the chin meets in deep
-        # flexion, as on the seated rigs; switched on in the model file (rigs.nbdl)
+        # flexion, as on the seated rigs; switched on in the model file (chin_contact.head_neck_rig)
         bld.contact("chin_chest", b["head"], b["thorax"], bld.pt("chin"), "chin_contact",
                     bld.pt("upper_chest"), (0.0, 1.0))
     if not seated:

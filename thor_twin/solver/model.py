@@ -3,7 +3,6 @@ overrides. The file is data with provenance; this module checks it against the s
 part kind and applies ``params`` (dotted ``part.parameter`` names) with range checks."""
 from __future__ import annotations
 
-import copy
 import hashlib
 import json
 from dataclasses import dataclass, field
@@ -40,6 +39,8 @@ KIND_SCHEMA = {
     "foam": ("thickness", "area", "curve_rates", "curves", "qs_scale", "rate_scale", "hu", "shape",
              "rate_filter_time", "bottom_strain", "bottom_stiffness", "friction"),
     "contact": ("stiffness", "damping", "radius", "friction"),
+    # the chin-chest contact; head_neck_rig (0 / 1) switches it on for the nbdl rig as well
+    "chin_contact": ("stiffness", "damping", "radius", "friction", "head_neck_rig"),
     "harness": ("webbing_stiffness", "damping", "shoulder_straps", "lap_straps", "crotch_straps"),
     "cushion": ("curves", "density", "width", "length", "x_start", "hu", "shape", "hourglass",
                 "elements_x", "elements_z"),
@@ -53,7 +54,7 @@ PARTS = {
     "points": "points", "oc_joint": "joint", "neck": "neck", "neck_lower_load_cell": "mount",
     "chest": "chest", "ufj": "flex_joint", "lfj": "flex_joint", "hip": "joint", "knee": "joint",
     "shoulder": "joint", "pelvis_flesh": "foam", "thigh_flesh": "foam", "back_contact": "contact",
-    "foot_contact": "contact", "hand_contact": "contact", "chin_contact": "contact",
+    "foot_contact": "contact", "hand_contact": "contact", "chin_contact": "chin_contact",
     "harness": "harness", "seat_cushion": "cushion",
 }
 _LEAF_KEYS = {"value", "unit", "source", "range", "calibration"}
@@ -76,33 +77,55 @@ class Model:
         part, _, name = dotted.partition(".")
         return self.parts[part][name]
 
+    def checked_params(self, params: dict | None) -> dict:
+        """``params`` with each value checked against its range, as floats (unknown names ->
+        UnknownNameError, out of range -> ConfigError naming the parameter); copies nothing."""
+        out = {}
+        for dotted, value in (params or {}).items():
+            part, sep, name = str(dotted).partition(".")
+            if not sep or part not in self.parts:
+                raise UnknownNameError(f"unknown model part {part!r} in parameter {dotted!r}"
+                                       f"{did_you_mean(part, self.parts)}")
+            if name not in self.parts[part]:
+                raise UnknownNameError(f"unknown parameter {dotted!r} (part {part} has "
+                                       f"{', '.join(sorted(self.parts[part]))})"
+                                       f"{did_you_mean(name, self.parts[part], prefix=part + '.')}")
+            spec = self.specs.get(dotted)
+            if spec is None:
+                raise ConfigError(f"parameter {dotted} has no range in the model file and cannot "
+                                  "be set from outside")
+            out[dotted] = spec.check(dotted, value)
+        return out
+
     def with_params(self, params: dict | None) -> "Model":
         """A copy with ``params`` applied (unknown names -> UnknownNameError, out of range ->
         ConfigError naming the parameter)."""
         if not params:
             return self
-        parts = copy.deepcopy(self.parts)
+        checked = self.checked_params(params)
+        parts = plain_copy(self.parts)
         applied = dict(self.overrides)
-        for dotted, value in params.items():
-            part, sep, name = str(dotted).partition(".")
-            if not sep or part not in parts:
-                raise UnknownNameError(f"unknown model part {part!r} in parameter {dotted!r}"
-                                       f"{did_you_mean(part, parts)}")
-            if name not in parts[part]:
-                raise UnknownNameError(f"unknown parameter {dotted!r} (part {part} has "
-                                       f"{', '.join(sorted(parts[part]))})"
-                                       f"{did_you_mean(name, parts[part], prefix=part + '.')}")
-            spec = self.specs.get(dotted)
-            if spec is None:
-                raise ConfigError(f"parameter {dotted} has no range in the model file and cannot "
-                                  "be set from outside")
-            parts[part][name] = spec.check(dotted, value)
-            applied[dotted] = parts[part][name]
+        for dotted, value in checked.items():
+            part, _, name = dotted.partition(".")
+            parts[part][name] = value
+            applied[dotted] = value
         return Model(parts, self.specs, self.rigs, self.sources, self.path, applied, self.calibration)
 
     def config_hash(self) -> str:
         blob = json.dumps(self.parts, sort_keys=True, default=float).encode()
         return hashlib.sha256(blob).hexdigest()[:16]
+
+
+def plain_copy(x):
+    """Copy of the model file's data (dicts, lists, tuples of numbers and strings): what
+    ``copy.deepcopy`` gives for it, several times faster (no memo, no dispatch per object)."""
+    if isinstance(x, dict):
+        return {k: plain_copy(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [plain_copy(v) for v in x]
+    if isinstance(x, tuple):
+        return tuple(plain_copy(v) for v in x)
+    return x
 
 
 def _num(x):
@@ -145,7 +168,7 @@ def load_model(path: str | Path | None = None) -> Model:
     """Load and validate the model file (default thor_twin/model/thor50m.yaml): a copy of its
     parts that the caller may change."""
     m = shared_model(path)
-    return Model(copy.deepcopy(m.parts), m.specs, m.rigs, m.sources, m.path, {}, m.calibration)
+    return Model(plain_copy(m.parts), m.specs, m.rigs, m.sources, m.path, {}, m.calibration)
 
 
 def shared_model(path: str | Path | None = None) -> Model:

@@ -1,0 +1,99 @@
+"""The THOR-50M twin's head-neck features (issue 13): puck hysteresis, cable-spring unloading,
+chin-chest contact on the head-neck rig, and the neck pendulum response of the model file."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+
+import thor_twin.solver.model as model_mod
+from thor_twin.solver import simulate
+from thor_twin.solver.model import load_model
+
+LINEAR_PUCK = [[-1.0, -240.0], [0.0, 0.0], [1.0, 240.0]]
+
+
+def _variant(tmp_path, monkeypatch, name, neck=None, chin=None):
+    """Point the solver at a copy of the model file with some neck / chin contact values changed."""
+    data = yaml.safe_load(model_mod.MODEL_FILE.read_text())
+    for part, values in (("neck", neck), ("chin_contact", chin)):
+        for k, v in (values or {}).items():
+            data["parts"][part][k]["value"] = v
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data, sort_keys=False))
+    monkeypatch.setattr(model_mod, "MODEL_FILE", path)
+    return path
+
+
+def _pendulum(tmp_path, monkeypatch, name, **neck):
+    _variant(tmp_path, monkeypatch, name, neck=neck)
+    return simulate("neck_pendulum_flexion", duration=0.15)
+
+
+def test_linear_puck_curve_equals_the_linear_puck(tmp_path, monkeypatch):
+    """A loading curve that is the linear puck stiffness (240 N*m/rad), without unloading curve,
+    gives the linear elastic puck's response (to round-off: the curve is evaluated by
+    interpolation, the linear puck by a product)."""
+    kb = load_model().parts["neck"]["puck_bending_stiffness"]
+    lin = _pendulum(tmp_path, monkeypatch, "lin", puck_bending_curve=[], puck_unloading_curve=[],
+                    cable_unloading_curve=[], puck_bending_stiffness=240.0)
+    assert kb > 0
+    curve = _pendulum(tmp_path, monkeypatch, "curve", puck_bending_curve=LINEAR_PUCK,
+                      puck_unloading_curve=[], cable_unloading_curve=[], puck_bending_stiffness=240.0)
+    for code in ("11HEAD0000THANY0", "11NECKUP00THMOY0", "11NECKLO00THMOY0"):
+        ref = lin.channels[code]
+        np.testing.assert_allclose(curve.channels[code], ref, rtol=0, atol=1e-4 * np.max(np.abs(ref)))
+
+
+def test_puck_hysteresis_keeps_energy_and_damps_the_rebound(tmp_path, monkeypatch):
+    """With a steeper unloading curve the pucks give back less of the bending energy: the head
+    rebounds less far after the flexion peak, and the energy balance still closes."""
+    common = dict(puck_bending_curve=LINEAR_PUCK, cable_unloading_curve=[], puck_bending_stiffness=240.0)
+    elastic = _pendulum(tmp_path, monkeypatch, "el", puck_unloading_curve=[], **common)
+    hyst = _pendulum(tmp_path, monkeypatch, "hy", puck_unloading_curve=[[-0.25, -240.0], [0.0, 0.0],
+                                                                       [0.25, 240.0]], **common)
+    for r in (elastic, hyst):
+        assert r.energy_balance_error < 0.01
+    # flexion is negative (J211); rebound = largest extension after the flexion peak
+    def rebound(r):
+        a = r.channels["11HEAD0000THANY0"]
+        i = int(np.argmin(a))
+        return a[i:].max() - a[i]
+    assert rebound(hyst) < 0.9 * rebound(elastic)
+    # the internal energy holds the hysteretic work: what the elastic puck gave back stays in
+    assert hyst.energy["internal"][-1] > elastic.energy["internal"][-1] + 1.0
+
+
+def test_cable_unloading_curve_is_hysteretic(tmp_path, monkeypatch):
+    """The cable springs unload on their (steeper) unloading curve: they keep part of the work
+    done on them, and the head rebounds less far into extension than with elastic springs."""
+    common = dict(puck_unloading_curve=[], puck_bending_curve=[])
+    elastic = _pendulum(tmp_path, monkeypatch, "cel", cable_unloading_curve=[], **common)
+    hyst = _pendulum(tmp_path, monkeypatch, "chy", cable_unloading_curve=[[0.0, 0.0], [0.004, 100.0],
+                                                                          [0.016, 1300.0]], **common)
+    assert hyst.energy_balance_error < 0.01
+    assert elastic.channels["11NECKSR00THFOZ0"].max() > 100.0  # the rear spring is loaded in flexion
+    assert hyst.energy["internal"][-1] > elastic.energy["internal"][-1] + 1.0
+    a_el, a_hy = elastic.channels["11HEAD0000THANY0"], hyst.channels["11HEAD0000THANY0"]
+    assert a_hy[int(np.argmin(a_hy)):].max() < a_el[int(np.argmin(a_el)):].max()
+
+
+def test_chin_chest_contact_on_the_head_neck_rig(tmp_path, monkeypatch):
+    """chin_contact.head_neck_rig switches a chin-on-upper-chest contact on for the head-neck
+    rig; thrown forward by a 15 g sled deceleration, the chin meets the chest and the head
+    flexes less far than without the contact."""
+    from thor_twin.pulses import SLED_X, SLED_Z
+    from thor_twin.units import G0
+
+    n = 2000
+    t = np.arange(n) / 10_000
+    ramp = np.clip(t / 0.01, 0.0, 1.0)
+    inp = {"t": t, "11SPIN0100HMDSX0": np.zeros(n), "11SPIN0100HMDSZ0": np.zeros(n),
+           "11SPIN0100HMANY0": np.zeros(n), SLED_X: -15 * G0 * ramp, SLED_Z: np.zeros(n)}
+    _variant(tmp_path, monkeypatch, "off", chin={"head_neck_rig": 0})
+    off = simulate("nbdl_15g_frontal", input=inp, duration=0.2)
+    _variant(tmp_path, monkeypatch, "on", chin={"head_neck_rig": 1})
+    on = simulate("nbdl_15g_frontal", input=inp, duration=0.2)
+    assert on.energy_balance_error < 0.01
+    assert on.energy["contact"].max() > 0.0 and np.all(off.energy["contact"] == 0.0)
+    assert on.channels["11HEAD0000THANY0"].min() > off.channels["11HEAD0000THANY0"].min() + np.radians(3)
