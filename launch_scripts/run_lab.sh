@@ -10,9 +10,15 @@
 # 5 s and leave no complete-looking bag. Exit status: 0 ok, 2 bad input / failed run, 130 / 143
 # interrupted.
 #
+# A node that is still loading (numba compiling its kernels on a cold cache) says so on
+# /lab/ready and is waited for; a node that dies is named at once with its last log line, one
+# that stops answering within the pulse generator's timeouts (msg_configs/nodes.yaml).
+#
 # Environment: ROS_DOMAIN_ID (default: one derived from the pid, 100-199),
 # ROS_AUTOMATIC_DISCOVERY_RANGE (default LOCALHOST), THOR_TWIN_RUNS_DIR (default bags/runs),
-# THOR_TWIN_RUN_TIMEOUT (s, default 120), THOR_TWIN_NODE_ARGS (extra --ros-args for every node).
+# THOR_TWIN_RUN_TIMEOUT (s, default 120: from the test start to the end of the run; the start
+# itself is bounded by the nodes' start_timeout_s / compile_timeout_s), THOR_TWIN_NODE_ARGS
+# (extra --ros-args for every node).
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$ROOT/launch_scripts/setup.sh" || exit $?
@@ -74,9 +80,18 @@ start_node dummy_solver
 start_node pulse_generator -p "test:=$TEST"
 mark nodes_started
 
-# wait for every node; the first failure stops the others
+last_line() { [[ -s "$LOGS/$1.log" ]] && tail -n 1 "$LOGS/$1.log" || echo "(no output)"; }
+report_last_lines() {  # the last log line of every node but $1: where each one stood
+  for m in "${NODES[@]}"; do [[ "$m" != "$1" ]] && echo "  $m: $(last_line "$m")" >&2; done
+}
+
+# wait for every node; the first failure stops the others. Before the test starts the nodes'
+# own handshake bounds the wait (a silent node: start_timeout_s; one reporting that it compiles:
+# compile_timeout_s); this outer bound only catches a graph that hangs as a whole.
 declare -A RC=()
-deadline=$(( SECONDS + TIMEOUT ))
+START_BOUND=1000
+running=""
+deadline=$(( SECONDS + START_BOUND ))
 while (( ${#RC[@]} < ${#PID[@]} )); do
   for n in "${NODES[@]}"; do
     [[ -n "${RC[$n]:-}" ]] && continue
@@ -85,17 +100,23 @@ while (( ${#RC[@]} < ${#PID[@]} )); do
       mark "exit_$n"
       if (( RC[$n] != 0 )); then
         echo "run_lab: error: node $n failed (exit ${RC[$n]}):" >&2
-        grep -E 'ERROR|error:' "$LOGS/$n.log" | tail -5 >&2
+        errors="$(grep -E 'ERROR|error:' "$LOGS/$n.log" | tail -5)"
+        echo "${errors:-$(last_line "$n")}" >&2
         unset "PID[$n]"
         stop_nodes INT
-        for m in "${NODES[@]}"; do [[ "$m" != "$n" && -f "$LOGS/$m.log" ]] && grep -E 'ERROR' "$LOGS/$m.log" | tail -2 >&2; done
+        report_last_lines "$n"
         echo "run_lab: no bag written for $TEST (logs: $LOGS)" >&2
         exit 2
       fi
     fi
   done
+  if [[ -z "$running" ]] && grep -q '\]: running: ' "$LOGS/pulse_generator.log" 2>/dev/null; then
+    running=1; deadline=$(( SECONDS + TIMEOUT ))
+  fi
   if (( SECONDS > deadline )); then
-    echo "run_lab: error: the run did not finish within $TIMEOUT s (logs: $LOGS)" >&2
+    if [[ -n "$running" ]]; then what="within $TIMEOUT s of the test start"; else what="start within $START_BOUND s"; fi
+    echo "run_lab: error: the run did not $what (logs: $LOGS)" >&2
+    report_last_lines ""
     stop_nodes INT
     exit 2
   fi

@@ -3,7 +3,11 @@
 # explicitly and adds per-run values (-p test:=..., -p bag_path:=...).
 # Every node: use_sim_time (they run on the pulse generator's /clock), start_timeout_s (waiting
 # for the graph before the test), end_timeout_s (waiting for missing samples after the test end:
-# then a TransportError names the topic and the first missing sample).
+# then a TransportError names the topic and the first missing sample), compile_timeout_s (waiting
+# for a node that reports it is alive and loading: numba compiling kernels on a cold cache).
+# The values here are the nodes' declared defaults (each node's PARAMS table in nodes/*.py, with
+# a description and range per parameter: `ros2 param describe`); tests/test_nodes.py checks that
+# both agree.
 /**/pulse_generator:
   ros__parameters:
     use_sim_time: true
@@ -18,6 +22,7 @@
     wait_for_nodes: [dummy_solver, instrumentation, rating, recorder]
     start_timeout_s: 60.0
     end_timeout_s: 20.0
+    compile_timeout_s: 900.0
 /**/dummy_solver:
   ros__parameters:
     use_sim_time: true
@@ -29,6 +34,7 @@
     marker_rate_hz: 50.0     # /twin/markers display rate (sim time); 0 = off
     start_timeout_s: 60.0
     end_timeout_s: 20.0
+    compile_timeout_s: 900.0
 /**/instrumentation:
   ros__parameters:
     use_sim_time: true
@@ -38,6 +44,7 @@
     seed: -1
     start_timeout_s: 60.0
     end_timeout_s: 20.0
+    compile_timeout_s: 900.0
 /**/rating:
   ros__parameters:
     use_sim_time: true
@@ -46,6 +53,7 @@
     report_path: ""          # "" = next to the recorder's bag (<bag>.rating.json)
     start_timeout_s: 60.0
     end_timeout_s: 20.0
+    compile_timeout_s: 900.0
 /**/recorder:
   ros__parameters:
     use_sim_time: true
@@ -54,3 +62,4 @@
     compression: zstd        # MCAP chunk compression: zstd or ""
     start_timeout_s: 60.0
     end_timeout_s: 20.0
+    compile_timeout_s: 900.0

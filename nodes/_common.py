@@ -12,13 +12,18 @@ import importlib
 import os
 import signal
 import sys
+import threading
 import time
 import traceback
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 
 import rclpy
 from rclpy.clock import Clock, ClockType
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor
 from rclpy.context import Context
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
@@ -31,6 +36,11 @@ from thor_twin.paths import config_file
 EXIT_ERROR = 2
 EXIT_SIGNAL = {signal.SIGINT: 130, signal.SIGTERM: 143}
 CHECK_PERIOD_S = 0.01
+# A node busy before it can be ready (numba compiling the solver kernels on a cold cache: minutes
+# on 2 cores) says so on /lab/ready every HEARTBEAT_S; the pulse generator waits for such a node
+# up to its compile_timeout_s, and takes it for stuck once no heartbeat came for HEARTBEAT_LAPSE_S.
+HEARTBEAT_S = 1.0
+HEARTBEAT_LAPSE_S = 15.0
 
 
 def message_class(msgtype: str):
@@ -48,6 +58,40 @@ def qos_profile(spec: pipeline.QosSpec) -> QoSProfile:
                     else DurabilityPolicy.VOLATILE))
 
 
+@dataclass(frozen=True)
+class Param:
+    """A node parameter: its default (the one source of it: msg_configs/nodes.yaml states the
+    same values, tests/test_nodes.py checks that they agree), what it means and, for numbers,
+    its allowed range (rclpy rejects a value outside it when the node starts)."""
+
+    default: object
+    description: str
+    range: tuple | None = None
+
+    def descriptor(self, name: str) -> ParameterDescriptor:
+        desc = ParameterDescriptor(name=name, description=self.description)
+        if self.range is not None:
+            lo, hi = self.range
+            if isinstance(self.default, bool) or not isinstance(self.default, (int, float)):
+                raise TypeError(f"parameter {name}: a range needs a numeric default")
+            if isinstance(self.default, int):
+                desc.integer_range = [IntegerRange(from_value=int(lo), to_value=int(hi), step=0)]
+            else:
+                desc.floating_point_range = [FloatingPointRange(from_value=float(lo), to_value=float(hi), step=0.0)]
+        return desc
+
+
+#: parameters every node declares
+COMMON_PARAMS = {
+    "start_timeout_s": Param(60.0, "s: waiting for the graph before the test (a node that never "
+                             "answers, a publisher without its subscribers)", (1.0, 3600.0)),
+    "end_timeout_s": Param(20.0, "s: waiting for missing samples after the test end, then a "
+                           "TransportError names the topic and the first missing sample", (1.0, 3600.0)),
+    "compile_timeout_s": Param(900.0, "s: waiting for a node that reports it is alive and loading "
+                               "(numba compiling its kernels on a cold cache)", (1.0, 7200.0)),
+}
+
+
 class Stop(Exception):
     """Raised in the spin loop when a signal asks the node to stop."""
 
@@ -62,13 +106,17 @@ class LabNode(Node):
 
     #: topics this node subscribes to (announced on /lab/ready so that publishers can wait)
     subscribes: tuple[str, ...] = ()
+    #: this node's own parameters (COMMON_PARAMS are added)
+    PARAMS: dict[str, Param] = {}
 
     def __init__(self, name: str, context: Context | None = None, **kwargs):
         super().__init__(name, context=context, **kwargs)
         self.qos = pipeline.load_qos_config()
         self.steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.start_timeout_s = self.declare_parameter("start_timeout_s", 60.0).value
-        self.end_timeout_s = self.declare_parameter("end_timeout_s", 20.0).value
+        self.params = self._declare_params({**COMMON_PARAMS, **self.PARAMS})
+        self.start_timeout_s = self.params["start_timeout_s"]
+        self.end_timeout_s = self.params["end_timeout_s"]
+        self.compile_timeout_s = self.params["compile_timeout_s"]
         self.close_grace_s = 2.0
         self._done_at = None
         self.finished = False
@@ -80,6 +128,7 @@ class LabNode(Node):
         self.ready_docs: dict[str, dict] = {}
         self.end_wall: float | None = None
         self.started_wall = time.monotonic()
+        self.running_wall: float | None = None  # when the test started (status running)
         self._announced = False
         self.aborted_by = None
         self._gated: dict[str, object] = {}  # topic -> publisher waiting for its subscribers
@@ -92,6 +141,17 @@ class LabNode(Node):
                                                self.qos_for(pipeline.READY)),
                       self.create_subscription(String, pipeline.PROGRESS, self.guard(self._on_progress),
                                                self.qos_for(pipeline.PROGRESS))]
+
+    def _declare_params(self, table: dict[str, Param]) -> dict:
+        """Declare every parameter of ``table`` with its descriptor; name -> value. A value of
+        the wrong type or outside its range is a ConfigError naming the parameter."""
+        values = {}
+        for name, spec in table.items():
+            try:
+                values[name] = self.declare_parameter(name, spec.default, spec.descriptor(name)).value
+            except (InvalidParameterValueException, InvalidParameterTypeException) as exc:
+                raise ConfigError(f"{self.get_name()}: parameter {name}: {exc}") from None
+        return values
 
     # -- endpoints ------------------------------------------------------------------------------
 
@@ -154,6 +214,8 @@ class LabNode(Node):
             return
         self.status = doc
         state = doc.get("state")
+        if state == "running" and self.running_wall is None:
+            self.running_wall = time.monotonic()
         if state == "end" and self.end_wall is None:
             self.end_wall = time.monotonic()
         if state == "aborted" and doc.get("node") != self.get_name():
@@ -180,13 +242,45 @@ class LabNode(Node):
     # -- ready handshake and output gating -------------------------------------------------------
 
     def announce_ready(self, **extra) -> None:
-        doc = {"node": self.get_name(), "pid": os.getpid(), "subscribes": list(self.subscribes), **extra}
+        doc = {"node": self.get_name(), "pid": os.getpid(), "state": "ready",
+               "subscribes": list(self.subscribes), **extra}
         self._ready_pub.publish(String(data=pipeline.dumps(doc)))
         self._announced = True
 
+    @contextmanager
+    def starting(self, what: str):
+        """Long work before this node can be ready (loading or compiling numba kernels): logs
+        what it is, and a heartbeat thread tells the graph 'alive, <what>' on /lab/ready every
+        HEARTBEAT_S while the executor is blocked in it, so that the pulse generator waits
+        instead of giving up on a node that is merely compiling."""
+        self.get_logger().info(f"{what} (compiling them takes minutes when the numba cache is cold)")
+        t0 = time.monotonic()
+        stop = threading.Event()
+
+        def beat():
+            while True:
+                doc = {"node": self.get_name(), "pid": os.getpid(), "state": "starting", "what": what,
+                       "elapsed_s": round(time.monotonic() - t0, 1), "subscribes": list(self.subscribes)}
+                self._ready_pub.publish(String(data=pipeline.dumps(doc)))
+                if stop.wait(HEARTBEAT_S):
+                    return
+
+        thread = threading.Thread(target=beat, name=f"{self.get_name()}-heartbeat", daemon=True)
+        thread.start()
+        try:
+            yield
+        finally:
+            stop.set()
+            thread.join()
+        self.get_logger().info(f"{what}: done in {time.monotonic() - t0:.1f} s")
+
     def _on_ready(self, msg):
         doc = pipeline.loads(msg.data, pipeline.READY)
+        doc["received"] = time.monotonic()
         self.ready_docs[str(doc.get("node"))] = doc
+
+    def is_ready(self, node: str) -> bool:
+        return self.ready_docs.get(node, {}).get("state", "ready") == "ready" and node in self.ready_docs
 
     def report_progress(self, count: int) -> None:
         """Tell the pulse generator how many samples of every channel topic arrived (its flow
@@ -227,18 +321,35 @@ class LabNode(Node):
         """True when every node of ``nodes`` announced itself and each publisher (topic -> pub)
         is matched with every announced subscriber of its topic."""
         self._gated = publishers
-        if any(n not in self.ready_docs for n in nodes):
+        if not all(self.is_ready(n) for n in nodes):
             return False
         return all(pub.get_subscription_count() >= self.subscribers_expected(topic)
                    for topic, pub in publishers.items())
 
     def check_start_timeout(self, what: str) -> None:
-        if time.monotonic() - self.started_wall > self.start_timeout_s:
-            wanted = self.status.get("nodes") or getattr(self, "wait_for", [])
-            missing = [n for n in wanted if n not in self.ready_docs]
+        """TransportError once ``what`` is not reached: after ``start_timeout_s`` (counted from
+        this node's start, or from the test start for what happens after it) for a node that
+        never answered or a publisher still unmatched; a node that reports 'alive, starting'
+        (heartbeats) is waited for up to ``compile_timeout_s``, and is taken for stuck as soon as
+        its heartbeats stop for HEARTBEAT_LAPSE_S."""
+        now = time.monotonic()
+        wanted = self.status.get("nodes") or getattr(self, "wait_for", [])
+        missing = [n for n in wanted if not self.is_ready(n)]
+        busy = {n: self.ready_docs[n] for n in missing if n in self.ready_docs}
+        lapsed = [n for n, d in busy.items() if now - d["received"] > HEARTBEAT_LAPSE_S]
+        if lapsed:
+            raise TransportError(f"{self.get_name()}: {what} not reached: "
+                                 + ", ".join(f"{n} stopped answering {now - busy[n]['received']:.0f} s ago while "
+                                             f"{busy[n].get('what', 'starting')}" for n in lapsed))
+        waited = now - max(self.started_wall, self.running_wall or 0.0)
+        silent = [n for n in missing if n not in busy]
+        limit = self.start_timeout_s if silent or not busy else max(self.start_timeout_s, self.compile_timeout_s)
+        if waited > limit:
             unmatched = [t for t, pub in self._gated.items() if pub.get_subscription_count() < self.subscribers_expected(t)]
-            raise TransportError(f"{self.get_name()}: {what} not reached within {self.start_timeout_s:g} s"
-                                 + (f" (no ready from {', '.join(missing)})" if missing else "")
+            raise TransportError(f"{self.get_name()}: {what} not reached within {limit:g} s"
+                                 + (f" (no ready from {', '.join(silent)})" if silent else "")
+                                 + "".join(f" ({n} alive but still {d.get('what', 'starting')} after "
+                                           f"{d.get('elapsed_s', 0):.0f} s)" for n, d in busy.items())
                                  + (f" (subscribers not matched on {', '.join(unmatched)})" if unmatched else ""))
 
     def check_end_timeout(self, checks, what: str = "") -> None:

@@ -21,7 +21,7 @@ from thor_twin import pipeline
 from thor_twin.channels import load_channel_map
 from thor_twin.errors import ConfigError
 
-from ._common import LabNode, message_class, run
+from ._common import LabNode, Param, message_class, run
 from ._markers import segment_markers
 
 
@@ -29,18 +29,24 @@ class DummySolver(LabNode):
     node_name = "dummy_solver"
     subscribes = (pipeline.SLED_TOPIC,)
 
+    PARAMS = {
+        "block_size": Param(20, "sled samples per SolverSession.step (the pulse generator's block)", (1, 10_000)),
+        "effects": Param("", 'JSON {effect: {param: value}} or [names]; "" = the baseline model'),
+        "params": Param("", 'JSON {"part.param": value}; "" = the model file values'),
+        "lab": Param(False, 'lab configuration of the model (the synthetic "physical lab")'),
+        "seed": Param(-1, "seed of the lab's nuisance draws; -1 = none", (-1, 2**31 - 1)),
+        "marker_rate_hz": Param(50.0, "Hz: /twin/markers display rate (sim time); 0 = off", (0.0, 10_000.0)),
+    }
+
     def __init__(self, context=None, **kwargs):
         super().__init__(self.node_name, context=context, **kwargs)
-        p = self.declare_parameter
-        self.block = int(p("block_size", 100).value)
-        self.effects = _json_param("effects", p("effects", "").value)
-        self.params = _json_param("params", p("params", "").value)
-        self.lab = bool(p("lab", False).value)
-        seed = int(p("seed", -1).value)
-        self.seed = None if seed < 0 else seed
-        self.marker_rate_hz = float(p("marker_rate_hz", 50.0).value)
-        if self.block < 1:
-            raise ConfigError(f"dummy_solver: block_size {self.block} must be >= 1")
+        p = self.params
+        self.block = int(p["block_size"])
+        self.effects = _json_param("effects", p["effects"])
+        self.model_params = _json_param("params", p["params"])
+        self.lab = bool(p["lab"])
+        self.seed = None if p["seed"] < 0 else int(p["seed"])
+        self.marker_rate_hz = float(p["marker_rate_hz"])
         self.session = None
         self.check = None
         self.pending: list[bytes] = []
@@ -64,16 +70,17 @@ class DummySolver(LabNode):
         self.codec = pipeline.TopicCodec.for_codes(pipeline.SLED_TOPIC, self.sled_codes)
         self.check = pipeline.SampleCheck(pipeline.SLED_TOPIC, pipeline.expected_stamps(tb), "dummy_solver: ")
         def session():
-            return SolverSession(self.test, effects=self.effects, params=self.params, lab=self.lab,
+            return SolverSession(self.test, effects=self.effects, params=self.model_params, lab=self.lab,
                                  seed=self.seed, output_rate=rate)
 
-        self.session = session()
         # The channels a rig produces are known once a sample is solved: a probe session solves
         # two samples at rest (which also loads the numba kernels before the test starts).
-        probe = session()
-        rest = {c: np.zeros(1) for c in self.sled_codes}
-        probe.step(rest)
-        self.codes = list(probe.step(rest))
+        with self.starting("loading the solver kernels"):
+            self.session = session()
+            probe = session()
+            rest = {c: np.zeros(1) for c in self.sled_codes}
+            probe.step(rest)
+            self.codes = list(probe.step(rest))
         cmap = load_channel_map()
         self.marker_every = max(1, int(round(rate / self.marker_rate_hz))) if self.marker_rate_hz > 0 else 0
         s = self.session

@@ -18,7 +18,7 @@ from std_msgs.msg import Float64MultiArray
 from thor_twin import pipeline
 from thor_twin.errors import ConfigError
 
-from ._common import LabNode, run, stream_topics
+from ._common import LabNode, Param, run, stream_topics
 
 SENSOR_CONFIGS = ("auto", "ideal", "lab")
 
@@ -27,12 +27,17 @@ class Instrumentation(LabNode):
     node_name = "instrumentation"
     subscribes = (pipeline.TRUTH,)
 
+    PARAMS = {
+        "sensor_config": Param("auto", "auto: as the solver run (lab=true: the lab DAQ from its seed, plus "
+                               "sensor-layer effects; else ideal = identity, streamed per block); "
+                               "ideal or lab (with this node's seed) override it"),
+        "seed": Param(-1, "seed of the lab DAQ for sensor_config lab; -1 = none", (-1, 2**31 - 1)),
+    }
+
     def __init__(self, context=None, **kwargs):
         super().__init__(self.node_name, context=context, **kwargs)
-        p = self.declare_parameter
-        self.sensor_config = p("sensor_config", "auto").value
-        seed = int(p("seed", -1).value)
-        self.seed = None if seed < 0 else seed
+        self.sensor_config = self.params["sensor_config"]
+        self.seed = None if self.params["seed"] < 0 else int(self.params["seed"])
         if self.sensor_config not in SENSOR_CONFIGS:
             raise ConfigError(f"instrumentation: sensor_config {self.sensor_config!r} not in {SENSOR_CONFIGS}")
         # every channel-map topic except the rig input exists from the start, so DDS matches

@@ -17,9 +17,7 @@ from std_msgs.msg import Float64MultiArray, String
 
 from thor_twin import pipeline
 from thor_twin.channels import load_channel_map
-from thor_twin.errors import ConfigError
-
-from ._common import LabNode, run
+from ._common import LabNode, Param, run
 
 TICK_S = 0.002  # start / flow-control check period (steady clock)
 
@@ -27,19 +25,26 @@ TICK_S = 0.002  # start / flow-control check period (steady clock)
 class PulseGenerator(LabNode):
     node_name = "pulse_generator"
     subscribes = (pipeline.TRUTH,)
+    PARAMS = {
+        "test": Param("", 'test of msg_configs/test_matrix.yaml; "" = its default_test'),
+        "source": Param("", 'a recorded test bag whose sled channel to replay; "" = the nominal pulse'),
+        "rate_hz": Param(10_000.0, "Hz: DAQ / solver output rate (the lab records at 10 kHz)", (100.0, 1e6)),
+        "block_size": Param(20, "samples per /clock tick and per flow-control step (2 ms at 10 kHz)", (1, 10_000)),
+        "window_blocks": Param(2, "flow control: blocks the sled may run ahead of the slowest consumer "
+                               "(in flight <= 2 x 20 x 10 topics = 400 messages per reader, below the "
+                               "512-message Fast DDS shared-memory port queue: no overrun, no 3 s "
+                               "reliable repair)", (1, 1000)),
+        "wait_for_nodes": Param(["dummy_solver", "instrumentation", "rating", "recorder"],
+                                "nodes that must be ready (and matched) before the test starts"),
+    }
 
     def __init__(self, context=None, **kwargs):
         super().__init__(self.node_name, context=context, **kwargs)
-        p = self.declare_parameter
-        test = p("test", "").value
-        source = p("source", "").value
-        rate_hz = float(p("rate_hz", 10_000.0).value)
-        self.block = int(p("block_size", 100).value)
-        self.window = int(p("window_blocks", 4).value)
-        self.wait_for = list(p("wait_for_nodes", ["dummy_solver", "instrumentation", "rating", "recorder"]).value)
-        if self.block < 1 or self.window < 1:
-            raise ConfigError(f"pulse_generator: block_size {self.block} and window_blocks "
-                                       f"{self.window} must be >= 1")
+        p = self.params
+        test, source, rate_hz = p["test"], p["source"], float(p["rate_hz"])
+        self.block = int(p["block_size"])
+        self.window = int(p["window_blocks"])
+        self.wait_for = list(p["wait_for_nodes"])
         self.test, t, sled, source_doc = pipeline.load_sled_input(test, source, rate_hz)
         self.sled_codes = sorted(sled)
         self.values = [sled[c] for c in self.sled_codes]

@@ -17,20 +17,25 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from thor_twin import pipeline
 from thor_twin.io.bag import read_test_bag
 
-from ._common import LabNode, StreamBuffers, message_class, run, stream_topics
+from ._common import LabNode, Param, StreamBuffers, message_class, run, stream_topics
 
 
 class Rating(LabNode):
     node_name = "rating"
+    PARAMS = {
+        "reference": Param("", 'reference test bag to rate the twin against; "" = injury criteria and '
+                           "transport only"),
+        "metric": Param("iso18571", "iso18571 or cora"),
+        "report_path": Param("", '"" = next to the recorder\'s bag (<bag>.rating.json)'),
+    }
 
     def __init__(self, context=None, **kwargs):
         self.stream_types = stream_topics()
         self.subscribes = tuple(self.stream_types)
         super().__init__(self.node_name, context=context, **kwargs)
-        p = self.declare_parameter
-        reference = p("reference", "").value
-        self.metric = p("metric", "iso18571").value
-        self.report_path = p("report_path", "").value
+        reference = self.params["reference"]
+        self.metric = self.params["metric"]
+        self.report_path = self.params["report_path"]
         self.reference = read_test_bag(reference) if reference else None
         self.buffers = StreamBuffers(self.node_name, self.report_progress)
         self.results_pub = self.publisher(DiagnosticArray, pipeline.RESULTS)
@@ -42,6 +47,10 @@ class Rating(LabNode):
         self.rated = False
 
     def on_spec(self, doc):
+        from thor_twin.warmup import rating_kernels
+
+        with self.starting("loading the rating kernels"):
+            rating_kernels()
         self.announce_ready(progress=True)
 
     def on_metadata(self, doc):

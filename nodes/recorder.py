@@ -23,7 +23,7 @@ from thor_twin.io import bag as bagio
 from thor_twin.io.atomic import atomic_dir
 from thor_twin.paths import runs_dir
 
-from ._common import LabNode, StreamBuffers, message_class, run, stream_topics
+from ._common import LabNode, Param, StreamBuffers, message_class, run, stream_topics
 
 # Message types whose CDR starts with a std_msgs/Header or builtin_interfaces/Time (the log time).
 _STAMPED_PREFIXES = ("geometry_msgs/msg/", "sensor_msgs/msg/", "diagnostic_msgs/msg/DiagnosticArray",
@@ -37,15 +37,19 @@ OTHER_TOPICS = {pipeline.SPEC: "std_msgs/msg/String", pipeline.READY: "std_msgs/
 
 class Recorder(LabNode):
     node_name = "recorder"
+    PARAMS = {
+        "bag_path": Param("", '"" = bags/runs/<test>_<date-time> (thor_twin.paths.runs_dir())'),
+        "wait_for_rating": Param(True, "close the bag once /rating/results is in"),
+        "compression": Param("zstd", 'MCAP chunk compression: zstd or ""'),
+    }
 
     def __init__(self, context=None, **kwargs):
         self.stream_types = stream_topics()
         self.subscribes = tuple(self.stream_types) + (pipeline.TRUTH, pipeline.RESULTS)
         super().__init__(self.node_name, context=context, **kwargs)
-        p = self.declare_parameter
-        self.bag_path = p("bag_path", "").value
-        self.wait_for_rating = bool(p("wait_for_rating", True).value)
-        self.compression = p("compression", "zstd").value or None
+        self.bag_path = self.params["bag_path"]
+        self.wait_for_rating = bool(self.params["wait_for_rating"])
+        self.compression = self.params["compression"] or None
         if self.compression not in (None, "zstd"):
             raise OutputError(f"recorder: compression {self.compression!r} not supported (zstd or '')")
         self.types = {**self.stream_types, **OTHER_TOPICS}

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import json
+import time
 
 import numpy as np
 import pytest
@@ -177,3 +178,102 @@ def test_lost_sample_is_named_and_leaves_no_bag(tmp_path):
     messages = " ".join(str(nodes[n].error) for n in ("rating", "recorder"))
     assert "topic /thor/lumbar/wrench: sample 57 lost" in messages
     assert not bag.exists() and not list(bag.parent.glob(".*partial*"))
+
+
+def test_parameter_defaults_agree_with_nodes_yaml_and_have_descriptors():
+    """One source: every node's declared defaults (PARAMS + COMMON_PARAMS) are what
+    msg_configs/nodes.yaml states, key for key, and each has a description (numbers a range)."""
+    import yaml
+
+    from thor_twin.paths import config_file
+    from thor_twin_nodes import dummy_solver, instrumentation
+    from thor_twin_nodes._common import COMMON_PARAMS
+
+    doc = yaml.safe_load(config_file("nodes.yaml").read_text())
+    classes = [pulse_generator.PulseGenerator, dummy_solver.DummySolver, instrumentation.Instrumentation,
+               rating.Rating, recorder.Recorder]
+    assert sorted(k.removeprefix("/**/") for k in doc) == sorted(c.node_name for c in classes)
+    for cls in classes:
+        table = {**COMMON_PARAMS, **cls.PARAMS}
+        yaml_params = dict(doc[f"/**/{cls.node_name}"]["ros__parameters"])
+        assert yaml_params.pop("use_sim_time") is True
+        assert set(yaml_params) == set(table), (cls.node_name, set(yaml_params) ^ set(table))
+        for name, spec in table.items():
+            assert yaml_params[name] == spec.default and type(yaml_params[name]) is type(spec.default), \
+                (cls.node_name, name, yaml_params[name], spec.default)
+            assert spec.description
+            desc = spec.descriptor(name)
+            if isinstance(spec.default, (int, float)) and not isinstance(spec.default, bool):
+                assert desc.integer_range or desc.floating_point_range, (cls.node_name, name)
+
+
+def test_a_parameter_outside_its_range_is_refused_by_name():
+    from thor_twin.errors import ConfigError
+
+    with pytest.raises(ConfigError, match="pulse_generator: parameter block_size"):
+        run_in_process([pulse_generator.PulseGenerator], overrides={"pulse_generator": {"block_size": 0}},
+                       domain_id=DOMAIN, timeout_s=5)
+
+
+SLOW_HARNESS = """
+import os, signal, sys, time
+sys.path.insert(0, {tests!r})
+from test_nodes import SolverHarness
+from thor_twin_nodes._common import run
+
+class Slow(SolverHarness):
+    def on_spec(self, doc):
+        with self.starting("compiling test kernels"):
+            if {freeze}:
+                time.sleep(1.5)  # a heartbeat or two, then the whole process stops answering
+                os.kill(os.getpid(), signal.SIGSTOP)
+            time.sleep({delay})
+        super().on_spec(doc)
+
+sys.exit(run(Slow, ["harness"]))
+"""
+
+
+def _slow_harness(domain, delay=0.0, freeze=False):
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    code = SLOW_HARNESS.format(tests=str(Path(__file__).parent), delay=delay, freeze=freeze)
+    env = {**os.environ, "ROS_DOMAIN_ID": str(domain)}
+    return subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+
+
+def test_a_node_alive_but_compiling_is_waited_for_beyond_the_start_timeout():
+    """The harness (own process) spends 7 s 'compiling' after the spec, longer than the pulse
+    generator's start_timeout_s of 4 s: its heartbeats keep the test waiting, then it runs."""
+    proc = _slow_harness(DOMAIN + 10, delay=7.0)
+    try:
+        nodes = run_in_process([pulse_generator.PulseGenerator], domain_id=DOMAIN + 10, timeout_s=60,
+                               overrides={"pulse_generator": {"test": "vdt_8g_40ms", "wait_for_nodes": ["harness"],
+                                                              "start_timeout_s": 4.0}})
+        assert nodes["pulse_generator"].exit_code == 0, nodes["pulse_generator"].error
+        assert proc.wait(timeout=30) == 0, proc.stderr.read()[-2000:]
+    finally:
+        proc.kill()
+        proc.wait()
+
+
+def test_a_node_that_stops_answering_while_compiling_is_named(monkeypatch):
+    from thor_twin_nodes import _common
+
+    monkeypatch.setattr(_common, "HEARTBEAT_LAPSE_S", 2.0)
+    proc = _slow_harness(DOMAIN + 11, freeze=True)
+    try:
+        t0 = time.monotonic()
+        nodes = run_in_process([pulse_generator.PulseGenerator], domain_id=DOMAIN + 11, timeout_s=60,
+                               overrides={"pulse_generator": {"test": "vdt_8g_40ms", "wait_for_nodes": ["harness"],
+                                                              "start_timeout_s": 30.0}})
+        err = nodes["pulse_generator"].error
+        assert isinstance(err, TransportError) and nodes["pulse_generator"].exit_code == 2
+        assert "harness stopped answering" in str(err) and "compiling test kernels" in str(err), err
+        assert time.monotonic() - t0 < 25.0  # named after the heartbeat lapse, not the start timeout
+    finally:
+        proc.kill()
+        proc.wait()

@@ -4,7 +4,11 @@
                      ``<test>\t<bag path>\t<node parameter file>`` for a new run under bags/runs/;
 ``check BAG``        check the finished run's bag (rosbags + mcap reader, continuity, rates,
                      rating results) and print ``bag: <path>`` and the rating summary;
-``cleanup BAG``      remove what an interrupted run left (its hidden partial folder, report).
+``cleanup BAG``      remove what an interrupted run left (its hidden partial folder, report);
+``warmup [--key-file F --key K]``  compile / load every numba kernel the nodes and the CLI use
+                     (:mod:`thor_twin.warmup`, a progress line per step on stderr); with
+                     ``--key-file`` write ``K`` to F afterwards (setup.sh's "kernel cache warm"
+                     marker), written only when the warm-up succeeded.
 
 Errors print ``run_lab: error: ...`` and exit 2.
 """
@@ -68,6 +72,9 @@ def main(argv=None) -> int:
     sub.add_parser("resolve").add_argument("test", nargs="?", default="")
     sub.add_parser("check").add_argument("bag")
     sub.add_parser("cleanup").add_argument("bag")
+    warm = sub.add_parser("warmup")
+    warm.add_argument("--key-file", default=None)
+    warm.add_argument("--key", default="")
     args = parser.parse_args(argv)
     try:
         if args.cmd == "resolve":
@@ -77,6 +84,16 @@ def main(argv=None) -> int:
             print(f"{name}\t{path}\t{config_file('nodes.yaml')}")
         elif args.cmd == "check":
             print("\n".join(check(args.bag)))
+        elif args.cmd == "warmup":
+            from .warmup import warmup
+
+            warmup()
+            if args.key_file:
+                from .io.atomic import atomic_file
+
+                Path(args.key_file).parent.mkdir(parents=True, exist_ok=True)
+                with atomic_file(args.key_file, overwrite=True) as fh:
+                    fh.write(args.key + "\n")
         else:
             for p in cleanup(args.bag):
                 print(f"removed {p}", file=sys.stderr)
