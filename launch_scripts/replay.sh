@@ -10,4 +10,4 @@ set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$ROOT/launch_scripts/setup.sh"
 if [[ $# -lt 1 ]]; then echo "usage: replay.sh BAG [--against REFERENCE] [--metric M] [--json]" >&2; exit 2; fi
-exec "$ROOT/.venv/bin/python" -m thor_twin replay "$@"
+exec "${THOR_TWIN_VENV:-$ROOT/.venv}/bin/python" -m thor_twin replay "$@"

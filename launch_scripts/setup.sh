@@ -6,10 +6,12 @@
 # changed since the last successful set-up, it only checks and returns (~0.1 s).
 #
 # Environment: THOR_TWIN_PYTHON (the Python 3.11 to create .venv with), NUMBA_CACHE_DIR (where
-# numba keeps compiled kernels; default __pycache__ next to the sources).
+# numba keeps compiled kernels; default __pycache__ next to the sources), THOR_TWIN_VENV (use this
+# existing environment instead of <repo>/.venv, as it is: nothing is installed into it; thor_twin
+# must import from this checkout, e.g. through PYTHONPATH).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-VENV="$ROOT/.venv"
+VENV="${THOR_TWIN_VENV:-$ROOT/.venv}"
 STAMP="$VENV/.thor_twin_setup"
 PY="${THOR_TWIN_PYTHON:-}"
 
@@ -49,6 +51,12 @@ warm_kernels() {
     log "warning: the kernel warm-up failed (see above); the nodes will compile on their first run"
   fi
 }
+
+if [[ -n "${THOR_TWIN_VENV:-}" ]]; then  # someone else's environment: use it, never install into it
+  if [[ ! -x "$VENV/bin/python" ]]; then log "error: THOR_TWIN_VENV=$VENV has no bin/python"; exit 2; fi
+  warm_kernels
+  exit 0
+fi
 
 # Fast path (~0.1 s): the stamp matches and the package resolves to this checkout. The full
 # import check (rclpy, numba, rosbags: ~1.4 s) runs only after an install.

@@ -7,5 +7,5 @@ cd "$ROOT"
 # Isolate DDS traffic of the test run: loopback only and a domain id of our own.
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( (RANDOM % 90) + 10 ))}"
-export AMENT_PREFIX_PATH="$ROOT/.venv${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
-exec "$ROOT/.venv/bin/python" -m pytest -q -p no:cacheprovider "$@"
+export AMENT_PREFIX_PATH="${THOR_TWIN_VENV:-$ROOT/.venv}${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
+exec "${THOR_TWIN_VENV:-$ROOT/.venv}/bin/python" -m pytest -q -p no:cacheprovider "$@"

@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -129,3 +130,44 @@ def _alive(pid: int) -> bool:
         return False
     state = Path(f"/proc/{pid}/stat").read_text().split()[2] if Path(f"/proc/{pid}/stat").exists() else "X"
     return state not in ("Z", "X")
+
+
+@pytest.mark.slow
+def test_first_run_from_a_fresh_clone_with_a_cold_kernel_cache(tmp_path):
+    """What a new user does first: run_lab.sh in a fresh clone with nothing compiled (empty
+    NUMBA_CACHE_DIR; the existing environment reused read-only through THOR_TWIN_VENV, the
+    clone's code first on PYTHONPATH). setup.sh compiles the kernels with progress lines, the run
+    then records a complete bag, and the nodes compile nothing the warm-up missed."""
+    if not (REPO / ".git").exists():
+        pytest.skip("not a git checkout")
+    clone = tmp_path / "clone"
+    r = subprocess.run(["git", "clone", "--quiet", "--no-hardlinks", str(REPO), str(clone)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    nodes_pkg = tmp_path / "pkgs" / "thor_twin_nodes"  # the installed name of the clone's nodes/
+    nodes_pkg.parent.mkdir()
+    nodes_pkg.symlink_to(clone / "nodes")
+    cache = tmp_path / "numba_cache"
+    cache.mkdir()
+    venv = Path(os.environ.get("VIRTUAL_ENV") or Path(sys.executable).parents[1])
+    env = {**_env(tmp_path / "runs", DOMAIN + 3), "NUMBA_CACHE_DIR": str(cache), "THOR_TWIN_VENV": str(venv),
+           "PYTHONPATH": f"{clone}:{nodes_pkg.parent}"}
+    env.pop("THOR_TWIN_CONFIG_DIR", None)
+    r = subprocess.run(["bash", str(clone / "launch_scripts" / "setup.sh")], env=env, capture_output=True,
+                       text=True, timeout=1500)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert "[warmup] 1/" in r.stderr and "numba kernels ready in" in r.stderr, r.stderr[-3000:]
+    compiled = {p.relative_to(cache) for p in cache.rglob("*.nb[ic]")}
+    # numba files the clone's kernels under <cache>/<source folder>: the clone's code ran
+    assert compiled and all(str(p).startswith(str(clone).lstrip("/")) for p in compiled), sorted(compiled)[:5]
+    r = subprocess.run(["bash", str(clone / "launch_scripts" / "run_lab.sh")], env=env, capture_output=True,
+                       text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert "[warmup]" not in r.stderr  # warm now: the marker matches
+    lines = r.stdout.splitlines()
+    assert lines[0].startswith("bag: "), r.stdout
+    rec = bagio.read_test_bag(lines[0].removeprefix("bag: "))
+    assert rec.name == "vdt_10g_40ms" and rec.t.size == 2000
+    assert any("0 lost, 0 duplicated, 0 reordered" in line for line in lines)
+    new = {p.relative_to(cache) for p in cache.rglob("*.nb[ic]")} - compiled
+    assert not new, f"kernels compiled by the nodes that the warm-up missed: {sorted(new)}"
