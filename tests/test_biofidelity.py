@@ -46,7 +46,13 @@ def test_cli_rates_twin_against_family(volunteers, tmp_path, capsys):
                  *[f"channel_{c}.png" for c in CHANNELS]]:
         assert (report / name).is_file(), name
     assert "characteristic average" in (report / "index.html").read_text()
-    assert "ISO/TS 18571 total" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "ISO/TS 18571 total" in out and "corridor: point-wise (default), k = 1 SD" in out
+    # which corridor, and why: the default point-wise corridor is the one distributed with the data
+    cm = doc["corridor_method"]
+    assert cm["name"] == "point-wise" and cm["chosen_by"] == "default" and cm["shared_time_base"] is True
+    assert "PointWiseAvg" in cm["why"] and "599 samples at 2000 Hz" in cm["time_base"]
+    assert "Corridor method: point-wise" in (report / "index.html").read_text()
     # existing outputs are refused before any work
     assert main(["biofidelity", "--volunteers", str(volunteers), "--json", str(out_json)]) == 2
     assert "exists" in capsys.readouterr().err
@@ -127,3 +133,25 @@ def test_bad_volunteer_folders(tmp_path):
         rate_biofidelity(fam, channels=["11HEAD0000HMACX0"])
     # made-up runs say so in their metadata, and the result says so too (the NBDL family: False)
     assert rate_biofidelity(fam, channels=["11HEAD0000HMANY0"]).to_json()["synthetic"] is True
+
+
+def test_corridor_method_by_name(volunteers):
+    """The default corridor is the shipped one (read_nbdl_corridors, SI, J211 signs) to 1e-12;
+    the arc-length method is used when asked for and says so; an unknown name is refused."""
+    from thor_twin.errors import UnknownNameError
+    from thor_twin.io.nbdl import read_nbdl_corridors
+
+    code = "11HEAD0000HMANY0"
+    shipped = read_nbdl_corridors(shared_data("nbdl_15g_frontal"))[code]
+    fam = load_volunteers(volunteers)
+    res = rate_biofidelity(fam, channels=[code])
+    cor = res.channels[code].corridor
+    span = np.ptp(shipped.outer)
+    for ours, theirs in ((cor.average, shipped.average), (cor.lower, shipped.lower), (cor.upper, shipped.upper)):
+        assert np.max(np.abs(ours - theirs)) <= 1e-12 * span
+    arc = rate_biofidelity(fam, channels=[code], corridor_method="arc-length")
+    doc = arc.to_json()
+    assert doc["corridor_method"]["name"] == "arc-length" and doc["corridor_method"]["chosen_by"] == "caller"
+    assert arc.channels[code].corridor.method == "arc-length" and "ARCGen" in doc["corridor_method"]["why"]
+    with pytest.raises(UnknownNameError, match="point-wise, arc-length"):
+        rate_biofidelity(fam, channels=[code], corridor_method="ellipses")

@@ -5,8 +5,10 @@ drives the twin on the head-neck rig (``nbdl``); the twin's head channels are ra
 volunteer family:
 
 * the family of each channel gives a characteristic average and a k-SD corridor
-  (:func:`thor_twin.rating.characteristic_corridor`, arc-length method, on the volunteers'
-  curves as distributed: they were processed by their authors, the filter is not stated);
+  (:func:`thor_twin.rating.characteristic_corridor`, on the volunteers' curves as distributed:
+  they were processed by their authors, the filter is not stated) by the method named in
+  ``corridor_method`` (default ``"point-wise"``, see :func:`corridor_choice`); every result says
+  which method it used and why (``to_json()["corridor_method"]``);
 * the twin's channels are filtered per the channel map's CFC class at the twin's own rate
   (10 kHz, as a lab filters a raw channel) and interpolated onto the corridor grid;
 * every twin run is rated against the characteristic average with ISO/TS 18571 and CORA (CORA
@@ -37,6 +39,18 @@ DEFAULT_TEST = "nbdl_15g_frontal"
 HEAD_REGION = "HEAD"
 TWIN_RATE_HZ = 10_000
 CORRIDOR_K = 1.0
+CORRIDOR_METHOD = "point-wise"
+# Why each corridor method suits a volunteer family (said in every result; docs/RATING.md).
+CORRIDOR_REASONS = {
+    "point-wise": "mean -/+ k SD at each time of the family's time base: the method of the corridors "
+                  "distributed with the NBDL volunteer data (*_PointWiseAvg.mat, reproduced to 1e-12 of the "
+                  "range), so the twin is rated against the corridors other users of the data use; it "
+                  "needs the runs on one time base with their features aligned in time",
+    "arc-length": "ARCGen (Hartlen & Cronin 2022): arc-length re-parametrisation with signal registration, "
+                  "mean point and SD in time and value; for runs with different time bases or durations, "
+                  "features shifted in time, or hysteretic responses, where a point-wise mean smears the "
+                  "features",
+}
 # The prescribed T1 motion, as import-nbdl writes it (matched on any test-object type and filter class).
 T1_INPUT = NBDL_INPUT_CODES
 
@@ -254,6 +268,7 @@ class BiofidelityResult:
     volunteers: object = field(repr=False, default=None)   # VolunteerFamily
     frame_check: dict = field(default_factory=dict)
     synthetic: bool = False   # some volunteer run says metadata synthetic: true
+    corridor_method: dict = field(default_factory=dict)   # corridor_choice(): name, why, ...
 
     @property
     def iso18571_total(self) -> float:
@@ -285,10 +300,11 @@ class BiofidelityResult:
             "biofidelity_rating": rating, "biofidelity_class": cls,
             "biofidelity_acceptable": rating >= ACCEPTABLE,
             "iso18571_paired_total": self.paired_iso18571_total,
+            "corridor_method": self.corridor_method,
             "channels": {code: c.to_dict() for code, c in self.channels.items()},
             "method": {
-                "corridor": f"characteristic_corridor (arc-length average), k = {self.k} SD, of the "
-                            "volunteers' curves as distributed",
+                "corridor": f"characteristic_corridor (method {self.corridor_method.get('name')!r}), "
+                            f"k = {self.k} SD, of the volunteers' curves as distributed",
                 "twin": f"each run's own T1 motion prescribed on rig nbdl, output {TWIN_RATE_HZ} Hz, "
                         "filtered per channel-map CFC, interpolated onto the corridor grid",
                 "scores": "ISO/TS 18571 and CORA of each twin run against the characteristic average "
@@ -345,13 +361,33 @@ def _frame_check(family: VolunteerFamily) -> dict:
             "family_mean_80_180ms_g": float(np.mean(means))}
 
 
+def corridor_choice(family: VolunteerFamily, method: str | None = None) -> dict:
+    """The corridor method for ``family`` and why: ``method`` when the caller names one, else
+    :data:`CORRIDOR_METHOD`; the reason says whether the runs share one time base."""
+    from .errors import UnknownNameError
+    from .rating.corridors import CORRIDOR_METHODS
+
+    name = CORRIDOR_METHOD if method is None else method
+    if name not in CORRIDOR_METHODS:
+        raise UnknownNameError(f"unknown corridor method {name!r}; known: {', '.join(CORRIDOR_METHODS)}")
+    t0 = family.records[0].t
+    shared = all(r.t.shape == t0.shape and np.array_equal(r.t, t0) for r in family.records)
+    base = (f"the {len(family.records)} runs share one time base ({t0.size} samples at {1 / family.records[0].dt:g} Hz)"
+            if shared else "the runs do not share one time base (point-wise interpolates them onto the span "
+                           "they all cover)")
+    return {"name": name, "chosen_by": "default" if method is None else "caller",
+            "why": CORRIDOR_REASONS[name], "time_base": base, "shared_time_base": bool(shared)}
+
+
 def rate_biofidelity(volunteers, channels=None, k: float = CORRIDOR_K, effects=None, params=None,
-                     test: str | None = None, progress_desc: str = "biofidelity") -> BiofidelityResult:
+                     test: str | None = None, progress_desc: str = "biofidelity",
+                     corridor_method: str | None = None) -> BiofidelityResult:
     """Drive the twin with each volunteer run's T1 motion and rate it against the family.
 
     ``volunteers``: a folder from ``thor-twin import-nbdl`` or a :class:`VolunteerFamily`;
     ``channels``: volunteer codes to rate (default: the head channels); ``k``: corridor width in
-    standard deviations."""
+    standard deviations; ``corridor_method``: ``"point-wise"`` (default) or ``"arc-length"``
+    (:data:`thor_twin.rating.corridors.CORRIDOR_METHODS`)."""
     from .progress import progress
     from .rating import biofidelity as iso9790
     from .rating import characteristic_corridor, cora, iso18571
@@ -361,6 +397,7 @@ def rate_biofidelity(volunteers, channels=None, k: float = CORRIDOR_K, effects=N
     if not (isinstance(k, (int, float)) and k > 0):
         raise InputDataError(f"corridor width k = {k!r} SD must be > 0")
     codes = _choose(family, channels)
+    choice = corridor_choice(family, corridor_method)
     weights = resolve_weights(codes, "equal")
     cmap = load_channel_map()
     sims = [simulate_twin(r, test=test, effects=effects, params=params)
@@ -368,8 +405,8 @@ def rate_biofidelity(volunteers, channels=None, k: float = CORRIDOR_K, effects=N
     out = {}
     for code in codes:
         curves = [(r.t, r.find(code).values) for r in family.records]
-        cor = characteristic_corridor(curves, k=k)
-        sd = np.interp(cor.t, np.maximum.accumulate(cor.t_mean), cor.sd_y)
+        cor = characteristic_corridor(curves, k=k, method=choice["name"])
+        sd = cor.sd_on_grid()
         twin_rows = []
         cb = None
         for rec, sim in zip(family.records, sims):
@@ -398,7 +435,7 @@ def rate_biofidelity(volunteers, channels=None, k: float = CORRIDOR_K, effects=N
                  "energy_balance_error_max": float(max(s.energy_balance_error for s in sims))}
     return BiofidelityResult(family.test, str(family.folder), family.names, out, float(k), twin_meta,
                              family, _frame_check(family),
-                             any(bool(r.metadata.get("synthetic")) for r in family.records))
+                             any(bool(r.metadata.get("synthetic")) for r in family.records), choice)
 
 
 # ------------------------------------------------------------------------------- outputs
@@ -534,6 +571,9 @@ def write_report(result: BiofidelityResult, folder, overwrite: bool = False) -> 
                       html.paragraph(doc["input_frame_check"]["what"] + "; family mean over 80-180 ms: "
                                      f"{doc['input_frame_check']['family_mean_80_180ms_g']:.2f} g."),
                       html.image("input_frame.png", "input frame acceleration")]
+        cm = doc["corridor_method"]
+        parts.append(html.paragraph(f"Corridor method: {cm['name']} ({cm['chosen_by']}): {cm['why']}; "
+                                    f"{cm['time_base']}.", "note"))
         parts.append(html.paragraph(doc["method"]["corridor"] + ". " + doc["method"]["scores"] + ".", "note"))
         (tmp / "index.html").write_text(html.page(f"Biofidelity: twin vs volunteers ({result.test})", parts))
     return Path(folder)

@@ -14,6 +14,9 @@ def register(sub) -> None:
     p.add_argument("--channels", nargs="+", metavar="CODE",
                    help="volunteer channels to rate (default: every head channel)")
     p.add_argument("--k", type=float, default=1.0, help="corridor half-width in standard deviations (default 1)")
+    p.add_argument("--corridor-method", choices=("point-wise", "arc-length"), default=None,
+                   help="corridor of the family: point-wise mean +/- k SD (default; the method of the corridors "
+                        "distributed with the NBDL data) or arc-length (ARCGen, with registration)")
     p.add_argument("--json", metavar="PATH", help="write the ratings as JSON")
     p.add_argument("--report", metavar="DIR", help="write an HTML report with PNG plots into DIR")
     p.add_argument("--overwrite", action="store_true", help="replace existing --json / --report output")
@@ -31,13 +34,15 @@ def run(args) -> int:
         if target:
             check_target(Path(target), args.overwrite)
     family = load_volunteers(args.volunteers)
-    result = rate_biofidelity(family, channels=args.channels, k=args.k)
+    result = rate_biofidelity(family, channels=args.channels, k=args.k, corridor_method=args.corridor_method)
     doc = result.to_json()
     print(f"biofidelity of the twin ({doc['test']}) against {len(doc['runs'])} volunteer runs "
           f"from {doc['volunteers']} ({'SYNTHETIC data' if doc['synthetic'] else 'real data'})")
     print(f"  ISO/TS 18571 total {doc['iso18571_total']:.3f} ({doc['iso18571_grade']}), CORA total "
           f"{doc['cora_total']:.3f}, ISO 9790 style rating {doc['biofidelity_rating']:.2f} / 10 "
           f"({doc['biofidelity_class']}); paired ISO/TS 18571 {doc['iso18571_paired_total']:.3f}")
+    cm = doc["corridor_method"]
+    print(f"  corridor: {cm['name']} ({cm['chosen_by']}), k = {args.k:g} SD; {cm['time_base']}")
     print(f"  {'channel':18s} {'ISO18571':>8s} {'CORA':>6s} {'ISO9790':>7s} {'inside':>6s} {'paired':>6s}")
     for code, ch in doc["channels"].items():
         print(f"  {code:18s} {ch['iso18571']:8.3f} {ch['cora']:6.3f} {ch['biofidelity']:7.1f} "

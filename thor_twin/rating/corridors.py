@@ -341,9 +341,11 @@ def arclength_corridor(curves, k: float = 1.0, n_points: int = 400, dt: float | 
     rx = np.maximum(k * sd_t, 0.5 * dt)
     upper, lower = K.ellipse_envelope(t_mean, y_mean, rx, k * sd_y, grid)
     average = np.interp(grid, np.maximum.accumulate(t_mean), y_mean)
+    # where the SD vanishes (all curves start at 0) the ellipses shrink to their centres and the
+    # chords of the average between them fall outside: the corridor always holds the average
     ok = np.isfinite(upper)
-    upper = np.where(ok, upper, average)
-    lower = np.where(ok, lower, average)
+    upper = np.where(ok, np.maximum(upper, average), average)
+    lower = np.where(ok, np.minimum(lower, average), average)
     return Corridor(grid, lower, upper, average, t_mean, y_mean, sd_t, sd_y, float(k), len(curves),
                     "arc-length", registration)
 
