@@ -19,6 +19,13 @@ profiles:
     history: keep_last
     depth: 1
     durability: transient_local
+  # display topics (markers for RViz / Foxglove): best effort, keep the last few, so that a slow
+  # viewer drops frames instead of throttling the run through reliable back-pressure
+  display:
+    reliability: best_effort
+    history: keep_last
+    depth: 10
+    durability: volatile
   # several writers on one topic (every node announces itself / may abort the test): a reader
   # of depth 1 would keep only the last writer's message of a burst
   latched_shared:
@@ -34,6 +41,7 @@ topics:
   /lab/ready: latched_shared
   /lab/progress: stream
   /rating/*: latched
-  /twin/markers: stream
+  /twin/markers: display
+  /tf_static: latched
   /twin/truth: stream
 default: stream

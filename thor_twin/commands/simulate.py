@@ -1,7 +1,11 @@
 """thor-twin simulate: run the THOR-50M twin on a test of the matrix and write a bag.
 
 ``thor-twin simulate TEST [--effect NAME[:random|:k=v,...]]... [--set PARAM=VALUE]... [--lab]
-[--seed N] --out BAG [--json]``.
+[--seed N] [--marker-rate HZ] --out BAG [--json]``.
+
+The bag carries the channels and, for a viewer, the dummy as markers (``/twin/markers``) and the
+static transform between the display frame and the SAE J211 sled axes (``/tf_static``), see
+:mod:`thor_twin.display`; MCAP with zstd chunk compression.
 """
 from __future__ import annotations
 
@@ -19,6 +23,8 @@ def register(sub) -> None:
     p.add_argument("--seed", type=int, default=None, help="seed of the lab draws and random effects")
     p.add_argument("--duration", type=float, default=None, help="override the test duration (s)")
     p.add_argument("--rate", type=float, default=10_000, help="output rate (Hz), default 10000")
+    p.add_argument("--marker-rate", type=float, default=None, metavar="HZ",
+                   help="rate of the /twin/markers frames in the bag (default 500; 0: no markers)")
     p.add_argument("--out", required=True, help="bag directory to write (must not exist)")
     p.add_argument("--overwrite", action="store_true", help="replace an existing bag")
     p.add_argument("--json", action="store_true", help="print a JSON summary (peaks, energy balance)")
@@ -62,6 +68,7 @@ def parse_set(text: str):
 
 
 def run(args) -> int:
+    from ..display import MARKER_RATE_HZ, display_topics
     from ..errors import ConfigError
     from ..io.atomic import check_target
     from ..io.bag import write_test_bag
@@ -76,11 +83,15 @@ def run(args) -> int:
     params = dict(parse_set(s) for s in args.params)
     if args.lab and args.seed is None:
         raise ConfigError("--lab needs --seed N (the lab's nuisance is drawn from it)")
+    marker_rate = MARKER_RATE_HZ if args.marker_rate is None else args.marker_rate
+    if not (0 <= marker_rate <= args.rate):
+        raise ConfigError(f"--marker-rate {marker_rate:g}: need 0 .. the output rate {args.rate:g} Hz")
     check_target(args.out, args.overwrite)   # before the simulation, not after it
     res = simulate(args.test, effects=effects or None, params=params or None, duration=args.duration,
                    output_rate=args.rate, lab=args.lab, seed=args.seed)
     record = res.to_record()
-    write_test_bag(args.out, record, overwrite=args.overwrite)
+    extra = display_topics(res.geometry, res.bodies, record.t, marker_rate) if marker_rate > 0 else None
+    write_test_bag(args.out, record, extra_topics=extra, overwrite=args.overwrite)
     summary = {"test": res.metadata["test"], "rig": res.metadata["rig"], "bag": str(args.out),
                "source": res.metadata["source"], "synthetic": res.metadata["synthetic"],
                "effects": res.metadata["effects"], "params": res.metadata["params"],

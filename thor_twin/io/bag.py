@@ -78,7 +78,8 @@ def typestore():
 def qos_profile(kind: str = "sensor"):
     """Offered QoS recorded per connection: ``sensor`` = reliable KEEP_ALL volatile (the
     pipeline's lossless profile), ``latched`` = reliable KEEP_LAST 1 transient-local (test
-    metadata, results)."""
+    metadata, results, /tf_static), ``display`` = best-effort KEEP_LAST 10 volatile (markers: a
+    slow viewer drops frames instead of throttling the publisher; msg_configs/qos.yaml)."""
     from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
                                     QosReliability, QosTime)
 
@@ -89,7 +90,10 @@ def qos_profile(kind: str = "sensor"):
     if kind == "latched":
         return Qos(QosHistory.KEEP_LAST, 1, QosReliability.RELIABLE, QosDurability.TRANSIENT_LOCAL, zero,
                    zero, QosLiveliness.AUTOMATIC, zero, False)
-    raise ValueError(f"unknown QoS kind {kind!r} (sensor, latched)")
+    if kind == "display":
+        return Qos(QosHistory.KEEP_LAST, 10, QosReliability.BEST_EFFORT, QosDurability.VOLATILE, zero, zero,
+                   QosLiveliness.AUTOMATIC, zero, False)
+    raise ValueError(f"unknown QoS kind {kind!r} (sensor, latched, display)")
 
 
 def generic_topic(code: str) -> str:
@@ -411,12 +415,15 @@ def write_test_bag(path, record: TestRecord, extra_topics=None, overwrite: bool 
     """Write ``record`` as a rosbag2 (v9, MCAP) directory at ``path``; return the path.
 
     ``extra_topics``: ``{topic: (msgtype, [(log_time_ns, message or CDR bytes), ...])}`` or
-    ``(msgtype, messages, qos_kind)``; topics under ``/rating`` and ``/test`` are recorded as
-    latched (reliable + transient-local), others with the sensor QoS. ``compression``:
-    ``"zstd"`` (MCAP chunk compression, the default), ``"zstd-file"`` (rosbag2 file
-    compression: ``<bag>.mcap.zstd``, about half the size, because the MCAP message index — 16
-    bytes per message, outside the compressed chunks — is compressed too; used for the
-    committed reference library) or None. The bag is written under a temporary name and renamed
+    ``(msgtype, messages, qos_kind)`` (:func:`qos_profile`); topics under ``/rating``, ``/test``
+    and ``/tf_static`` are recorded as latched (reliable + transient-local), others with the
+    sensor QoS; their messages are merged into the samples by log time
+    (:func:`thor_twin.display.display_topics` gives the markers and ``/tf_static``).
+    ``compression``: ``"zstd"`` (MCAP chunk compression, the default: what Foxglove, the
+    ``mcap`` CLI and the ``mcap`` Python reader open), ``"zstd-file"`` (rosbag2 *file*
+    compression, ``<bag>.mcap.zstd``: about 0.6 x the size, because the MCAP message index —
+    16 bytes per message, outside the compressed chunks — is compressed too, but only rosbag2
+    readers open it; kept so that older bags can be rewritten and compared) or None. The bag is written under a temporary name and renamed
     when complete; an existing ``path`` is refused unless ``overwrite``.
     """
     from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
@@ -448,21 +455,29 @@ def write_test_bag(path, record: TestRecord, extra_topics=None, overwrite: bool 
             writer.write(meta_conn, int(stamps[0]), ts.serialize_cdr(meta_msg, STRING_TYPE))
             conns = [writer.add_connection(p.topic, p.msgtype, typestore=ts, offered_qos_profiles=[sensor])
                      for _, p in bodies]
-            arrays = [b[0] for b, _ in bodies]
-            write = writer.write
-            for i in range(stamps.size):  # interleaved in time, as a live recording is
-                ts_i = int(stamps[i])
-                for conn, arr in zip(conns, arrays):
-                    write(conn, ts_i, arr[i].data)
+            extras = []   # (log time, order, connection, CDR): merged into the samples by time
             for topic, spec in (extra_topics or {}).items():
                 msgtype, messages = spec[0], spec[1]
                 kind = spec[2] if len(spec) > 2 else (
-                    "latched" if topic.startswith(("/rating", "/test")) else "sensor")
+                    "latched" if topic.startswith(("/rating", "/test", "/tf_static")) else "sensor")
                 conn = writer.add_connection(topic, msgtype, typestore=ts,
                                              offered_qos_profiles=[qos_profile(kind)])
                 for log_time, msg in messages:
                     data = msg if isinstance(msg, (bytes, bytearray, memoryview)) else ts.serialize_cdr(msg, msgtype)
-                    write(conn, int(log_time), data)
+                    extras.append((int(log_time), len(extras), conn, data))
+            extras.sort(key=lambda e: e[:2])
+            arrays = [b[0] for b, _ in bodies]
+            write = writer.write
+            j = 0
+            for i in range(stamps.size):  # interleaved in time, as a live recording is
+                ts_i = int(stamps[i])
+                while j < len(extras) and extras[j][0] <= ts_i:
+                    write(extras[j][2], extras[j][0], extras[j][3])
+                    j += 1
+                for conn, arr in zip(conns, arrays):
+                    write(conn, ts_i, arr[i].data)
+            for log_time, _, conn, data in extras[j:]:
+                write(conn, log_time, data)
         except BaseException:
             writer.abort()
             raise

@@ -8,8 +8,9 @@ values (:data:`LAB_EFFECTS`), the sensor mount resonance, and sensor realism
 are synthetic and say so in every bag (``synthetic: true``) and in ``manifest.yaml``, which
 lists per bag its test, rig, pulse, configuration hash, effects and their parameters, seed.
 
-Regenerate with ``thor-twin reference`` (bags are MCAP, rosbag2 file-compressed with zstd; the library
-is refused above :data:`MAX_BYTES`).
+Regenerate with ``thor-twin reference`` (bags are MCAP with zstd chunk compression, which Foxglove
+and the ``mcap`` tools open, and carry the dummy as markers and the static transform for a viewer,
+:mod:`thor_twin.display`; the library is refused above :data:`MAX_BYTES`).
 """
 from __future__ import annotations
 
@@ -25,6 +26,8 @@ from .atomic import atomic_dir
 from .bag import read_test_bag, write_test_bag
 
 MAX_BYTES = 20_000_000
+# Markers of the dummy in the library's bags (Hz): a frame every 2 ms.
+REFERENCE_MARKER_RATE_HZ = 500.0
 REFERENCE_TESTS = tuple(
     [f"{rig}_{g}g_{rise}ms" for rig in ("hia", "vdt") for g in (6, 8, 10) for rise in (40, 70, 100)]
     + ["drop_trapezoid_a", "drop_trapezoid_b", "drop_halfsine_orion"])
@@ -72,9 +75,12 @@ def _model_hash() -> str | None:
 
 
 def build_reference(out=None, tests=None, overwrite: bool = False, simulate=None, effects=None,
-                    max_bytes: int = MAX_BYTES) -> tuple[Path, dict]:
+                    max_bytes: int = MAX_BYTES, compression: str | None = "zstd",
+                    marker_rate: float = REFERENCE_MARKER_RATE_HZ) -> tuple[Path, dict]:
     """Simulate and write the library; returns (folder, manifest). ``simulate`` defaults to
-    :func:`thor_twin.solver.simulate`; ``effects`` to :func:`lab_effects`."""
+    :func:`thor_twin.solver.simulate`; ``effects`` to :func:`lab_effects`; ``compression`` and
+    ``marker_rate`` (markers of the dummy, Hz) as :func:`thor_twin.io.bag.write_test_bag` and
+    :func:`thor_twin.display.display_topics` take them."""
     from ..paths import reference_dir
     from ..progress import progress
     from ..pulses import get_test
@@ -102,7 +108,12 @@ def build_reference(out=None, tests=None, overwrite: bool = False, simulate=None
                 meta.setdefault(key, value)
             meta.update({"synthetic": True, "lab": True, "config_hash": chash, "library": "bags/reference"})
             bag = tmp / record.name
-            write_test_bag(bag, record, compression="zstd-file")
+            display = None
+            if getattr(result, "geometry", None) is not None and getattr(result, "bodies", None):
+                from ..display import display_topics
+
+                display = display_topics(result.geometry, result.bodies, record.t, marker_rate)
+            write_test_bag(bag, record, extra_topics=display, compression=compression)
             size = sum(p.stat().st_size for p in bag.iterdir())
             entries.append({"bag": record.name, "test": name, "rig": spec.rig, "pulse": spec.to_dict()["pulse"],
                             "duration_s": spec.duration_s, "config_hash": chash, "model_hash": model_hash,
@@ -119,7 +130,8 @@ def build_reference(out=None, tests=None, overwrite: bool = False, simulate=None
                            "use it for replay, rating, calibration and diagnosis until real tests exist.",
             "synthetic": True,
             "regenerate": "thor-twin reference --overwrite",
-            "storage": "rosbag2 v9, MCAP, rosbag2 file compression zstd (<bag>.mcap.zstd; thor_twin.io.bag layout)",
+            "storage": (f"rosbag2 v9, MCAP, chunk compression {compression} (<bag>.mcap; thor_twin.io.bag layout); "
+                        f"/twin/markers at {marker_rate:g} Hz and /tf_static for a viewer (thor_twin.display)"),
             "lab_effects": list(effects), "sensors": "thor_twin.instrumentation.SensorConfig.lab(seed)",
             "model_hash": model_hash, "total_bytes": total, "max_bytes": max_bytes,
             "bags": entries,

@@ -60,7 +60,7 @@ PALETTE = {"head": "#f6c98e", "neck": "#a7a9ac", "thorax": "#5b7fb5", "sternum":
            "pelvis": "#4f6f9f", "thighs": "#eeb673", "legs": "#f3c48a", "arms": "#f6cf9a", "joint": "#333333",
            "belt": "#c0392b", "seat": "#6d6d6d", "sled": "#9a9a9a"}
 NECK_HALF_WIDTH_M = 0.035   # drawn neck (assumed, drawing only)
-CIRCLE_POINTS = 24          # points per circle before the hull
+CIRCLE_POINTS = 20          # points per circle before the hull
 # The seat and sled frame as drawn (m): lengths of the pan, back, foot rest, their thickness.
 SEAT_PAN_LENGTH = 0.48
 SEAT_BACK_LENGTH = 0.86
