@@ -65,6 +65,82 @@ def bench_recovery(noise: bool, budget: int = 300) -> dict:
             "calibration_tests": [r.name for r in cal], "validation_tests": [r.name for r in val]}
 
 
+def bench_intervals(truths: int, budget: int = 300) -> dict:
+    """Issue 11: the 95 % intervals and identifiable flags of calibrate on the recovery case with
+    the whole lab nuisance (simulate(lab=True)), at ``truths`` hidden truths (seed 0 =
+    RECOVERY_TRUE, others drawn). Coverage = share of parameters whose interval holds the truth;
+    a parameter off by more than 5 % of its range must be flagged or covered."""
+    from thor_twin.calibration.campaign import Campaign
+    from thor_twin.calibration.protocol import calibrate
+    from thor_twin.calibration.recovery import hidden_truth
+
+    rows, t0 = [], time.perf_counter()
+    with Campaign() as campaign:
+        for k in range(truths):
+            true = hidden_truth(k)
+            cal, val, space = recovery_case(true=true, nuisance=True, seed=k)
+            t1 = time.perf_counter()
+            res = calibrate(cal, space, val, metric="cora", optimizer="cmaes", budget=budget, seed=0,
+                            campaign=campaign)
+            true_score = calibrate_score(cal, space, true, campaign)
+            for p in space:
+                lo, hi = res.intervals[p.name]
+                err = 100 * abs(res.params[p.name] - true[p.name]) / p.span
+                covered = lo <= true[p.name] <= hi
+                row = {"truth_seed": k, "param": p.name, "true": true[p.name], "found": res.params[p.name],
+                       "interval": [lo, hi], "width_pct": 100 * res.uncertainty[p.name]["width"],
+                       "identifiable": res.identifiable[p.name], "covered": covered, "error_pct": err,
+                       "off_5pct_flagged_or_covered": (err <= 5) or covered or not res.identifiable[p.name],
+                       "score_after": res.after.total, "score_true": true_score, "wall_s": time.perf_counter() - t1}
+                rows.append(row)
+                print(json.dumps(row), flush=True)
+        where = campaign.where
+    cov = sum(r["covered"] for r in rows) / len(rows)
+    ok5 = all(r["off_5pct_flagged_or_covered"] for r in rows)
+    return {"rows": rows, "coverage": cov, "off_by_5pct_rule": ok5, "wall_s": time.perf_counter() - t0,
+            "truths": truths, "budget": budget, "where": where}
+
+
+def calibrate_score(cal, space, values, campaign) -> float:
+    """Total CORA of the calibration tests at ``values`` (the score of the true values)."""
+    from thor_twin.calibration.objective import ReplayObjective, evaluate_points
+
+    return float(evaluate_points(ReplayObjective(cal, space=space, metric="cora"), [dict(values)], campaign)[0].total)
+
+
+INTERVAL_SECTION = "## Calibration intervals (issue 11)"
+
+
+def write_intervals(r: dict) -> None:
+    path = REPO / "docs" / "BENCHMARKS.md"
+    text = path.read_text()
+    stamp = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
+    niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
+    lines = [INTERVAL_SECTION, "", f"Measured {stamp} on {machine()}, load average {os.getloadavg()[0]:.1f} at the end.",
+             f"Command: `{niced}.venv/bin/python tests/benchmarks/bench_calibration.py {' '.join(sys.argv[1:])}`.",
+             "Synthetic lab data: the twin at hidden true values of the 4 recovery parameters with the whole lab "
+             "nuisance of `simulate(lab=True, seed)` on vdt_10g_70ms and hia_8g_70ms; CMA-ES on CORA, budget "
+             f"{r['budget']}; truth seed 0 = the recovery benchmark's values, others drawn (10-90 % of each range). "
+             f"{len(r['rows'])} parameter cases, {r['wall_s']:.0f} s.", "",
+             f"Coverage of the 95 % intervals: **{r['coverage'] * 100:.0f} %** (target >= 90 %); every parameter "
+             f"off by more than 5 % of its range flagged or covered: **{'yes' if r['off_by_5pct_rule'] else 'no'}**.",
+             "", "| truth | parameter | true | found | error (% of range) | 95 % interval | width (% of range) | "
+             "identifiable | covered | CORA found / true |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for x in r["rows"]:
+        lines.append(f"| {x['truth_seed']} | {x['param']} | {x['true']:.4g} | {x['found']:.4g} | {x['error_pct']:.1f} | "
+                     f"[{x['interval'][0]:.4g}, {x['interval'][1]:.4g}] | {x['width_pct']:.1f} | "
+                     f"{'yes' if x['identifiable'] else 'NO'} | {'yes' if x['covered'] else 'no'} | "
+                     f"{x['score_after']:.4f} / {x['score_true']:.4f} |")
+    block = "\n".join(lines).rstrip() + "\n"
+    if INTERVAL_SECTION in text:
+        start = text.index(INTERVAL_SECTION)
+        nxt = text.find("\n## ", start + len(INTERVAL_SECTION))
+        text = text[:start] + block + (text[nxt:] if nxt >= 0 else "")
+    else:
+        text = text.rstrip() + "\n\n" + block
+    path.write_text(text)
+
+
 def bench_sobol(n: int = 1024) -> dict:
     from thor_twin.calibration.campaign import Campaign
     from thor_twin.calibration.sensitivity import run_sensitivity
@@ -144,7 +220,15 @@ def main() -> int:
     ap.add_argument("--sobol", action="store_true")
     ap.add_argument("--posture", action="store_true")
     ap.add_argument("--write-docs", action="store_true")
+    ap.add_argument("--intervals", type=int, default=0, metavar="TRUTHS",
+                    help="issue 11: intervals and identifiable flags at TRUTHS hidden truths, lab nuisance")
     args = ap.parse_args()
+    if args.intervals:
+        r = bench_intervals(args.intervals)
+        print(json.dumps({k: v for k, v in r.items() if k != "rows"}, indent=1))
+        if args.write_docs:
+            write_intervals(r)
+        return 0
     if not (args.recovery or args.sobol or args.posture):
         args.recovery = args.sobol = True
     results: dict = {}

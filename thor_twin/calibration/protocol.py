@@ -23,10 +23,13 @@ from pathlib import Path
 
 from ..errors import ConfigError, UnknownNameError
 from .campaign import Campaign
+from .intervals import IDENTIFIABLE_WIDTH, fit_intervals
 from .objective import OPTIMIZERS, FitResult, ObjectiveResult, ReplayObjective, fit, record_test_spec
 from .space import ParameterSpace, space_from_args
 
 STAGE_KEYS = ("name", "tests", "params", "budget", "optimizer", "sigma0", "popsize")
+INTERVAL_METHOD = (f"95 % bootstrap over (test, channel) units of a local quadratic surrogate of the fit's "
+                   f"best evaluations; identifiable = interval <= {IDENTIFIABLE_WIDTH:.0%} of the search range")
 
 
 @dataclass
@@ -66,10 +69,24 @@ class CalibrationResult:
     validation_after: ObjectiveResult | None = None
     where: str = ""
     cache: dict = field(default_factory=dict)
+    # {param: {"interval": [lo, hi], "width": share of range, "identifiable": bool}} (intervals.py)
+    uncertainty: dict = field(default_factory=dict)
+    uncertainty_note: str = ""
+
+    @property
+    def intervals(self) -> dict:
+        return {k: list(v["interval"]) for k, v in self.uncertainty.items()}
+
+    @property
+    def identifiable(self) -> dict:
+        return {k: bool(v["identifiable"]) for k, v in self.uncertainty.items()}
 
     def to_json(self) -> dict:
         vb, va = self.validation_before, self.validation_after
         return {
+            "intervals": self.intervals, "identifiable": self.identifiable,
+            "interval_width": {k: v["width"] for k, v in self.uncertainty.items()},
+            "interval_method": self.uncertainty_note,
             "metric": self.metric, "params": self.params, "original": self.original,
             "parameters": self.space.to_json(),
             "score_before": self.before.total, "score_after": self.after.total,
@@ -169,6 +186,7 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
         original = full.nominal()
         current = dict(original)
         results = []
+        uncertainty, notes = {}, []
         for st in stages:
             others = {k: v for k, v in current.items() if k not in st.space.names}
             obj = ReplayObjective([by_name[n] for n in st.tests], space=full, fixed=others, **common)
@@ -177,6 +195,10 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
                     campaign=campaign, sigma0=st.sigma0, popsize=st.popsize, desc=f"calibrate {st.name}")
             current.update(f.values)
             results.append(StageResult(st, f))
+            try:  # a later stage's interval of a recurring parameter wins
+                uncertainty.update(fit_intervals(obj, st.space, f, seed=seed))
+            except ConfigError as exc:
+                notes.append(f"stage {st.name}: no intervals ({exc})")
         cal = ReplayObjective(records, space=full, **common)
         before, after = _pair(cal, original, current, campaign)
         vb = va = None
@@ -187,8 +209,10 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
         if campaign.cache is not None:
             cache = {"dir": str(campaign.cache.root), "hits": campaign.cache.hits,
                      "corrupt_recomputed": campaign.cache.corrupt}
+        notes.insert(0, INTERVAL_METHOD)
         return CalibrationResult(metric, full, original, current, results, before, after, vb, va,
-                                 where=campaign.where, cache=cache)
+                                 where=campaign.where, cache=cache, uncertainty=uncertainty,
+                                 uncertainty_note="; ".join(notes))
     finally:
         if own:
             campaign.close()

@@ -28,15 +28,21 @@ RECOVERY_CALIBRATION = ("vdt_10g_70ms", "hia_8g_70ms")
 RECOVERY_VALIDATION = ("vdt_10g_40ms",)
 
 
-def lab_record(test: str, params: dict, noise: bool = False, seed: int = 0, name: str | None = None):
+def lab_record(test: str, params: dict, noise: bool = False, seed: int = 0, name: str | None = None,
+               nuisance: bool = False):
     """A synthetic lab TestRecord of ``test``: the twin with ``params``, ideal sensors, or with
-    the lab DAQ's white noise on every channel but the rig input (seeded)."""
+    the lab DAQ's white noise on every channel but the rig input (seeded); ``nuisance``: the
+    whole lab nuisance of ``simulate(lab=True, seed=seed)`` instead (sensor gain, bias, noise,
+    ADC and response, part-to-part, posture and trigger scatter)."""
     from ..solver import simulate
 
-    rec = simulate(test, params=params).to_record(name=name or f"{test}@lab")
+    rec = simulate(test, params=params, lab=nuisance, seed=seed if nuisance else None).to_record(
+        name=name or f"{test}@lab")
     rec.metadata.update({"synthetic": True, "source": "lab", "true_params": dict(params),
                          "note": "synthetic: twin-made recovery data (issue 6)"})
-    if noise:
+    if nuisance:
+        rec.metadata["lab_nuisance"] = f"simulate(lab=True, seed={seed})"
+    elif noise:
         rec = _with_sensor_noise(rec, seed)
     return rec
 
@@ -67,9 +73,21 @@ def recovery_space():
 
 
 def recovery_case(noise: bool = False, calibration=RECOVERY_CALIBRATION, validation=RECOVERY_VALIDATION,
-                  true=None):
-    """(calibration records, validation records, space) of the recovery case."""
+                  true=None, nuisance: bool = False, seed: int = 0):
+    """(calibration records, validation records, space) of the recovery case (``nuisance``: the
+    whole lab nuisance, lab seeds from ``seed``)."""
     true = dict(RECOVERY_TRUE if true is None else true)
-    cal = [lab_record(t, true, noise=noise, seed=i) for i, t in enumerate(calibration)]
-    val = [lab_record(t, true, noise=noise, seed=100 + i) for i, t in enumerate(validation)]
+    base = 1000 * int(seed)
+    cal = [lab_record(t, true, noise=noise, seed=base + i, nuisance=nuisance) for i, t in enumerate(calibration)]
+    val = [lab_record(t, true, noise=noise, seed=base + 100 + i, nuisance=nuisance) for i, t in enumerate(validation)]
     return cal, val, recovery_space()
+
+
+def hidden_truth(seed: int, margin: float = 0.1) -> dict:
+    """Hidden true values for the interval check: seed 0 is RECOVERY_TRUE, others uniform in the
+    recovery ranges (``margin`` of each range kept clear of its ends), from ``seed``."""
+    if int(seed) == 0:
+        return dict(RECOVERY_TRUE)
+    rng = np.random.default_rng([int(seed), 11])
+    return {k: float(lo + (margin + (1 - 2 * margin) * rng.random()) * (hi - lo))
+            for k, (lo, hi) in RECOVERY_RANGES.items()}

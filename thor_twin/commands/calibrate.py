@@ -159,8 +159,13 @@ def _print_calibration(result) -> None:
         print(f"validation: {result.validation_before.total:.4f} -> {result.validation_after.total:.4f} "
               f"on {', '.join(result.validation_before.tests)}", file=out)
     for p in result.space:
-        print(f"  {p.name:32s} {result.original[p.name]:10.4g} -> {result.params[p.name]:10.4g}"
-              f"   (range {p.lo:g}..{p.hi:g})", file=out)
+        line = (f"  {p.name:32s} {result.original[p.name]:10.4g} -> {result.params[p.name]:10.4g}"
+                f"   (range {p.lo:g}..{p.hi:g})")
+        u = result.uncertainty.get(p.name)
+        if u:
+            lo, hi = u["interval"]
+            line += f"  95 % [{lo:.4g}, {hi:.4g}]" + ("" if u["identifiable"] else "  NOT IDENTIFIABLE")
+        print(line, file=out)
 
 
 def run_sensitivity(args) -> int:
