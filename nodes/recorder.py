@@ -18,6 +18,7 @@ from contextlib import ExitStack
 from pathlib import Path
 
 from thor_twin import pipeline
+from thor_twin.display import TF_STATIC_TOPIC, TF_TYPE, serialize, static_transforms
 from thor_twin.errors import OutputError
 from thor_twin.io import bag as bagio
 from thor_twin.io.atomic import atomic_dir
@@ -74,6 +75,10 @@ class Recorder(LabNode):
         self.open(path)
         self.last_stamp = int(pipeline.expected_stamps(doc["time_base"])[0])
         self.announce_ready(bag=str(self.path), progress=True)
+        # the static transform display frame -> SAE J211 sled axes (thor_twin.display): tf2_msgs
+        # has no rclpy wheel here, so nobody publishes it; the bag gets it for a viewer
+        self.types[TF_STATIC_TOPIC] = TF_TYPE
+        self.write(TF_STATIC_TOPIC, serialize(static_transforms(self.last_stamp)))
         backlog, self.backlog = self.backlog, []
         for topic, raw in backlog:
             self.write(topic, raw)
