@@ -18,13 +18,17 @@ import numpy as np
 from rclpy.serialization import deserialize_message
 from visualization_msgs.msg import MarkerArray
 
-from thor_twin.display import DISPLAY_FRAME, body_markers, marker_arrays, serialize
+from thor_twin.display import DISPLAY_FRAME, MarkerPainter, body_markers, serialize
+
+_painter: list = []   # [(geometry, frame, MarkerPainter)]: the session's geometry is one object
 
 
 def segment_markers(bodies: dict, stamp_ns: int, frame: str = DISPLAY_FRAME, geometry: dict | None = None) -> MarkerArray:
     if geometry is None:
         msg = body_markers(bodies, stamp_ns, frame)
     else:
+        if not _painter or _painter[0][0] is not geometry or _painter[0][1] != frame:
+            _painter[:] = [(geometry, frame, MarkerPainter(geometry, frame))]
         tracks = {n: np.asarray(v, dtype=float)[None, :3] for n, v in bodies.items()}
-        msg = marker_arrays(geometry, tracks, [stamp_ns], frame)[0]
+        msg = _painter[0][2].arrays(tracks, [stamp_ns])[0]
     return deserialize_message(serialize(msg), MarkerArray)

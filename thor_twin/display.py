@@ -150,55 +150,67 @@ def _local_shapes(geo: dict) -> list:
     return out
 
 
-def marker_arrays(geo: dict, tracks: dict, stamps_ns, frame: str = DISPLAY_FRAME) -> list:
-    """One ``visualization_msgs/MarkerArray`` (typestore message) per frame: ``tracks`` {body:
-    (frames, 3) x, z, theta}, ``stamps_ns`` the frames' stamps."""
-    from .solver.geometry import NECK_PREFIX, PALETTE, drawing
+class MarkerPainter:
+    """Marker arrays of one geometry: the static rig and the body shapes' points are built once
+    and copied into every frame; only stamps, body poses, neck, belts and joints change."""
 
-    tracks = {n: np.asarray(v, dtype=float).reshape(-1, 3) for n, v in tracks.items()}
-    stamps = [int(s) for s in np.atleast_1d(stamps_ns)]
-    drawn = drawing(geo, tracks)
-    shapes = _local_shapes(geo)
-    seat_color = rgba(PALETTE["seat"])
-    edge = rgba("#333333")
-    out = []
-    template = None
-    for k, stamp in enumerate(stamps):
-        b = _Builder(frame, stamp)
-        if template is None:
-            # the static rig and the body shapes' points: built once, copied into every frame
-            for name, poly in drawn["rig"].items():
-                color = seat_color if name.startswith(("seat", "foot")) else rgba(PALETTE["sled"])
-                b.add(f"rig/{name}", b.kinds.TRIANGLE_LIST, color, b.fan(poly, LAYER_Y["rig"]))
-            for name, body, local in shapes:
-                y = LAYER_Y.get(body, 0.0)
-                b.add(f"body/{name}", b.kinds.TRIANGLE_LIST, rgba(PALETTE.get(body, "#dddddd")), b.fan(local, y))
-                b.add(f"outline/{name}", b.kinds.LINE_STRIP, edge, b.pts(np.vstack([local, local[:1]]), y - 0.001),
-                      width=OUTLINE_WIDTH_M)
-            template = b.markers
-        else:
-            b.markers = [copy.copy(m) for m in template]
+    def __init__(self, geo: dict, frame: str = DISPLAY_FRAME):
+        from .solver.geometry import PALETTE, rig_shapes
+
+        self.geo, self.frame = geo, frame
+        self.shapes = _local_shapes(geo)
+        b = _Builder(frame, 0)
+        rig = rig_shapes(geo.get("seat") or {})
+        for name, poly in rig.items():
+            color = PALETTE["seat"] if name.startswith(("seat", "foot")) else PALETTE["sled"]
+            b.add(f"rig/{name}", b.kinds.TRIANGLE_LIST, rgba(color), b.fan(poly, LAYER_Y["rig"]))
+        edge = rgba("#333333")
+        for name, body, local in self.shapes:
+            y = LAYER_Y.get(body, 0.0)
+            b.add(f"body/{name}", b.kinds.TRIANGLE_LIST, rgba(PALETTE.get(body, "#dddddd")), b.fan(local, y))
+            b.add(f"outline/{name}", b.kinds.LINE_STRIP, edge, b.pts(np.vstack([local, local[:1]]), y - 0.001),
+                  width=OUTLINE_WIDTH_M)
+        self.template, self.n_rig = b.markers, len(rig)
+
+    def arrays(self, tracks: dict, stamps_ns) -> list:
+        """One ``visualization_msgs/MarkerArray`` (typestore message) per frame: ``tracks``
+        {body: (frames, 3) x, z, theta}, ``stamps_ns`` the frames' stamps."""
+        from .solver.geometry import NECK_PREFIX, PALETTE, drawing
+
+        geo = self.geo
+        tracks = {n: np.asarray(v, dtype=float).reshape(-1, 3) for n, v in tracks.items()}
+        drawn = drawing(geo, tracks)
+        out = []
+        for k, stamp in enumerate(int(s) for s in np.atleast_1d(stamps_ns)):
+            b = _Builder(self.frame, stamp)
+            b.markers = [copy.copy(m) for m in self.template]
             for m in b.markers:
                 m.header = b.header(stamp)
-        n_rig = len(drawn["rig"])
-        for j, (name, body, _) in enumerate(shapes):   # pose of each body's two markers
-            pose = tracks[body][k] if body in tracks else geo["design_positions"][body]
-            for m in b.markers[n_rig + 2 * j:n_rig + 2 * j + 2]:
-                m.pose = b.pose(*pose[:3])
-        if drawn["neck"].shape[1] >= 2:
-            b.add("neck", b.kinds.LINE_STRIP, rgba(PALETTE["neck"]), b.pts(drawn["neck"][k], LAYER_Y["neck"] - 0.002),
-                  width=NECK_WIDTH_M)
-        for name, line in drawn["belts"].items():
-            if not name.startswith(NECK_PREFIX):   # the neck cables run inside the neck
-                b.add(f"belt/{name}", b.kinds.LINE_STRIP, rgba(PALETTE["belt"]), b.pts(line[k], LAYER_Y["belt"]),
-                      width=BELT_WIDTH_M)
-        if drawn["joints"]:
-            b.add("joints", b.kinds.SPHERE_LIST, rgba(PALETTE["joint"]),
-                  b.pts(np.array([p[k] for p in drawn["joints"].values()]), LAYER_Y["joint"]), scale=JOINT_DIAMETER_M)
-        arr = _msg(MARKER_TYPE)
-        arr.markers = b.markers
-        out.append(arr)
-    return out
+            for j, (_name, body, _local) in enumerate(self.shapes):   # each body's fill and outline
+                pose = tracks[body][k] if body in tracks else geo["design_positions"][body]
+                for m in b.markers[self.n_rig + 2 * j:self.n_rig + 2 * j + 2]:
+                    m.pose = b.pose(*pose[:3])
+            if drawn["neck"].shape[1] >= 2:
+                b.add("neck", b.kinds.LINE_STRIP, rgba(PALETTE["neck"]),
+                      b.pts(drawn["neck"][k], LAYER_Y["neck"] - 0.002), width=NECK_WIDTH_M)
+            for name, line in drawn["belts"].items():
+                if not name.startswith(NECK_PREFIX):   # the neck cables run inside the neck
+                    b.add(f"belt/{name}", b.kinds.LINE_STRIP, rgba(PALETTE["belt"]), b.pts(line[k], LAYER_Y["belt"]),
+                          width=BELT_WIDTH_M)
+            if drawn["joints"]:
+                b.add("joints", b.kinds.SPHERE_LIST, rgba(PALETTE["joint"]),
+                      b.pts(np.array([p[k] for p in drawn["joints"].values()]), LAYER_Y["joint"]),
+                      scale=JOINT_DIAMETER_M)
+            arr = _msg(MARKER_TYPE)
+            arr.markers = b.markers
+            out.append(arr)
+        return out
+
+
+def marker_arrays(geo: dict, tracks: dict, stamps_ns, frame: str = DISPLAY_FRAME) -> list:
+    """One ``visualization_msgs/MarkerArray`` (typestore message) per frame: ``tracks`` {body:
+    (frames, 3) x, z, theta}, ``stamps_ns`` the frames' stamps (:class:`MarkerPainter`)."""
+    return MarkerPainter(geo, frame).arrays(tracks, stamps_ns)
 
 
 def body_markers(bodies: dict, stamp_ns: int, frame: str = DISPLAY_FRAME):
@@ -241,5 +253,5 @@ def display_topics(geometry: dict, bodies: dict, t, rate_hz: float = MARKER_RATE
             MARKERS_TOPIC: (MARKER_TYPE, [(int(s), serialize(a)) for s, a in zip(stamps[idx], arrays)], "display")}
 
 
-__all__ = ["DISPLAY_FRAME", "J211_FRAME", "MARKERS_TOPIC", "TF_STATIC_TOPIC", "MARKER_RATE_HZ", "static_transforms",
+__all__ = ["MarkerPainter", "DISPLAY_FRAME", "J211_FRAME", "MARKERS_TOPIC", "TF_STATIC_TOPIC", "MARKER_RATE_HZ", "static_transforms",
            "marker_arrays", "body_markers", "display_topics", "display_frames", "serialize"]
