@@ -86,7 +86,7 @@ def plot_gap_bands(d: Diagnosis, path: Path) -> None:
 
 def plot_candidates(d: Diagnosis, path: Path) -> None:
     plt = _plt()
-    cands = d.candidates
+    cands = [c for c in d.candidates if c.validated]  # the screened-only ones have no validation shrink
     fig, ax = plt.subplots(figsize=(10, 0.34 * len(cands) + 1.6))
     y = np.arange(len(cands))
     shrink = np.array([c.shrink * 100 for c in cands])
@@ -103,7 +103,8 @@ def plot_candidates(d: Diagnosis, path: Path) -> None:
     ax.set_yticks(y)
     ax.set_yticklabels(labels, fontsize=7)
     ax.invert_yaxis()
-    ax.set_xlabel("validation gap shrink (%)  (blue: fitted, grey: screened only)")
+    ax.set_xlabel("validation gap shrink (%)  (blue: fitted, grey: screened only; "
+                  f"{len(d.candidates) - len(cands)} more screened out)")
     lo = min(-5.0, float(np.nanmin(shrink)) - 5) if shrink.size else -5
     ax.set_xlim(max(lo, -100), 105)
     ax.set_title(f"candidates, fitted on {len(d.calibration_tests)} calibration tests, scored on "
@@ -174,11 +175,27 @@ def _html(d: Diagnosis, overlays) -> str:
     e = html.escape
     v = d.verdict
     b = d.baseline
-    if v.explained:
-        head = (f"<p class=verdict>Verdict: <b>{e(v.name)}</b> explains the gap: validation gap "
-                f"{v.gap_before:.4f} &rarr; {v.gap_after:.4f} (shrink {v.shrink * 100:.1f} %).</p>")
+    if v.steps:
+        frac = "" if v.explained_fraction is None else f", {v.explained_fraction * 100:.0f} % of the explainable gap"
+        head = (f"<p class=verdict>Verdict ({e(v.kind)}): <b>{e(v.name)}</b>"
+                f"{' explains the gap' if v.explained else ' is a compensation, not an explanation'}: validation gap "
+                f"{v.gap_before:.4f} &rarr; {v.gap_after:.4f} after {len(v.steps)} step(s) (shrink "
+                f"{v.shrink * 100:.1f} %{frac}).</p>")
+        head += "<table><tr><th>step</th><th>candidate</th><th>kind</th><th>parts</th><th>parameters</th>" \
+                "<th>at bound</th><th>gap after</th><th>shrink</th><th>why</th></tr>" + "".join(
+                    f"<tr><td>{i}</td><td>{e(st.name)}</td><td>{e(st.kind)}</td><td>{e(', '.join(st.parts))}</td>"
+                    f"<td>{e(', '.join(f'{k} = {x:.4g}' for k, x in st.params.items()))}</td>"
+                    f"<td>{e(', '.join(st.at_bound))}</td><td>{st.gap_after:.4f}</td><td>{st.shrink * 100:.1f} %</td>"
+                    f"<td>{e(st.reason)}</td></tr>" for i, st in enumerate(v.steps, 1)) + "</table>"
     else:
         head = f"<p class=verdict>Verdict: <b>unexplained</b> &mdash; {e(v.reason)}</p>"
+    if v.residual:
+        head += "<p>What is left lies in:</p><table><tr><th>channel</th><th>region</th><th>gap</th>" \
+                "<th>component</th><th>window</th><th>band</th></tr>" + "".join(
+                    f"<tr><td>{e(r['channel'])}</td><td>{e(r['region'])}</td><td>{r['gap']:.4f}</td>"
+                    f"<td>{e(str(r['component']))}</td><td>{r['window_s'][0] * 1e3:.0f}&ndash;"
+                    f"{r['window_s'][1] * 1e3:.0f} ms</td><td>{r['band_hz'][0]:g}&ndash;{r['band_hz'][1]:g} Hz</td></tr>"
+                    for r in v.residual) + "</table>"
     rows = "".join(
         f"<tr><td>{e(c.channel)}</td><td>{e(c.region)}</td><td>{c.gap:.4f}</td><td>{c.gap_validation:.4f}</td>"
         f"<td>{e(c.component or '')}</td><td>{c.window_s[0] * 1e3:.0f}&ndash;{c.window_s[1] * 1e3:.0f} ms</td>"
@@ -194,7 +211,7 @@ def _html(d: Diagnosis, overlays) -> str:
         f"<td>{c.gap_calibration:.4f}</td><td>{c.gap_validation:.4f}</td><td>{c.shrink * 100:.1f} %</td>"
         f"<td>{'fitted' if c.fitted else 'screened'}</td>"
         f"<td>{c.improvement.get('p_improve', float('nan')) * 100:.0f} %</td></tr>"
-        for i, c in enumerate(d.candidates))
+        for i, c in enumerate(x for x in d.candidates if x.validated))
     per_channel = "".join(
         f"<tr><td>{e(c['channel'])}</td><td>{c['gap_before']:.4f}</td><td>{c['gap_after']:.4f}</td></tr>"
         for c in v.channels)
