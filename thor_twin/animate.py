@@ -81,14 +81,16 @@ def _display(values, unit):
 
 
 def _pulse_of(record):
-    """The rig input shown beside the dummy: the sled acceleration, or the T1 x motion."""
+    """The rig input shown beside the dummy: the sled acceleration along the pulse (the sled
+    channel with the larger peak: x on the HIA, z on the VDT and the drop tower), or the T1 x
+    motion."""
     from .pulses import SLED_X, SLED_Z
 
-    for code in (SLED_X, SLED_Z):
-        ch = record.find(code)
-        if ch is not None and np.any(ch.values != 0):
-            y, unit = _display(ch.values, ch.unit)
-            return {"t": record.t, "y": y, "label": f"sled {ch.code}", "unit": unit}
+    sled = [ch for ch in (record.find(SLED_X), record.find(SLED_Z)) if ch is not None and np.any(ch.values != 0)]
+    if sled:
+        ch = max(sled, key=lambda c: float(np.max(np.abs(c.values))))
+        y, unit = _display(ch.values, ch.unit)
+        return {"t": record.t, "y": y, "label": f"sled {ch.code}", "unit": unit}
     ch = record.find("11SPIN0100THDSX0")
     if ch is not None:
         y, unit = _display(ch.values, ch.unit)

@@ -189,7 +189,7 @@ def rig_shapes(seat: dict) -> dict:
     (bpx, bpz), (nx, nz) = seat.get("back_plane", ((seat["seat_back_x"], pan_z), (1.0, 0.0)))
     up = (-nz, nx)                            # along the back plane, upwards
     s = (pan_z - bpz) / up[1]                 # where the back plane meets the pan
-    heel = (bpx + s * up[0], pan_z)
+    heel = np.array([bpx + s * up[0], pan_z])
     back = _box(heel, up, (-nx, -nz), SEAT_BACK_LENGTH, SEAT_THICKNESS)
     pan = _box((heel[0] - SEAT_THICKNESS, pan_z), (1.0, 0.0), (0.0, -1.0), SEAT_PAN_LENGTH + SEAT_THICKNESS,
                SEAT_THICKNESS)
@@ -203,13 +203,13 @@ def rig_shapes(seat: dict) -> dict:
               "seat_post_front": _box((heel[0] + SEAT_PAN_LENGTH - 0.06, base_z), (0.0, 1.0), (1.0, 0.0),
                                       pan_z - SEAT_THICKNESS - base_z, post),
               "foot_post": _box((FOOT_REST[0] + 0.15, base_z), (0.0, 1.0), (1.0, 0.0), floor_z - 0.03 - base_z, post)}
-    # a diagonal brace from the base behind the seat to the upper back
-    top = np.asarray(back[1]) + SEAT_THICKNESS * np.array([-nx, -nz]) * 0.5
+    # a diagonal brace from the base behind the seat to the back of the seat back
+    top = heel + 0.55 * SEAT_BACK_LENGTH * np.asarray(up) - SEAT_THICKNESS * np.array([nx, nz])
     foot_b = np.array([x0 + 0.03, base_z])
     d = top - foot_b
     length = float(np.hypot(*d))
     along = d / length
-    shapes["back_brace"] = _box(foot_b, along, (along[1], -along[0]), length * 0.72, post)
+    shapes["back_brace"] = _box(foot_b, along, (along[1], -along[0]), length, post)
     shapes.update({"seat_pan": pan, "seat_back": back, "foot_rest": foot})
     return shapes
 
