@@ -164,3 +164,132 @@ def test_refuses_to_overwrite_and_missing_folder(tmp_path, folder):
     shutil.rmtree(folder / "Channel")
     with pytest.raises(FileFormatError, match="no channel files"):
         read_isomme(folder)
+
+
+# ------------------------------------------------------------------------------- .zip containers
+def _zip(folder, archive, prefix=None):
+    """Zip ``folder`` as a lab sends it: under its own folder name (default) or at the top."""
+    import zipfile
+
+    with zipfile.ZipFile(archive, "w", zipfile.ZIP_DEFLATED) as zf:
+        for p in sorted(folder.rglob("*")):
+            if p.is_file():
+                rel = p.relative_to(folder)
+                zf.write(p, str(rel) if prefix == "" else f"{prefix or folder.name}/{rel}")
+    return archive
+
+
+def test_zip_container_reads_like_the_folder(tmp_path, capsys):
+    from thor_twin.cli import main
+
+    rec = twin_record(n=60)
+    folder = write_isomme(tmp_path / "T0815", rec)
+    direct = read_isomme(folder)
+    for prefix in (None, ""):  # in a folder inside the archive, and at its top
+        archive = _zip(folder, tmp_path / f"T0815{'_top' if prefix == '' else ''}.zip", prefix)
+        z = read_isomme(archive)
+        assert z.codes == direct.codes and np.array_equal(z.t, direct.t) and z.name == direct.name
+        for code in direct.codes:
+            assert np.array_equal(z.values(code), direct.values(code))
+        assert z.metadata["isomme"]["container"] == str(archive)
+        assert z.metadata["isomme"]["folder"].startswith(f"{archive}!")
+    # the real sample (flat, no test file) zipped at the top: named after the archive
+    sample = read_isomme(_zip(shared_data("isomme_sample"), tmp_path / "sample.zip", ""))
+    assert sample.name == "sample" and sample.values(SAMPLE_CODE).max() == 2.171756
+    # the CLI takes the archive as users receive it
+    assert main(["import-isomme", str(tmp_path / "T0815.zip"), "--out", str(tmp_path / "bag")]) == 0
+    assert "wrote" in capsys.readouterr().out
+    assert np.array_equal(read_test_bag(tmp_path / "bag").values("11HEAD0000THACX0"), direct.values("11HEAD0000THACX0"))
+
+
+def test_bad_zip_containers_are_named(tmp_path, folder):
+    import zipfile
+
+    good = _zip(folder, tmp_path / "good.zip")
+    damaged = tmp_path / "damaged.zip"
+    damaged.write_bytes(good.read_bytes()[: good.stat().st_size // 2])
+    with pytest.raises(FileFormatError, match=r"damaged\.zip: damaged"):
+        read_isomme(damaged)
+    two = tmp_path / "two.zip"
+    with zipfile.ZipFile(two, "w") as zf:
+        for p in folder.rglob("*"):
+            if p.is_file():
+                zf.write(p, f"a/{p.relative_to(folder)}")
+                zf.write(p, f"b/{p.relative_to(folder)}")
+    with pytest.raises(FileFormatError, match=r"two\.zip: the archive holds 2 ISO-MME tests \(a, b\)"):
+        read_isomme(two)
+    evil = tmp_path / "evil.zip"
+    with zipfile.ZipFile(evil, "w") as zf:
+        zf.writestr("../outside.mme", "Title :x\n")
+    with pytest.raises(FileFormatError, match=r"evil\.zip: unsafe member name '\.\./outside\.mme'"):
+        read_isomme(evil)
+    empty = tmp_path / "empty.zip"
+    with zipfile.ZipFile(empty, "w") as zf:
+        zf.writestr("readme.txt", "nothing here")
+    with pytest.raises(FileFormatError, match=r"empty\.zip: the archive holds no ISO-MME test"):
+        read_isomme(empty)
+    # an error inside a member names the archive and the member, not a temporary folder
+    f = folder / "Channel" / "vdt_10g_40ms_lab.001"
+    _edit(f, lambda s: s.replace("Number of samples           :40", "Number of samples           :41"))
+    with pytest.raises(FileFormatError, match=r"bad\.zip!bad/Channel/vdt_10g_40ms_lab\.001: header"):
+        read_isomme(_zip(folder, tmp_path / "bad.zip"))
+
+
+# ------------------------------------------------------------------------------- US units
+def test_us_units_exact_factors():
+    from fractions import Fraction
+
+    from thor_twin.units import si_unit_of, to_si
+
+    inch, foot = Fraction("0.0254"), Fraction("0.3048")          # exact by definition (1959)
+    lbf = Fraction("0.45359237") * Fraction("9.80665")            # 1 lb x standard gravity, exact
+    assert lbf == Fraction("4.4482216152605")
+    exact = {"in": (inch, "m"), "ft": (foot, "m"), "in/s": (inch, "m/s"), "ft/s": (foot, "m/s"),
+             "ft/s^2": (foot, "m/s^2"), "lbf": (lbf, "N"), "in·lbf": (inch * lbf, "N*m"),
+             "in-lbf": (inch * lbf, "N*m"), "lbf-in": (inch * lbf, "N*m"), "ft·lbf": (foot * lbf, "N*m"),
+             "ft-lbf": (foot * lbf, "N*m"), "psi": (lbf / inch ** 2, "Pa"), "mph": (Fraction(1609344, 3600000), "m/s"),
+             "g": (Fraction("9.80665"), "m/s^2")}
+    for unit, (factor, si) in exact.items():
+        for spelled in (unit, unit.upper()):
+            v, got = to_si([1.0, -2.5], spelled)
+            assert got == si and si_unit_of(spelled) == si
+            # within one rounding of the exact product (float64: 1.1e-16 relative)
+            assert abs(Fraction(v[0]) - factor) <= factor * Fraction(2, 10 ** 16), (spelled, v[0], float(factor))
+            assert v[1] == -2.5 * v[0]
+    with pytest.raises(UnitError, match="ambiguous unit 'lb'.*write 'lbf'"):
+        to_si(1.0, "lb")
+    with pytest.raises(UnitError, match="unknown unit 'MM'"):
+        to_si(1.0, "MM")  # SI prefixes stay case-sensitive: MM would be megametres
+
+
+def test_us_units_imported_from_isomme(tmp_path, capsys):
+    """An ISO-MME test in US units (as FAA / NASA data come): read in SI with the exact factors."""
+    from thor_twin.cli import main
+    from thor_twin.units import FOOT, INCH, LBF
+
+    rec = twin_record(n=40)
+    keep = {"11HEAD0000THACX0": ("g", 9.80665), "11NECKUP00THFOZ0": ("lbf", LBF),
+            "11NECKUP00THMOY0": ("in-lbf", INCH * LBF), "11LUSP0000THMOY0": ("FT*LBF", FOOT * LBF),
+            "11CHST0000THDSX0": ("in", INCH), "11HEAD0000THDSZ0": ("IN", INCH)}
+    keep = {c: u for c, u in keep.items() if c in rec.channels}
+    assert len(keep) == 6, sorted(rec.channels)
+    raw = {c: np.round(np.random.default_rng(1).normal(size=40) * 100, 3) for c in keep}
+    us = TestRecord("faa_test", rec.t, metadata={"synthetic": True})
+    for c in keep:
+        us.add(c, raw[c], rec.channels[c].unit)  # written as if SI, units patched below
+    folder = write_isomme(tmp_path / "faa", us)
+    chn = {l.split(":")[1].strip(): l.split()[3] for l in (folder / "Channel" / "faa_test.chn").read_text().splitlines()
+           if l.startswith("Name of channel")}
+    for code, (unit, _) in keep.items():
+        f = folder / "Channel" / f"faa_test.{chn[code]}"
+        _edit(f, lambda s, u=unit: re.sub(r"^Unit(\s*):.*$", rf"Unit\1:{u}", s, flags=re.M))
+    back = read_isomme(folder)
+    for code, (unit, factor) in keep.items():
+        assert back.channels[code].unit == rec.channels[code].unit
+        np.testing.assert_array_equal(back.values(code), raw[code] * factor)
+    assert main(["import-isomme", str(folder), "--out", str(tmp_path / "faa_bag")]) == 0
+    # a US unit of the wrong dimension is refused, naming file and channel
+    f = folder / "Channel" / f"faa_test.{chn['11NECKUP00THFOZ0']}"
+    _edit(f, lambda s: s.replace("Unit                        :lbf", "Unit                        :psi"))
+    with pytest.raises(UnitError, match=r"channel 11NECKUP00THFOZ0 is dimension FO \(N\) but its unit 'psi' is Pa"):
+        read_isomme(folder)

@@ -8,7 +8,11 @@ A test folder holds::
 
 The reader also accepts the flat layout (``.chn`` and channel files beside the ``.mme`` or
 without one, as in the real sample of ``../shared/data/isomme_sample``), names in any case,
-ISO-8859-1 text and CRLF line ends. Values are converted to SI (:mod:`thor_twin.units`), codes
+ISO-8859-1 text and CRLF line ends, and ``.zip`` containers as test data is sent (one test
+inside, at the top or in a folder; unsafe member names, several tests or a damaged archive are
+refused naming the archive). Units: SI, the customary g / mm / deg / kN ..., and the US units of
+FAA / NASA data (in, ft, in/s, ft/s, lbf, in·lbf, ft·lbf, psi; exact factors in
+:mod:`thor_twin.units`). Values are converted to SI (:mod:`thor_twin.units`), codes
 parsed (:class:`~thor_twin.channels.ChannelCode`: location, direction, dimension, filter class),
 and the time base checked: every channel needs ``Time of first sample`` and ``Sampling
 interval``, the same ones (mixed sample rates are refused, not resampled), and exactly
@@ -23,6 +27,8 @@ from __future__ import annotations
 import json
 import math
 import re
+import zipfile
+import zlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -40,6 +46,7 @@ NOVALUE = "NOVALUE"
 _NAME_WIDTH = 28  # "Channel code                :..." as in MME files
 # ISO-MME unit spellings -> thor_twin.units spellings
 _UNIT_ALIASES = {"m/s**2": "m/s^2", "rad/s**2": "rad/s^2", "deg/s**2": "deg/s^2", "1/s**2": "rad/s^2",
+                 "ft/s**2": "ft/s^2", "in/s**2": "in/s^2",
                  "n": "N", "nm": "Nm", "n*m": "N*m", "kn": "kN", "°": "deg", "degree": "deg", "degrees": "deg"}
 # SI unit -> the ISO-MME spelling the writer uses
 _MME_SPELLING = {"m/s^2": "m/s**2", "rad/s^2": "rad/s**2", "rad/s": "rad/s", "rad": "rad", "m/s": "m/s",
@@ -207,8 +214,11 @@ def _find(folder: Path, pattern: str) -> list[Path]:
 
 
 def read_isomme(folder, name: str | None = None) -> TestRecord:
-    """Read an ISO-MME test folder into a :class:`TestRecord` (SI units)."""
+    """Read an ISO-MME test folder, or a ``.zip`` container of one, into a :class:`TestRecord`
+    (SI units)."""
     folder = Path(folder)
+    if folder.is_file() and (folder.suffix.lower() == ".zip" or zipfile.is_zipfile(folder)):
+        return _read_zip(folder, name)
     if not folder.is_dir():
         raise FileFormatError(f"{folder}: not an ISO-MME test folder (no such directory)")
     mme_files = _find(folder, r"\.mme$")
@@ -265,6 +275,59 @@ def read_isomme(folder, name: str | None = None) -> TestRecord:
     record = TestRecord(name or meta.get("name") or folder.name, t, metadata=meta["metadata"])
     for cf in channels:
         record.add(cf.code, cf.values, cf.si_unit)
+    return record
+
+
+def _zip_members(archive: Path, zf: zipfile.ZipFile) -> list[zipfile.ZipInfo]:
+    members = zf.infolist()
+    for m in members:
+        parts = Path(m.filename.replace("\\", "/")).parts
+        if m.filename.startswith(("/", "\\")) or ".." in parts or (parts and ":" in parts[0]):
+            raise FileFormatError(f"{archive}: unsafe member name {m.filename!r} (absolute or leaving the archive)")
+    return [m for m in members if not m.is_dir()]
+
+
+def _zip_test_folder(archive: Path, files: list[zipfile.ZipInfo]) -> str:
+    """The folder inside the archive that holds its one test: where the test file (.mme) is, else
+    the channel list (.chn), else the channel files (.001 ...)."""
+    for pattern in (r"\.mme$", r"\.chn$", r"\.\d{3}$"):
+        tests = sorted({str(Path(m.filename).parent) for m in files if re.search(pattern, m.filename, re.I)})
+        if len(tests) > 1:
+            raise FileFormatError(f"{archive}: the archive holds {len(tests)} ISO-MME tests "
+                                  f"({', '.join(tests)}); give one test per archive")
+        if tests:
+            return tests[0]
+    raise FileFormatError(f"{archive}: the archive holds no ISO-MME test (.mme, .chn or channel files)")
+
+
+def _read_zip(archive: Path, name: str | None) -> TestRecord:
+    """The one ISO-MME test inside ``archive``, extracted to a temporary folder and read; errors
+    name the archive and the member (``archive.zip!folder/file``), never the temporary folder."""
+    import tempfile
+
+    damaged = (zipfile.BadZipFile, zipfile.LargeZipFile, EOFError, zlib.error, NotImplementedError)
+    try:
+        zf = zipfile.ZipFile(archive)
+    except damaged as exc:
+        raise FileFormatError(f"{archive}: damaged or unreadable zip archive ({type(exc).__name__}: {exc})") from None
+    with zf, tempfile.TemporaryDirectory(prefix="thor_twin_isomme_") as tmp:
+        files = _zip_members(archive, zf)
+        inner = _zip_test_folder(archive, files)
+        try:
+            zf.extractall(tmp, members=files)
+        except damaged as exc:
+            raise FileFormatError(f"{archive}: damaged zip archive ({type(exc).__name__}: {exc})") from None
+        folder = Path(tmp) / inner
+        where = f"{archive}!{inner}" if inner != "." else f"{archive}!"
+        try:
+            record = read_isomme(folder, name=name)
+        except (FileFormatError, ChannelError, UnitError, SampleRateError) as exc:
+            raise type(exc)(str(exc).replace(str(folder), where)) from None
+        if record.name == Path(tmp).name:  # test at the archive's top, without a test number
+            record.name = archive.stem
+    info = record.metadata.setdefault("isomme", {})
+    info["folder"] = where
+    info["container"] = str(archive)
     return record
 
 
