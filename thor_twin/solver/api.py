@@ -10,8 +10,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..channels import ChannelCode, load_channel_map
-from ..errors import ConfigError, InputDataError, InstabilityError, SimulationError
+from ..channels import ChannelCode
+from ..errors import (ConfigError, InputDataError, InstabilityError, SimulationError,
+                      UnknownNameError, did_you_mean)
 from ..pulses import MAX_PEAK_G, SLED_X, SLED_Z, TestSpec, get_test, sled_input
 from ..units import G0
 from . import assemble
@@ -19,7 +20,8 @@ from .effects import EFFECTS, SENSOR_LAYER, resolve_effects
 from .kernels import integrator as integ
 from .kernels.static import static_solve
 from .model import load_model, shared_model
-from .outputs import ROTATION_SIGN, body_tracks, channels_from_history, new_reference
+from .outputs import (ROTATION_SIGN, body_tracks, channel_units, channels_from_history,
+                      new_reference, produced_codes)
 from .timestep import stable_time_step
 
 # the nbdl rig's input, the T1 motion: match keys (any object type and filter class) and the
@@ -78,12 +80,47 @@ def _freeze(d):
     return json.dumps(d, sort_keys=True, default=str)
 
 
+_MODEL_KEYS: dict = {}
+
+
+def _model_key(model) -> str:
+    """config_hash of the shared (never changed) model, kept per model object: hashing the whole
+    model file's parts was a millisecond of every session."""
+    hit = _MODEL_KEYS.get(id(model))
+    if hit is None or hit[0] is not model:
+        hit = _MODEL_KEYS[id(model)] = (model, model.config_hash())
+    return hit[1]
+
+
+def _wanted_channels(asm, channels):
+    """``channels=`` of simulate / SolverSession: None (all) or the set of codes asked for, each
+    one that this rig produces (UnknownNameError otherwise)."""
+    if channels is None:
+        return None
+    if isinstance(channels, str):
+        channels = [channels]
+    produced = produced_codes(asm, (SLED_X, SLED_Z))
+    known = set(produced)
+    want = set()
+    for code in channels:
+        if code not in known:
+            raise UnknownNameError(f"channels: the {asm.rig} rig produces no channel {code!r}"
+                                   f"{did_you_mean(str(code), produced)}")
+        want.add(code)
+    if not want:
+        raise ConfigError("channels: an empty selection (None gives every channel)")
+    return want
+
+
 @lru_cache(maxsize=32)
 def _prepared(model_key: str, rig: str, posture_s: str, seat_s: str, pretension: float,
-              effects_s: str, params_s: str):
-    """Assembly + static seating solve + stable step for one configuration (cached)."""
+              effects_s: str, params_s: str, warm: bool = False):
+    """Assembly + static seating solve + stable step for one configuration (cached). ``warm``:
+    a configuration with parameters starts its seating solve from the nominal configuration's
+    seated state (see :func:`simulate`, ``warm_start``)."""
     params = json.loads(params_s)
-    model = load_model().with_params(params)
+    # the builder changes the model it is given: a private copy (with_params copies)
+    model = shared_model().with_params(params) if params else load_model()
     effects = json.loads(effects_s)
     asm = assemble.build(model, rig, json.loads(posture_s), json.loads(seat_s), pretension, effects)
     t = asm.tables
@@ -95,6 +132,13 @@ def _prepared(model_key: str, rig: str, posture_s: str, seat_s: str, pretension:
     for i in tighten:
         belt_i[i, 2] = 1   # static solve: straps pull with their pretension
     q = asm.q0.copy()
+    if params and warm:
+        # warm start: the nominal configuration's seating displacement from its design posture
+        # (same rig, posture, seat and effects), so that a parameter variant settles in a few
+        # Newton iterations instead of from the design posture
+        nominal = _prepared(model_key, rig, posture_s, seat_s, pretension, effects_s, "{}")
+        if nominal.q0.shape == q.shape:
+            q = q + (nominal.q_static - nominal.q0)
     gx, gz = asm.gravity
     dofs = np.argwhere(asm.static_dof_mask).astype(np.int64)
     jac = np.zeros((len(dofs), len(dofs)))
@@ -164,7 +208,7 @@ class SolverSession:
     whole SimulationResult (sensor layer applied when lab / sensor effects are on)."""
 
     def __init__(self, test, effects=None, params=None, lab=False, seed=None, output_rate=10_000,
-                 dt=None):
+                 dt=None, channels=None, warm_start=False):
         self.spec = get_test(test)
         if not (isinstance(output_rate, (int, float)) and 100 <= output_rate <= 1e6):
             raise ConfigError(f"output_rate {output_rate!r} Hz outside 100 .. 1e6")
@@ -177,12 +221,12 @@ class SolverSession:
         model_effects = {k: v for k, v in self.effects.items() if EFFECTS[k].layer == "model"}
         base = shared_model()
         user_params = dict(params or {})
-        checked = base.with_params(user_params)  # validate names and ranges first
+        base.checked_params(user_params)  # validate names and ranges first
         posture = _posture(self.spec)
         self.trigger_s = 0.0
         lab_params = {}
         if self.lab:
-            lab_params, dpost, self.trigger_s = _lab_draws(seed, checked)
+            lab_params, dpost, self.trigger_s = _lab_draws(seed, base)
             for k, v in dpost.items():
                 posture[k] += v
             for k in user_params:
@@ -192,11 +236,13 @@ class SolverSession:
             model_effects.pop("seat_cushion")
         self.params = all_params
         self.model_effects = model_effects
-        self.asm = _prepared(base.config_hash(), self.spec.rig, _freeze(posture),
+        self.warm_start = bool(warm_start)
+        self.asm = _prepared(_model_key(base), self.spec.rig, _freeze(posture),
                              _freeze(dict(self.spec.seat or {})),
                              float(self.spec.harness_pretension_n), _freeze(model_effects),
-                             _freeze(all_params))
+                             _freeze(all_params), self.warm_start and bool(all_params))
         asm = self.asm
+        self.want = _wanted_channels(asm, channels)
         self.posture = posture
         rate = self.output_rate
         if dt is None:
@@ -333,7 +379,7 @@ class SolverSession:
         if self._ref is None:
             self._ref = new_reference(hq)
         ch = channels_from_history(asm, hq, hv, ha, ho, (fx, fz), sled, 1.0 / self.output_rate,
-                                   self._ref)
+                                   self._ref, self.want)
         self._blocks.append((ch, hq, he))
         self.k += n
         return ch
@@ -367,8 +413,7 @@ class SolverSession:
         scale = max(np.max(np.abs(w_ext)), np.max(ke), np.max(np.abs(e_int) + e_damp + np.abs(e_con)),
                     1e-12)
         err = float(np.max(np.abs(residual)) / scale)
-        cmap = load_channel_map()
-        units = {c: cmap.get(c).unit for c in channels}
+        units = channel_units(asm, channels)
         truth = None
         synthetic = self.lab or bool(self.effects)
         sensor_fx = {k: v for k, v in self.effects.items() if k in SENSOR_LAYER}
@@ -379,13 +424,14 @@ class SolverSession:
             cfg = cfg.with_effects(sensor_fx)
             truth = channels
             channels = instrument(t, channels, cfg)
+        spec_dict = self.spec.to_dict()
         meta = {
             "test": self.spec.name, "rig": self.spec.rig, "source": "lab" if self.lab else "twin",
             "synthetic": synthetic, "effects": self.effects, "params": self.params,
-            "seed": self.seed, "config_hash": self.config_hash(),
+            "seed": self.seed, "config_hash": self.config_hash(spec_dict),
             "input_channels": [c for c in channels if c.startswith("10SLED")] if asm.rig != "nbdl"
             else list(T1_CODES) + self._nbdl_sled,
-            "test_spec": self.spec.to_dict(), "output_rate_hz": self.output_rate,
+            "test_spec": spec_dict, "output_rate_hz": self.output_rate,
             "dt_s": self.dt, "dt_stable_s": asm.dt_crit, "dt_limiting_element": asm.dt_limiting,
             "posture": self.posture, "trigger_offset_s": self.trigger_s,
             "static_residual_n": float(asm.static_residual),
@@ -398,8 +444,9 @@ class SolverSession:
             energy_balance_error=err, metadata=meta, bodies=body_tracks(asm, hq),
             geometry=self.geometry(), truth=truth)
 
-    def config_hash(self) -> str:
-        blob = _freeze({"model": self.asm.model_hash, "test": self.spec.to_dict(),
+    def config_hash(self, spec_dict: dict | None = None) -> str:
+        blob = _freeze({"model": self.asm.model_hash,
+                        "test": self.spec.to_dict() if spec_dict is None else spec_dict,
                         "effects": self.effects, "params": self.params, "lab": self.lab,
                         "seed": self.seed, "rate": self.output_rate, "dt": self.dt})
         return hashlib.sha256(blob.encode()).hexdigest()[:16]
@@ -415,7 +462,12 @@ class SolverSession:
         from .geometry import describe
 
         if self._geometry is None:
-            self._geometry = describe(self.asm)
+            # the drawing depends on the assembly only: described once per assembly (a dict that
+            # every result of it shares, for reading)
+            geo = getattr(self.asm, "geometry_description", None)
+            if geo is None:
+                geo = self.asm.geometry_description = describe(self.asm)
+            self._geometry = geo
         return self._geometry
 
 
@@ -480,17 +532,22 @@ def _input_block(spec: TestSpec, t: np.ndarray, input, rate: float, trigger_s: f
 
 
 def simulate(test, effects=None, params=None, duration=None, output_rate=10_000, lab=False,
-             seed=None, input=None, dt=None) -> SimulationResult:
+             seed=None, input=None, dt=None, channels=None, warm_start=False) -> SimulationResult:
     """Simulate one test of the matrix (name, TestSpec or dict): the THOR-50M twin on its rig.
 
     ``effects``: {name: {param: value}} / list of names / {name: "random"}; ``params``:
     {"pelvis_flesh.qs_scale": 1.1, ...}; ``duration`` (s) overrides the test's; ``lab``: add the
     nuisance of a physical lab drawn from ``seed``; ``input``: measured rig input (TestRecord or
     {code: values, "t": t}) replacing the nominal pulse; ``dt``: integration step (s), default
-    from the stability limit."""
+    from the stability limit; ``channels``: the codes to assemble (None: every channel the rig
+    produces; a code the rig does not produce is an UnknownNameError), the others are not
+    computed; ``warm_start``: with ``params`` (or lab scatter), start the static seating solve
+    from the nominal configuration's seated state instead of the design posture — a few times
+    fewer Newton iterations; the seated state then differs within the solve's tolerance (1e-3 N),
+    which the near-slack neck cables can carry to a few % of a channel's peak."""
     spec = get_test(test)
     sess = SolverSession(spec, effects=effects, params=params, lab=lab, seed=seed,
-                         output_rate=output_rate, dt=dt)
+                         output_rate=output_rate, dt=dt, channels=channels, warm_start=warm_start)
     dur = spec.duration_s if duration is None else float(duration)
     if not (0 < dur <= 5.0):
         raise ConfigError(f"duration {duration!r} s must be in (0, 5]")

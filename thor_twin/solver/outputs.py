@@ -73,6 +73,7 @@ def _sites(asm) -> dict:
     if sites is not None:
         return sites
     present = set(asm.body_names)
+    cmap = load_channel_map()
     acc = {stem: _local_point(asm, body, point) for stem, (body, point) in ACCELEROMETERS.items()
            if body in present and (asm.seated or stem != "11SPIN1200TH")}
     cells = {}
@@ -88,9 +89,15 @@ def _sites(asm) -> dict:
              "chest": ((_local_point(asm, "sternum", "sternum_accel"),
                         _local_point(asm, "thorax", "sternum_spine")) if asm.seated else None),
              "tensions": {code: asm.rows[name] for code, name in TENSIONS.items() if name in asm.rows},
-             "order": [s.code for s in load_channel_map()]}
+             "order": [s.code for s in cmap], "units": {s.code: s.unit for s in cmap}}
     asm.channel_sites = sites
     return sites
+
+
+def channel_units(asm, codes) -> dict:
+    """{code: SI unit} of channel-map codes (from the assembly's sensor sites)."""
+    units = _sites(asm)["units"]
+    return {c: units[c] for c in codes}
 
 
 def new_reference(hq):
@@ -99,26 +106,67 @@ def new_reference(hq):
     return {"q0": hq[0].copy(), "q_prev": q_prev, "acc0": {}}
 
 
-def channels_from_history(asm, hq, hv, ha, ho, field, sled, dt_out, ref):
+def _turn(x, z, c, s):
+    """(x, z) turned by the angle with cosine c and sine s (as :func:`_rotate`)."""
+    return c * x - s * z, s * x + c * z
+
+
+def _turn_back(x, z, c, s):
+    """(x, z) turned back by that angle: :func:`_rotate` by -angle, bit for bit (cos is even and
+    sin odd in numpy's float64 loops, so the cos / sin of the body angle are reused)."""
+    return c * x + s * z, c * z - s * x
+
+
+def produced_codes(asm, sled_codes) -> list:
+    """The codes :func:`channels_from_history` gives for this assembly with the rig input
+    channels ``sled_codes``, in the channel map's order (what ``channels=`` may ask for)."""
+    sites = _sites(asm)
+    codes = set(sled_codes) | set(sites["tensions"])
+    codes.update(stem + ax for stem in sites["acc"] for ax in ("ACX0", "ACZ0"))
+    codes.update(stem + ax for stem in sites["cells"] for ax in ("FOX0", "FOZ0", "MOY0"))
+    codes.update(("11HEAD0000THAVY0", "11HEAD0000THAAY0", "11HEAD0000THANY0", "11HEAD0000THDSX0",
+                  "11HEAD0000THDSZ0", "11SPIN0100THDSX0", "11SPIN0100THDSZ0", "11SPIN0100THANY0",
+                  "11NECKUP00THANY0"))
+    if sites["chest"] is not None:
+        codes.add("11CHST0000THDSX0")
+    return [c for c in sites["order"] if c in codes]
+
+
+def channels_from_history(asm, hq, hv, ha, ho, field, sled, dt_out, ref, want=None):
     """All channel-map channels that this rig produces for a block of output samples:
-    {code: values}. ``ref`` (from :func:`new_reference` on the first block) carries the t0
-    values (zero offsets, initial positions) and the last samples of the previous block."""
+    {code: values}; ``want``: a set of codes to compute (None: all). ``ref`` (from
+    :func:`new_reference` on the first block) carries the t0 values (zero offsets, initial
+    positions) and the last samples of the previous block."""
     q, v, a = _body_kinematics(asm, hq, hv, ha, dt_out, ref)
     sites = _sites(asm)
     q0 = ref["q0"]
     out = {}
+    trig = {}
+
+    def cs(b):
+        # cos / sin of a body's angle, once per block (several channels use the same body)
+        if b not in trig:
+            phi = q[:, b, 2]
+            trig[b] = (np.cos(phi), np.sin(phi))
+        return trig[b]
+
+    def wanted(*codes):
+        return want is None or any(c in want for c in codes)
+
     for code, values in sled.items():
         out[code] = np.asarray(values, dtype=np.float64)
     fx, fz = field
     for stem, (b, lx, lz) in sites["acc"].items():
-        phi = q[:, b, 2]
+        if not wanted(stem + "ACX0", stem + "ACZ0"):
+            continue
         w = v[:, b, 2]
         al = a[:, b, 2]
-        rx, rz = _rotate(lx, lz, phi)
+        c, s = cs(b)
+        rx, rz = _turn(lx, lz, c, s)
         apx = a[:, b, 0] - al * rz - w * w * rx
         apz = a[:, b, 1] + al * rx - w * w * rz
         sfx, sfz = apx - fx, apz - fz                       # specific force, sled frame
-        lxs, lzs = _rotate(sfx, sfz, -phi)                  # body frame
+        lxs, lzs = _turn_back(sfx, sfz, c, s)               # body frame
         zero = ref["acc0"].setdefault(stem, (lxs[0], lzs[0]))
         out[stem + "ACX0"] = lxs - zero[0]
         out[stem + "ACZ0"] = -(lzs - zero[1])
@@ -129,40 +177,45 @@ def channels_from_history(asm, hq, hv, ha, ho, field, sled, dt_out, ref):
     out["11HEAD0000THDSX0"] = q[:, hb, 0] - q0[hb, 0]
     out["11HEAD0000THDSZ0"] = -(q[:, hb, 1] - q0[hb, 1])
     tb, lx, lz = sites["t1"]
-    px, pz = _rotate(lx, lz, q[:, tb, 2])
-    px0, pz0 = _rotate(lx, lz, q0[tb, 2])
-    out["11SPIN0100THDSX0"] = px + q[:, tb, 0] - (px0 + q0[tb, 0])
-    out["11SPIN0100THDSZ0"] = -(pz + q[:, tb, 1] - (pz0 + q0[tb, 1]))
+    if wanted("11SPIN0100THDSX0", "11SPIN0100THDSZ0"):
+        px, pz = _turn(lx, lz, *cs(tb))
+        px0, pz0 = _rotate(lx, lz, q0[tb, 2])
+        out["11SPIN0100THDSX0"] = px + q[:, tb, 0] - (px0 + q0[tb, 0])
+        out["11SPIN0100THDSZ0"] = -(pz + q[:, tb, 1] - (pz0 + q0[tb, 1]))
     out["11SPIN0100THANY0"] = ROTATION_SIGN * (q[:, tb, 2] - q0[tb, 2])
     # OC rotation relative to its neutral (the design posture)
     ntb = sites["neck_top"]
     out["11NECKUP00THANY0"] = ROTATION_SIGN * (q[:, hb, 2] - q[:, ntb, 2] - sites["oc_theta0"])
     for stem, (rows, (fb, lx, lz)) in sites["cells"].items():
-        phi = q[:, fb, 2]
-        rx, rz = _rotate(lx, lz, phi)
+        if not wanted(stem + "FOX0", stem + "FOZ0", stem + "MOY0"):
+            continue
+        c, s = cs(fb)
+        rx, rz = _turn(lx, lz, c, s)
         cx = q[:, fb, 0] + rx
         cz = q[:, fb, 1] + rz
         Fx = sum(ho[:, r, 0] for r in rows)
         Fz = sum(ho[:, r, 1] for r in rows)
         M = sum(ho[:, r, 2] + (ho[:, r, 3] - cx) * ho[:, r, 1] - (ho[:, r, 4] - cz) * ho[:, r, 0]
                 for r in rows)
-        flx, flz = _rotate(Fx, Fz, -phi)
+        flx, flz = _turn_back(Fx, Fz, c, s)
         out[stem + "FOX0"] = flx
         out[stem + "FOZ0"] = -flz
         out[stem + "MOY0"] = M
-    if sites["chest"] is not None:
+    if sites["chest"] is not None and wanted("11CHST0000THDSX0"):
         (sb, slx, slz), (thb, tlx, tlz) = sites["chest"]
-        sx, sz = _rotate(slx, slz, q[:, sb, 2])
-        tx, tz = _rotate(tlx, tlz, q[:, thb, 2])
+        sx, sz = _turn(slx, slz, *cs(sb))
+        tc, ts = cs(thb)
+        tx, tz = _turn(tlx, tlz, tc, ts)
         dx = q[:, sb, 0] + sx - q[:, thb, 0] - tx
         dz = q[:, sb, 1] + sz - q[:, thb, 1] - tz
-        dl, _ = _rotate(dx, dz, -q[:, thb, 2])
+        dl, _ = _turn_back(dx, dz, tc, ts)
         zero = ref.setdefault("chest0", dl[0])
         out["11CHST0000THDSX0"] = dl - zero
     for code, row in sites["tensions"].items():
-        out[code] = ho[:, row, 5].copy()
+        if want is None or code in want:
+            out[code] = ho[:, row, 5].copy()
     ref["q_prev"] = np.concatenate([ref["q_prev"], hq[-2:]], axis=0)[-2:]
-    return {c: out[c] for c in sites["order"] if c in out}
+    return {c: out[c] for c in sites["order"] if c in out and (want is None or c in want)}
 
 
 def body_tracks(asm, hq, skip_prefix="cushion_node"):
