@@ -89,7 +89,7 @@ def helmet_case():
 
     cal, val, params, _, _ = make_case("helmet_mass", 1)
     d = diagnose(cal, val, candidates=["helmet_mass", "channel_gain", "calibration:oc_joint.stiffness_scale"],
-                 workers=1, refine_top=2)
+                 workers=1, refine_top=2, max_steps=2)
     return d, params
 
 
@@ -116,12 +116,25 @@ def test_json_schema(helmet_case):
         assert set(ch) >= {"channel", "region", "gap", "components", "window_s", "band_hz"}
         assert sum(ch["components"].values()) == pytest.approx(ch["gap"], abs=1e-9)
         assert ch["window_s"][0] < ch["window_s"][1] and ch["band_hz"][0] < ch["band_hz"][1]
-    shrinks = [c["shrink"] for c in j["candidates"]]
+    shrinks = [c["shrink"] for c in j["candidates"] if c["validated"]]
     assert shrinks == sorted(shrinks, reverse=True)
     for c in j["candidates"]:
-        assert c["kind"] in ("effect", "calibration")
-        assert c["shrink"] == pytest.approx((base["gap_validation"] - c["gap_validation"]) / base["gap_validation"])
-    assert set(j["verdict"]) >= {"name", "explained", "gap_before", "gap_after", "shrink"}
+        assert c["kind"] in ("effect", "calibration", "model")
+        assert isinstance(c["parts"], list) and c["parts"] and isinstance(c["at_bound"], list)
+        if c["validated"]:
+            assert c["shrink"] == pytest.approx((base["gap_validation"] - c["gap_validation"]) / base["gap_validation"])
+    v = j["verdict"]
+    assert set(v) >= {"name", "explained", "gap_before", "gap_after", "shrink", "steps", "kind",
+                      "explained_fraction", "residual"}
+    # issue 11: the steps in order, the first one is the verdict's name, the shrinks add up
+    step = v["steps"][0]
+    assert step["name"] == v["name"] == "helmet_mass" and step["kind"] == v["kind"] == "effect"
+    assert step["parts"] == ["head"] and step["explained"] and set(step["params"]) == {"mass", "cg_dx", "cg_dz", "inertia"}
+    assert sum(st["shrink"] for st in v["steps"]) == pytest.approx(v["shrink"])
+    assert v["steps"][-1]["gap_after"] == pytest.approx(v["gap_after"])
+    frac = (v["gap_before"] - v["gap_after"]) / (v["gap_before"] - j["nuisance_gap"])
+    assert v["explained_fraction"] == pytest.approx(frac)
+    assert v["residual"] and {"channel", "gap", "window_s", "band_hz", "component"} <= set(v["residual"][0])
 
 
 def test_report_is_written(helmet_case, tmp_path):

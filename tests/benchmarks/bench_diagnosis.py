@@ -1,6 +1,12 @@
 """Benchmark of the gap diagnosis (issue 5): speed of one diagnosis and the self-check.
 
     nice -n 10 .venv/bin/python tests/benchmarks/bench_diagnosis.py [--quick] [--no-write]
+    nice -n 10 .venv/bin/python tests/benchmarks/bench_diagnosis.py --open-world [--classes a b c d e]
+        [--seed-base 1000] [--a-cases N] [--class-cases N] [--null-cases N] [--skip-timing]
+
+``--open-world`` (issue 11): the extended self-check over the whole open world, classes a-e,
+case seeds from --seed-base (fixed before the run), into docs/figures/diagnosis/selfcheck_open.json[l]
+and the section "Gap diagnosis, open world (issue 11)" of docs/BENCHMARKS.md.
 
 1. one diagnosis of 5 lab tests (3 calibration, 2 validation pulses; effect neck_damping, seed 1)
    against all candidates, wall time (target <= 3 min on the 2-core machine);
@@ -56,10 +62,10 @@ def time_one(workers):
     return wall, d, params
 
 
-def write_section(text: str) -> None:
+def write_section(text: str, section: str = SECTION) -> None:
     path = REPO / "docs" / "BENCHMARKS.md"
     old = path.read_text() if path.exists() else "# Benchmarks\n"
-    pattern = re.compile(rf"^{re.escape(SECTION)}\n.*?(?=^## |\Z)", re.S | re.M)
+    pattern = re.compile(rf"^{re.escape(section)}\n.*?(?=^## |\Z)", re.S | re.M)
     new = pattern.sub(text, old) if pattern.search(old) else old.rstrip("\n") + "\n\n" + text
     from thor_twin.io.atomic import atomic_file
 
@@ -67,13 +73,102 @@ def write_section(text: str) -> None:
         fh.write(new)
 
 
+SECTION_OPEN = "## Gap diagnosis, open world (issue 11)"
+
+
+def open_world(args, argv) -> int:
+    """Issue 11: the extended self-check (classes a-e) over the whole open world, seeds from
+    --seed-base, and the timing of one 5-test diagnosis."""
+    from thor_twin.diagnosis.selfcheck import self_check
+
+    date = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
+    head = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
+                          text=True).stdout.strip()
+    niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
+    given = " ".join(sys.argv[1:] if argv is None else argv)
+    lines = [SECTION_OPEN, "", f"{date}; {machine()}; commit {head} (plus uncommitted changes of others in the "
+             f"shared tree, if any); `{niced}.venv/bin/python tests/benchmarks/bench_diagnosis.py {given}`. "
+             "All data synthetic (lab configurations of the twin), not validation against reality.", ""]
+    if not args.skip_timing:
+        wall, d, params = time_one(args.workers)
+        print(f"one diagnosis, 5 tests, {len(d.candidates)} candidates: {wall:.1f} s", flush=True)
+        print(d.summary(), flush=True)
+        lines += [f"- One diagnosis of 5 tests (3 calibration + 2 validation pulses, withheld neck_damping "
+                  f"{params}) over the whole open world ({len(d.candidates)} candidates): **{wall:.0f} s** wall "
+                  f"(target <= 180 s), {d.simulations} simulations; stages (s): "
+                  f"{', '.join(f'{k} {v:.1f}' for k, v in d.timing_s.items())}. Steps: "
+                  f"{' + '.join(st.name for st in d.verdict.steps) or 'none'} (total shrink "
+                  f"{d.verdict.shrink * 100:.1f} %).", ""]
+    log = None if args.no_write else REPO / "docs" / "figures" / "diagnosis" / "selfcheck_open.jsonl"
+    if log is not None:
+        log.parent.mkdir(parents=True, exist_ok=True)
+        log.write_text("")
+
+    def show(case):
+        if log is not None:
+            with log.open("a") as fh:
+                fh.write(json.dumps({"synthetic": True, **case.to_json()}) + "\n")
+        steps = " + ".join(f"{n} ({k})" for n, k, _ in case.steps) or "unexplained"
+        print(f"[{case.klass}] {case.truth:36s} seed {case.seed} (draws {case.draws}): {steps}; shrink "
+              f"{case.shrink * 100:5.1f} %; hit {case.hit}; {case.seconds:.0f} s", flush=True)
+
+    t0 = time.perf_counter()
+    sc = self_check(effects=args.effects, seeds=args.seeds, null_cases=args.null_cases, workers=args.workers,
+                    on_case=show, classes=args.classes, class_cases=args.class_cases, seed_base=args.seed_base,
+                    a_cases=args.a_cases)
+    wall = time.perf_counter() - t0
+    print(sc.summary())
+    cs = sc.class_summary()
+    target = {"a": ("right verdict", ">= 95 %"), "b": ("both effects named", ">= 80 %"),
+              "c": ("first step's parts include the right part", ">= 80 %"),
+              "d": ("first step's parts include the right part", ">= 80 %"), "e": ("an explanation claimed", "<= 10 %")}
+    lines += [f"- Self-check, {len(sc.cases)} cases in {wall / 60:.1f} min (case seeds {args.seed_base}+1 ..., fixed "
+              "before the run; calibration pulses " + ", ".join(sc.calibration_pulses) + ", validation pulses "
+              + ", ".join(sc.validation_pulses) + "):", "",
+              "| class | cases | measure | result | target | median validation shrink |", "|---|---|---|---|---|---|"]
+    for k, row in cs.items():
+        what, tgt = target[k]
+        val = row.get("claimed", row.get("rate"))
+        ms = row.get("median_shrink")
+        extra = (f"; another catalog effect named as explained {row['other_effect_explained'] * 100:.0f} % (target <= 10 %)"
+                 if "other_effect_explained" in row else "")
+        lines.append(f"| {k} | {row['cases']} | {what}{extra} | **{val * 100:.0f} %** | {tgt} | "
+                     f"{'-' if ms is None else f'{ms * 100:.1f} %'} |")
+    lines += ["", "Per case (docs/figures/diagnosis/selfcheck_open.json[l]):", "",
+              "| class | truth | seed | draws | signature gap | steps (kind) | first step's parts | shrink | hit |",
+              "|---|---|---|---|---|---|---|---|---|"]
+    for c in sc.cases:
+        steps = " + ".join(f"{n} ({k})" for n, k, _ in c.steps) or "unexplained"
+        sig = "-" if c.signature_gap is None else f"{c.signature_gap:.3f}"
+        lines.append(f"| {c.klass} | {c.truth} | {c.seed} | {c.draws} | {sig} | {steps} | "
+                     f"{', '.join(c.first_parts) or '-'} | {c.shrink * 100:.1f} % | {'yes' if c.hit else 'no'} |")
+    if not args.no_write:
+        from thor_twin.io.atomic import atomic_file
+
+        out = REPO / "docs" / "figures" / "diagnosis" / "selfcheck_open.json"
+        with atomic_file(out, overwrite=True) as fh:
+            fh.write(json.dumps(sc.to_json(), indent=1))
+        write_section("\n".join(lines) + "\n", SECTION_OPEN)
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser()
+    ap.add_argument("--open-world", action="store_true", help="issue 11: classes a-e over the open world")
+    ap.add_argument("--classes", nargs="+", default=["a", "b", "c", "d", "e"])
+    ap.add_argument("--seed-base", type=int, default=1000)
+    ap.add_argument("--seeds", type=int, default=1)
+    ap.add_argument("--null-cases", type=int, default=4)
+    ap.add_argument("--class-cases", type=int, default=4)
+    ap.add_argument("--effects", nargs="+", default=None)
+    ap.add_argument("--a-cases", type=int, default=None, help="class a on this many effects drawn from --seed-base")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-write", action="store_true")
     ap.add_argument("--workers", type=int, default=None)
     ap.add_argument("--skip-timing", action="store_true")
     args = ap.parse_args(argv)
+    if args.open_world:
+        return open_world(args, argv)
 
     from thor_twin.diagnosis.selfcheck import self_check
 

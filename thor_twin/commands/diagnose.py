@@ -51,6 +51,10 @@ def _register_diagnose(sub) -> None:
                    help="self-check classes: a single effects, b two effects at once, c leave-one-out (the "
                         "effect withheld from the candidates too), d model-part perturbations, e nulls "
                         "(default: a and e, the issue-5 self-check)")
+    p.add_argument("--seed-base", type=int, default=0, metavar="S",
+                   help="self-check: case seeds are S+1, S+2, ... (default 0)")
+    p.add_argument("--class-cases", type=int, default=5, metavar="N",
+                   help="self-check: cases of each of the classes b, c and d (default 5)")
     p.add_argument("--min-signature-gap", type=float, default=None, metavar="GAP",
                    help="self-check: redraw effect parameters whose own signature gap (ideal twin with "
                         "vs without the effect) is below GAP (default 0.01; 0 keeps every draw)")
@@ -72,6 +76,8 @@ def run(args) -> int:
         raise ConfigError("--min-signature-gap belongs to --self-check")
     if args.classes:
         raise ConfigError("--classes belongs to --self-check")
+    if args.class_cases != 5:
+        raise ConfigError("--class-cases belongs to --self-check")
     return _run_diagnose(args)
 
 
@@ -149,15 +155,17 @@ def _run_self_check(args) -> int:
     _check_outputs(args)
 
     def show(case):
-        mark = "hit" if case.hit else ("ok" if case.truth == "none" and case.predicted == "unexplained" else "MISS")
+        mark = "hit" if case.hit else ("ok" if case.truth == "none" and not case.explained else "MISS")
         drawn = f", draw {case.draws}" if case.draws > 1 else ""
-        print(f"{case.truth:24s} seed {case.seed}{drawn}: named {case.predicted:30s} shrink "
+        steps = " + ".join(n for n, _, _ in case.steps) or "unexplained"
+        print(f"[{case.klass}] {case.truth:32s} seed {case.seed}{drawn}: steps {steps:40s} shrink "
               f"{case.shrink * 100:5.1f} % ({case.seconds:.0f} s) {mark}", file=sys.stderr)
 
     extra = {} if args.min_signature_gap is None else {"min_signature_gap": args.min_signature_gap}
     sc = self_check(effects=args.effects, seeds=args.seeds, null_cases=args.null_cases,
                     candidates=_candidates(args), metric=args.metric, workers=args.workers, on_case=show,
-                    **extra)
+                    classes=args.classes, class_cases=args.class_cases, exclude=args.exclude, seed_base=args.seed_base,
+                    max_steps=_max_steps(args), **extra)
     print(sc.summary())
     print(sc.confusion_markdown())
     if args.json:

@@ -9,6 +9,16 @@ diagnosis calibrates on some pulses and validates on others; the check counts ho
 the withheld effect (hit rate), how often it names one on null data (false attribution), and the
 validation shrink when it is right.
 
+Classes (issue 11; ``classes=``):
+
+- ``a`` single effects, one configuration per series (the issue-5 self-check);
+- ``b`` two effects at once (a pair of model-layer effects drawn from the seed);
+- ``c`` leave-one-out: the effect is withheld from the candidates too; the first step must
+  name a candidate acting on the effect's part (``EFFECT_PARTS``);
+- ``d`` model-part perturbations: one model-file parameter moved far inside its range (outside
+  every effect); the first step must name its part;
+- ``e`` nulls.
+
 All data made here is synthetic (``metadata['synthetic'] = True``); a pass says the method finds
 effects the twin can express, not that the twin matches reality.
 """
@@ -22,7 +32,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..progress import progress
-from .candidates import EFFECT_NAMES, catalog
+from .candidates import EFFECT_NAMES, EFFECT_PARTS, catalog
 
 # Calibrate on three pulses, validate on two others (frontal HIA and spinal VDT mixed, so that
 # effects that act in one loading direction only still show).
@@ -39,6 +49,20 @@ MAX_DRAWS = 25
 REDRAW_STRIDE = 100_003
 # Keys that would give the withheld label away.
 LABEL_KEYS = ("effects", "params", "seed", "config_hash", "lab_seed", "sensor_config")
+CLASSES = ("a", "b", "c", "d", "e")
+# (b): pairs are drawn among the model-layer effects (a sensor effect on top of another is a
+# DAQ fault, not a second cause in the dummy).
+PAIR_EFFECTS = ("pelvis_foam_rate", "pelvis_foam_hysteresis", "neck_damping", "spine_damping", "seat_friction",
+                "belt_slack", "posture", "seat_cushion", "helmet_mass")
+# (c): effects whose parts hold model-file parameters that act in the baseline: the model can
+# locate them at all. Left out: the sensor effects (their "part" is the DAQ, no model part),
+# posture (initial angles are test fields, not model-file parameters) and seat_cushion (the
+# baseline seat has no cushion, so the seat_cushion part's parameters act on nothing).
+LOO_EFFECTS = ("pelvis_foam_rate", "pelvis_foam_hysteresis", "neck_damping", "spine_damping", "seat_friction",
+               "belt_slack", "helmet_mass")
+# (d): a parameter is moved from its nominal towards one end of its range by this share of the
+# way (drawn uniformly in it): far inside the plausible range, never at a bound.
+PERTURB_SHARE = (0.5, 0.9)
 
 
 def draw_params(effect: str, seed: int) -> dict[str, float]:
@@ -64,6 +88,12 @@ def signature_gap(effect: str, params: dict, pulses, metric: str = "iso18571") -
     """Mean gap, over ``pulses``, between the ideal twin with ``effect`` at ``params`` and the
     ideal twin without it (no lab nuisance): how visible the effect itself is in the rated
     channels."""
+    return change_signature_gap({"effects": {effect: params}}, pulses, metric)
+
+
+def change_signature_gap(change: dict, pulses, metric: str = "iso18571") -> float:
+    """:func:`signature_gap` of any change of the twin: ``change`` holds simulate's ``effects``
+    and / or ``params``."""
     from ..channels import load_channel_map
     from ..rating import rate_tests
     from ..solver import simulate
@@ -73,7 +103,7 @@ def signature_gap(effect: str, params: dict, pulses, metric: str = "iso18571") -
     gaps = []
     for test in pulses:
         base = simulate(test).to_record(name=f"{test}@twin")
-        with_effect = simulate(test, effects={effect: params}).to_record(name=f"{test}@effect")
+        with_effect = simulate(test, **change).to_record(name=f"{test}@effect")
         # a channel that stays zero in either (a belt that never loads) has no rating
         codes = [c for c in common_channels([with_effect], cmap)
                  if np.any(with_effect.find(c).values) and np.any(base.find(c).values)]
@@ -107,14 +137,82 @@ def make_case(effect: str | None, seed: int, cal_pulses=CALIBRATION_PULSES, val_
     pulses = list(cal_pulses) + list(val_pulses)
     params, draws, sig = (draw_visible(effect, seed, pulses, metric, min_signature_gap) if effect
                           else ({}, 0, 0.0))
-    effects = {effect: params} if effect else None
+    cal, val = lab_series({"effects": {effect: params}} if effect else {}, seed, cal_pulses, val_pulses)
+    return cal, val, params, draws, sig
+
+
+def lab_series(change: dict, seed: int, cal_pulses=CALIBRATION_PULSES, val_pulses=VALIDATION_PULSES):
+    """(calibration, validation) lab records of one series: the twin with ``change`` (simulate's
+    ``effects`` / ``params``), the same on every test, with each test's own lab-nuisance seed;
+    labels stripped."""
+    from ..solver import simulate
+
     recs = []
-    for i, test in enumerate(pulses):
+    for i, test in enumerate(list(cal_pulses) + list(val_pulses)):
         lab_seed = int(seed) * 1000 + i + 1
-        res = simulate(test, effects=effects, lab=True, seed=lab_seed)
+        res = simulate(test, effects=change.get("effects"), params=change.get("params"), lab=True, seed=lab_seed)
         recs.append(strip_label(res.to_record(name=test), f"{test}@lab{seed}"))
     n = len(cal_pulses)
-    return recs[:n], recs[n:], params, draws, sig
+    return recs[:n], recs[n:]
+
+
+def make_pair_case(seed: int, cal_pulses=CALIBRATION_PULSES, val_pulses=VALIDATION_PULSES,
+                   metric: str = "iso18571", min_signature_gap: float = MIN_SIGNATURE_GAP):
+    """Class (b): two model-layer effects drawn from ``seed``, each at a visible draw of its own.
+    Returns (cal, val, truth "A+B", {A: params, B: params}, draws, signature gap of both)."""
+    rng = np.random.default_rng([int(seed), 2])
+    a, b = sorted(rng.choice(len(PAIR_EFFECTS), size=2, replace=False))
+    names = (PAIR_EFFECTS[a], PAIR_EFFECTS[b])
+    pulses = list(cal_pulses) + list(val_pulses)
+    effects, draws = {}, 0
+    for n in names:
+        params, k, _ = draw_visible(n, seed, pulses, metric, min_signature_gap)
+        effects[n], draws = params, draws + k
+    sig = change_signature_gap({"effects": effects}, pulses, metric) if min_signature_gap > 0 else math.nan
+    cal, val = lab_series({"effects": effects}, seed, cal_pulses, val_pulses)
+    return cal, val, "+".join(names), effects, draws, sig
+
+
+def perturbable_parameters() -> list[str]:
+    """Class (d): the model-file parameters a perturbation case may move (every model:
+    candidate's parameter; none of them is an effect's)."""
+    from .candidates import model_parameters
+
+    return list(model_parameters())
+
+
+def draw_perturbation(seed: int, draw: int) -> tuple[str, float]:
+    """(parameter, value) of draw ``draw`` of seed ``seed``: a model parameter and a value moved
+    from its nominal towards one end by PERTURB_SHARE of the way (the end farther from the
+    nominal when the nominal sits within 10 % of the other)."""
+    from .candidates import model_parameters
+
+    specs = model_parameters()
+    names = list(specs)
+    rng = np.random.default_rng([int(seed), 4, int(draw)])
+    name = names[int(rng.integers(len(names)))]
+    sp = specs[name]
+    u0 = (sp.nominal - sp.lo) / (sp.hi - sp.lo)
+    up = bool(rng.random() < 0.5) if 0.1 < u0 < 0.9 else u0 <= 0.1
+    share = float(rng.uniform(*PERTURB_SHARE))
+    u = u0 + share * ((1.0 - u0) if up else -u0)
+    return name, float(sp.lo + u * (sp.hi - sp.lo))
+
+
+def make_perturbation_case(seed: int, cal_pulses=CALIBRATION_PULSES, val_pulses=VALIDATION_PULSES,
+                           metric: str = "iso18571", min_signature_gap: float = MIN_SIGNATURE_GAP):
+    """Class (d): a visible model-parameter perturbation. Returns (cal, val, truth
+    "model:<param>", {param: value}, draws, signature gap)."""
+    pulses = list(cal_pulses) + list(val_pulses)
+    sig = 0.0
+    for k in range(MAX_DRAWS):
+        name, value = draw_perturbation(seed, k)
+        sig = change_signature_gap({"params": {name: value}}, pulses, metric) if min_signature_gap > 0 else math.nan
+        if not min_signature_gap > 0 or sig >= min_signature_gap:
+            cal, val = lab_series({"params": {name: value}}, seed, cal_pulses, val_pulses)
+            return cal, val, f"model:{name}", {name: value}, k + 1, sig
+    raise ConfigError(f"self-check: {MAX_DRAWS} model-parameter draws of seed {seed} all have a signature gap "
+                      f"below {min_signature_gap:g} (last {sig:.4f})")
 
 
 @dataclass
@@ -137,6 +235,12 @@ class CaseResult:
     nuisance_gap: float | None = None
     draws: int = 0                     # parameter draws until a visible one (0: null case)
     signature_gap: float | None = None  # gap the effect alone makes (ideal twin with vs without)
+    klass: str = "a"                   # self-check class (a-e, see the module docstring)
+    explained: bool = False            # the verdict claims an explanation
+    kind: str = "unexplained"          # the verdict's kind
+    steps: list = field(default_factory=list)        # [(name, kind, parts)] of the accepted steps
+    truth_parts: list = field(default_factory=list)  # the parts the withheld cause acts on
+    explained_fraction: float | None = None
 
     @property
     def oracle_shrink(self) -> float | None:
@@ -145,8 +249,25 @@ class CaseResult:
         return (self.gap_before - self.oracle_gap_after) / self.gap_before
 
     @property
+    def first_parts(self) -> list:
+        return list(self.steps[0][2]) if self.steps else []
+
+    @property
     def hit(self) -> bool:
-        return self.truth != NULL and self.predicted == self.truth
+        """Class a: the withheld effect named, as an explanation; b: both effects among the steps;
+        c, d: the first step acts on the withheld cause's part; e: never (see ``claimed``)."""
+        if self.truth == NULL or self.klass == "e":
+            return False
+        if self.klass == "b":
+            return set(self.truth.split("+")) <= {st[0] for st in self.steps}
+        if self.klass in ("c", "d"):
+            return bool(set(self.first_parts) & set(self.truth_parts))
+        return self.predicted == self.truth and self.explained
+
+    @property
+    def other_effect_explained(self) -> bool:
+        """Class c: a catalog effect (necessarily not the withheld one) named as an explanation."""
+        return any(st[1] == "effect" for st in self.steps)
 
     def to_json(self) -> dict:
         return {"truth": self.truth, "seed": self.seed, "params": self.params, "predicted": self.predicted,
@@ -155,7 +276,11 @@ class CaseResult:
                 "rank_of_truth": self.rank_of_truth, "oracle_gap_after": self.oracle_gap_after,
                 "oracle_shrink": self.oracle_shrink, "nuisance_gap": self.nuisance_gap,
                 "draws": self.draws, "signature_gap": self.signature_gap,
-                "seconds": round(self.seconds, 2), "hit": self.hit}
+                "seconds": round(self.seconds, 2), "hit": self.hit, "class": self.klass,
+                "explained": self.explained, "kind": self.kind, "truth_parts": list(self.truth_parts),
+                "steps": [{"name": n, "kind": k, "parts": list(pp)} for n, k, pp in self.steps],
+                "first_parts": self.first_parts, "explained_fraction": self.explained_fraction,
+                "other_effect_explained": self.other_effect_explained if self.klass == "c" else None}
 
 
 @dataclass
@@ -168,11 +293,36 @@ class SelfCheck:
 
     @property
     def effect_cases(self) -> list[CaseResult]:
-        return [c for c in self.cases if c.truth != NULL]
+        """Class (a) cases (the issue-5 self-check's effect cases)."""
+        return [c for c in self.cases if c.truth != NULL and c.klass == "a"]
 
     @property
     def null_cases(self) -> list[CaseResult]:
         return [c for c in self.cases if c.truth == NULL]
+
+    def of_class(self, klass: str) -> list[CaseResult]:
+        return [c for c in self.cases if c.klass == klass]
+
+    def class_summary(self) -> dict:
+        """Per class: cases, the class's rate (a: right verdict; b: both named; c, d: right part;
+        e: an explanation claimed), median validation shrink (of hits; b: of all cases), and for c
+        the share where another catalog effect was named as explained."""
+        out = {}
+        for k in CLASSES:
+            cases = self.of_class(k)
+            if not cases:
+                continue
+            row = {"cases": len(cases)}
+            if k == "e":
+                row["claimed"] = sum(c.explained for c in cases) / len(cases)
+            else:
+                row["rate"] = sum(c.hit for c in cases) / len(cases)
+                sh = [c.shrink for c in cases if (c.hit or k == "b")]
+                row["median_shrink"] = float(np.median(sh)) if sh else None
+            if k == "c":
+                row["other_effect_explained"] = sum(c.other_effect_explained for c in cases) / len(cases)
+            out[k] = row
+        return out
 
     @property
     def hit_rate(self) -> float | None:
@@ -197,12 +347,13 @@ class SelfCheck:
         return float(np.median(s)) if s else None
 
     def confusion(self) -> tuple[list[str], list[str], np.ndarray]:
-        """(true labels, predicted labels, counts[true, predicted])."""
-        truths = [t for t in list(EFFECT_NAMES) + [NULL] if any(c.truth == t for c in self.cases)]
-        preds = sorted({c.predicted for c in self.cases} - set(truths) - {UNEXPLAINED})
+        """(true labels, predicted labels, counts[true, predicted]) of the class a and e cases."""
+        ae = [c for c in self.cases if c.klass in ("a", "e")]
+        truths = [t for t in list(EFFECT_NAMES) + [NULL] if any(c.truth == t for c in ae)]
+        preds = sorted({c.predicted for c in ae} - set(truths) - {UNEXPLAINED})
         preds = [t for t in truths if t != NULL] + preds + [UNEXPLAINED]
         m = np.zeros((len(truths), len(preds)), dtype=int)
-        for c in self.cases:
+        for c in ae:
             m[truths.index(c.truth), preds.index(c.predicted)] += 1
         return truths, preds, m
 
@@ -231,6 +382,15 @@ class SelfCheck:
         redrawn = sum(c.draws - 1 for c in self.effect_cases if c.draws > 1)
         if self.effect_cases and self.min_signature_gap > 0:
             parts.append(f"{redrawn} effect draw(s) replaced as invisible (signature gap < {self.min_signature_gap:g})")
+        for k, row in self.class_summary().items():
+            if k in ("a", "e"):
+                continue
+            txt = f"class {k}: {row['cases']} cases, rate {row['rate'] * 100:.0f} %"
+            if row.get("median_shrink") is not None:
+                txt += f", median shrink {row['median_shrink'] * 100:.1f} %"
+            if "other_effect_explained" in row:
+                txt += f", another effect named as explained {row['other_effect_explained'] * 100:.0f} %"
+            parts.append(txt)
         return "; ".join(parts)
 
     def to_json(self) -> dict:
@@ -242,6 +402,7 @@ class SelfCheck:
                 "hit_rate": self.hit_rate, "false_attribution": self.false_attribution,
                 "median_shrink_hits": self.median_shrink_hits,
                 "median_oracle_shrink_hits": self.median_oracle_shrink_hits,
+                "classes": self.class_summary(),
                 "confusion": {"true": truths, "predicted": preds, "counts": m.tolist()},
                 "cases": [c.to_json() for c in self.cases]}
 
@@ -257,50 +418,89 @@ def _abbrev(name: str) -> str:
 def self_check(effects=None, seeds: int = 3, null_cases: int = 5, candidates="all",
                metric: str = "iso18571", cal_pulses=CALIBRATION_PULSES, val_pulses=VALIDATION_PULSES,
                workers: int | None = None, on_case=None, min_signature_gap: float = MIN_SIGNATURE_GAP,
+               classes=None, class_cases: int = 5, seed_base: int = 0, a_cases: int | None = None,
                **diagnose_kwargs) -> SelfCheck:
-    """Run the self-check: every effect (default: the whole catalog) × ``seeds`` seeds, plus
-    ``null_cases`` cases without an effect. ``on_case(case)`` is called after each case.
-    ``min_signature_gap``: effect draws less visible than this are redrawn (0: keep every draw)."""
+    """Run the self-check. ``classes`` (default a and e): a = every effect (default: the whole
+    catalog) × ``seeds`` seeds; b, d = ``class_cases`` cases each (seeds 1..N); c = the
+    LOO_EFFECTS (or ``effects``) in turn, ``class_cases`` cases; e = ``null_cases`` cases
+    without an effect. ``on_case(case)`` is called after each case. ``min_signature_gap``:
+    draws less visible than this are redrawn (0: keep every draw). ``seed_base``: case seeds are
+    ``seed_base + 1 ...`` (a final run draws its cases from seeds that development never saw).
+    ``a_cases``: class a on that many effects drawn from ``seed_base`` (one seed each) instead of
+    every effect × ``seeds``."""
     from ..calibration.campaign import Campaign
     from .candidates import make_candidate
     from .core import diagnose
 
+    classes = ("a", "e") if classes in (None, [], ()) else tuple(classes)
+    bad = [k for k in classes if k not in CLASSES]
+    if bad:
+        raise ConfigError(f"unknown self-check class(es) {', '.join(map(str, bad))} (known: {', '.join(CLASSES)})")
     known, _ = catalog()
     names = [n for n in EFFECT_NAMES if n in known] if effects in (None, "all", ["all"]) else list(effects)
     for n in names:
         make_candidate(n)  # UnknownNameError for a misspelt effect
         if n.startswith("calibration:"):
             raise ConfigError(f"self-check withholds effects, not calibration parameters ({n})")
-    if not isinstance(seeds, int) or seeds < 0 or not isinstance(null_cases, int) or null_cases < 0:
-        raise ConfigError(f"seeds ({seeds!r}) and null cases ({null_cases!r}) must be whole numbers >= 0")
+    if not isinstance(seeds, int) or seeds < 0 or not isinstance(null_cases, int) or null_cases < 0 \
+            or not isinstance(class_cases, int) or class_cases < 0:
+        raise ConfigError(f"seeds ({seeds!r}), null cases ({null_cases!r}) and class cases ({class_cases!r}) "
+                          "must be whole numbers >= 0")
     if not (isinstance(min_signature_gap, (int, float)) and 0 <= min_signature_gap < 1):
         raise ConfigError(f"min_signature_gap {min_signature_gap!r}: a gap between 0 (keep every draw) and 1")
-    if seeds * len(names) + null_cases == 0:
-        raise ConfigError("self-check with no cases: give effects and seeds >= 1, or null cases")
+    loo = [n for n in (names if effects not in (None, "all", ["all"]) else LOO_EFFECTS)]
+    if a_cases is not None:
+        if not isinstance(a_cases, int) or not 0 <= a_cases <= len(names):
+            raise ConfigError(f"a_cases {a_cases!r}: between 0 and the {len(names)} effects")
+        rng = np.random.default_rng([int(seed_base), 1])
+        names = [names[i] for i in sorted(rng.choice(len(names), size=a_cases, replace=False))]
+        seeds = min(seeds, 1) if a_cases else 0
     # round by round (every effect at seed 1, a null case, every effect at seed 2, ...), so that a
-    # partial run already covers the whole catalog
+    # partial run already covers the whole catalog; then the other classes, case by case in turn
     plan = []
-    for r in range(1, max(seeds, null_cases) + 1):
-        plan += [(n, r) for n in names] if r <= seeds else []
-        plan += [(None, r)] if r <= null_cases else []
+    if "a" in classes or "e" in classes:
+        for r in range(1, max(seeds if "a" in classes else 0, null_cases if "e" in classes else 0) + 1):
+            plan += [("a", n, r) for n in names] if "a" in classes and r <= seeds else []
+            plan += [("e", None, r)] if "e" in classes and r <= null_cases else []
+    for r in range(1, class_cases + 1):
+        plan += [("b", None, r)] if "b" in classes else []
+        plan += [("c", loo[(r - 1) % len(loo)], r)] if "c" in classes and loo else []
+        plan += [("d", None, r)] if "d" in classes else []
+    if not plan:
+        raise ConfigError("self-check with no cases: give effects and seeds >= 1, null cases or class cases")
     out = SelfCheck(calibration_pulses=tuple(cal_pulses), validation_pulses=tuple(val_pulses), metric=metric,
                     min_signature_gap=float(min_signature_gap))
     with Campaign(workers=workers, desc="self-check") as campaign:
-        for effect, seed in progress(plan, total=len(plan), desc="self-check", unit="case"):
+        for klass, effect, seed in progress(plan, total=len(plan), desc="self-check", unit="case"):
+            seed = int(seed_base) + seed
             t0 = time.perf_counter()
-            cal, val, params, draws, sig = make_case(effect, seed, cal_pulses, val_pulses, metric,
-                                                     min_signature_gap)
             kwargs = {"rate_screened": False, **diagnose_kwargs}
+            if klass == "b":
+                cal, val, truth, params, draws, sig = make_pair_case(seed, cal_pulses, val_pulses, metric,
+                                                                     min_signature_gap)
+                parts = sorted({p for n in truth.split("+") for p in EFFECT_PARTS.get(n, ())})
+            elif klass == "d":
+                cal, val, truth, params, draws, sig = make_perturbation_case(seed, cal_pulses, val_pulses, metric,
+                                                                             min_signature_gap)
+                parts = [truth.split(":", 1)[1].split(".", 1)[0]]
+            else:
+                cal, val, params, draws, sig = make_case(effect, seed, cal_pulses, val_pulses, metric,
+                                                         min_signature_gap)
+                truth = effect or NULL
+                parts = list(EFFECT_PARTS.get(effect, ())) if effect else []
+                if klass == "c":  # leave-one-out: the effect is no candidate either
+                    kwargs["exclude"] = list(kwargs.get("exclude") or []) + [effect]
             d = diagnose(cal, val, candidates=candidates, metric=metric, campaign=campaign, seed=seed,
                          keep_overlays=False, **kwargs)
-            truth = effect or NULL
             ranks = [i + 1 for i, c in enumerate(d.candidates) if c.name == truth]
-            oracle = _oracle_gap(effect, params, val, d) if effect else None
-            case = CaseResult(truth, seed, params, d.verdict.name or UNEXPLAINED, d.verdict.best,
-                              d.verdict.gap_before, d.verdict.gap_after, d.verdict.shrink,
-                              d.candidates[0].shrink if d.candidates else 0.0, d.noise_floor,
-                              time.perf_counter() - t0, ranks[0] if ranks else None, oracle,
-                              d.nuisance_gap, draws, sig if effect else None)
+            oracle = _oracle_gap(effect, params, val, d) if klass == "a" and effect else None
+            v = d.verdict
+            case = CaseResult(truth, seed, params, v.name or UNEXPLAINED, v.best, v.gap_before, v.gap_after,
+                              v.shrink, d.candidates[0].shrink if d.candidates else 0.0, d.noise_floor,
+                              time.perf_counter() - t0, ranks[0] if ranks else None, oracle, d.nuisance_gap,
+                              draws, sig if truth != NULL else None, klass, bool(v.explained), v.kind,
+                              [(st.name, st.candidate_kind if st.explained else st.kind, tuple(st.parts))
+                               for st in v.steps], parts, v.explained_fraction)
             out.cases.append(case)
             if on_case is not None:
                 on_case(case)
