@@ -293,3 +293,70 @@ def test_us_units_imported_from_isomme(tmp_path, capsys):
     _edit(f, lambda s: s.replace("Unit                        :lbf", "Unit                        :psi"))
     with pytest.raises(UnitError, match=r"channel 11NECKUP00THFOZ0 is dimension FO \(N\) but its unit 'psi' is Pa"):
         read_isomme(folder)
+
+
+# ------------------------------------------------------------------------------- pyisomme interop
+def _pyisomme():
+    """pyisomme (MIT), the open ISO-MME library: test-only. Its 1.1.0 metadata pins numpy~=1.26,
+    so it is installed without its pins (.ci/run: requirements-nodeps.txt; its imports need only
+    the packages of requirements-test.txt)."""
+    return pytest.importorskip("pyisomme", reason="pyisomme not installed: pip install --no-deps -r "
+                                                  "requirements-nodeps.txt (as .ci/run does)")
+
+
+def _pyisomme_si(channel, si_unit):
+    """A pyisomme channel's time base and values in our SI unit (converted by pyisomme itself)."""
+    return channel.data.index.to_numpy(), channel.get_data(unit=si_unit.replace("^", "**"))
+
+
+def _same_as_pyisomme(ours: TestRecord, theirs) -> int:
+    got = {str(ch.code): ch for ch in theirs.channels}
+    assert set(got) == set(ours.codes)
+    for code in ours.codes:
+        t, v = _pyisomme_si(got[code], ours.channels[code].unit)
+        np.testing.assert_allclose(t, ours.t, rtol=0, atol=1e-12)
+        scale = np.max(np.abs(ours.values(code))) or 1.0
+        np.testing.assert_allclose(v, ours.values(code), rtol=1e-13, atol=1e-13 * scale, err_msg=code)
+    return len(got)
+
+
+def test_astropy_unit_spellings(folder):
+    """pyisomme writes units the astropy way ('N m', 'm / s2'): read without pyisomme installed."""
+    f = folder / "Channel" / "vdt_10g_40ms_lab.001"  # head acceleration, m/s^2
+    _edit(f, lambda s: re.sub(r"^Unit(\s*):.*$", r"Unit\1:m / s2", s, flags=re.M))
+    assert read_channel_file(f).si_unit == "m/s^2"
+    _edit(f, lambda s: re.sub(r"^Unit(\s*):.*$", r"Unit\1:g", s, flags=re.M))
+    g = read_channel_file(f).values
+    _edit(f, lambda s: re.sub(r"^Unit(\s*):.*$", r"Unit\1:ft / s2", s, flags=re.M))
+    np.testing.assert_allclose(read_channel_file(f).values, g / 9.80665 * 0.3048, rtol=1e-15)
+
+
+def test_reads_what_pyisomme_reads_and_writes(tmp_path):
+    """Both directions on the same files: our reader and pyisomme agree, channel by channel, on the
+    real sample, on our SI and lab-unit exports and on a .zip of one; and we read what pyisomme
+    writes (folder and .zip) to the same values."""
+    pyisomme = _pyisomme()
+    # pyisomme wants a test file (.mme); the real sample has none: give it one, data unchanged
+    sample = tmp_path / "sample"
+    (sample / "Channel").mkdir(parents=True)
+    for name in ("test.001", "test.CHN"):
+        shutil.copy(shared_data("isomme_sample") / name, sample / "Channel" / name)
+    (sample / "test.mme").write_text("Data format edition number  :1.6\nTest number                 :test\n")
+    theirs = pyisomme.Isomme().read(str(sample))
+    ours = read_isomme(sample)
+    assert _same_as_pyisomme(ours, theirs) == 1
+    assert np.array_equal(theirs.channels[0].get_data(), ours.values(SAMPLE_CODE))  # N*m, as written
+    rec = twin_record(n=80)
+    for units in ("si", "lab"):
+        folder = write_isomme(tmp_path / f"twin_{units}", rec, units=units)
+        assert _same_as_pyisomme(read_isomme(folder), pyisomme.Isomme().read(str(folder))) == len(rec.codes)
+    archive = _zip(tmp_path / "twin_lab", tmp_path / "twin_lab.zip")
+    assert _same_as_pyisomme(read_isomme(archive), pyisomme.Isomme().read(str(archive))) == len(rec.codes)
+    # what pyisomme writes (units spelled the astropy way, 'N m'; values rounded to 6 decimals), we
+    # read as pyisomme reads it back, and within that rounding of the original
+    for target in (tmp_path / "by_pyisomme", tmp_path / "by_pyisomme.zip"):
+        theirs.write(str(target))
+        back = read_isomme(target)
+        assert _same_as_pyisomme(back, pyisomme.Isomme().read(str(target))) == 1
+        np.testing.assert_allclose(back.values(SAMPLE_CODE), ours.values(SAMPLE_CODE), rtol=0, atol=5e-7)
+    assert "N m" in (tmp_path / "by_pyisomme" / "Channel" / "test.001").read_text(encoding="iso-8859-1")

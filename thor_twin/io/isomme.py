@@ -135,15 +135,24 @@ class ChannelFile:
     dt: float
 
 
+def _astropy_spelling(unit: str) -> str:
+    """'N m' -> 'N*m', 'm / s2' -> 'm/s^2': the unit strings pyisomme (astropy) writes."""
+    u = re.sub(r"\s*/\s*", "/", unit.strip())
+    u = re.sub(r"\s+", "*", u)
+    return re.sub(r"(?<=[A-Za-z])(\d)$", r"^\1", u)
+
+
 def _parse_unit(unit: str | None, where: str, code: str) -> tuple[float, str]:
     if unit is None:
         raise UnitError(f"{where}: channel {code} has no Unit")
-    key = _UNIT_ALIASES.get(unit.strip().lower(), _UNIT_ALIASES.get(unit.strip(), unit.strip()))
-    try:
-        factor_arr, si = to_si(np.ones(1), key)
-    except UnitError:
-        raise UnitError(f"{where}: channel {code}: unknown unit {unit!r}") from None
-    return float(factor_arr[0]), si
+    for spelled in dict.fromkeys((unit.strip(), _astropy_spelling(unit))):
+        key = _UNIT_ALIASES.get(spelled.lower(), _UNIT_ALIASES.get(spelled, spelled))
+        try:
+            factor_arr, si = to_si(np.ones(1), key)
+        except UnitError:
+            continue
+        return float(factor_arr[0]), si
+    raise UnitError(f"{where}: channel {code}: unknown unit {unit!r}")
 
 
 def read_channel_file(path) -> ChannelFile:
