@@ -3,10 +3,12 @@ from __future__ import annotations
 
 
 def register(sub) -> None:
-    p = sub.add_parser("import-isomme", help="ISO-MME test folder -> test bag",
+    p = sub.add_parser("import-isomme", help="ISO-MME test folder or .zip -> test bag",
                        description="Read an ISO-MME (MME 1.6) test folder (test file, channel list, channel "
-                                   "files), convert to SI and write a rosbag2/MCAP test bag.")
-    p.add_argument("folder", metavar="DIR", help="ISO-MME test folder")
+                                   "files) or a .zip container of one test, convert to SI (US units in, ft, "
+                                   "in/s, ft/s, lbf, in-lbf, ft-lbf, psi accepted, exact factors) and write a "
+                                   "rosbag2/MCAP test bag.")
+    p.add_argument("folder", metavar="DIR|ZIP", help="ISO-MME test folder or .zip archive holding one")
     p.add_argument("--out", required=True, metavar="BAG", help="bag folder to write")
     p.add_argument("--overwrite", action="store_true", help="replace an existing bag")
     p.set_defaults(func=run_import_isomme)
