@@ -32,7 +32,7 @@ sys.path.insert(0, str(REPO))
 os.environ.setdefault("THOR_TWIN_PROGRESS", "0")
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from bench_diagnosis import machine  # noqa: E402  (one description of the machine for all benchmarks)
+from bench_diagnosis import machine, write_section  # noqa: E402  (one machine description, one section writer)
 
 from thor_twin.calibration.recovery import RECOVERY_TRUE, recovery_case  # noqa: E402
 
@@ -112,8 +112,6 @@ INTERVAL_SECTION = "## Calibration intervals (issue 11)"
 
 
 def write_intervals(r: dict) -> None:
-    path = REPO / "docs" / "BENCHMARKS.md"
-    text = path.read_text()
     stamp = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
     niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
     lines = [INTERVAL_SECTION, "", f"Measured {stamp} on {machine()}, load average {os.getloadavg()[0]:.1f} at the end.",
@@ -131,14 +129,7 @@ def write_intervals(r: dict) -> None:
                      f"[{x['interval'][0]:.4g}, {x['interval'][1]:.4g}] | {x['width_pct']:.1f} | "
                      f"{'yes' if x['identifiable'] else 'NO'} | {'yes' if x['covered'] else 'no'} | "
                      f"{x['score_after']:.4f} / {x['score_true']:.4f} |")
-    block = "\n".join(lines).rstrip() + "\n"
-    if INTERVAL_SECTION in text:
-        start = text.index(INTERVAL_SECTION)
-        nxt = text.find("\n## ", start + len(INTERVAL_SECTION))
-        text = text[:start] + block + (text[nxt:] if nxt >= 0 else "")
-    else:
-        text = text.rstrip() + "\n\n" + block
-    path.write_text(text)
+    write_section("\n".join(lines).rstrip() + "\n\n", INTERVAL_SECTION)
 
 
 def bench_sobol(n: int = 1024) -> dict:
@@ -179,8 +170,6 @@ def bench_posture(write_docs: bool) -> dict:
 
 
 def write_benchmarks(results: dict) -> None:
-    path = REPO / "docs" / "BENCHMARKS.md"
-    text = path.read_text()
     stamp = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
     niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
     lines = [SECTION, "", f"Measured {stamp} on {machine()}.",
@@ -203,14 +192,7 @@ def write_benchmarks(results: dict) -> None:
         lines += [f"**Sobol indices**, {len(s['factors'])} factors ({', '.join(s['factors'])}), N = {s['n']}: "
                   f"{s['runs']} runs of vdt_10g_40ms with outputs {', '.join(s['outputs'])}, {s['where']}: "
                   f"**{s['wall_s']:.1f} s** wall (target ≤ 300 s).", ""]
-    block = "\n".join(lines).rstrip() + "\n"
-    if SECTION in text:
-        start = text.index(SECTION)
-        nxt = text.find("\n## ", start + len(SECTION))
-        text = text[:start] + block + (text[nxt:] if nxt >= 0 else "")
-    else:
-        text = text.rstrip() + "\n\n" + block
-    path.write_text(text)
+    write_section("\n".join(lines).rstrip() + "\n\n", SECTION)
 
 
 def main() -> int:

@@ -76,19 +76,25 @@ def write_section(text: str, section: str = SECTION) -> None:
 SECTION_OPEN = "## Gap diagnosis, open world (issue 11)"
 
 
+def _run_line(argv, extra: str = "") -> str:
+    """Date, machine, (extra,) the command line that ran."""
+    date = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
+    niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
+    given = " ".join(sys.argv[1:] if argv is None else argv)
+    return (f"{date}; {machine()}; {extra + '; ' if extra else ''}`{niced}.venv/bin/python "
+            f"tests/benchmarks/bench_diagnosis.py{' ' + given if given else ''}`. "
+            "All data synthetic (lab configurations of the twin), not validation against reality.")
+
+
 def open_world(args, argv) -> int:
     """Issue 11: the extended self-check (classes a-e) over the whole open world, seeds from
     --seed-base, and the timing of one 5-test diagnosis."""
     from thor_twin.diagnosis.selfcheck import self_check
 
-    date = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
     head = subprocess.run(["git", "-C", str(REPO), "rev-parse", "--short", "HEAD"], capture_output=True,
                           text=True).stdout.strip()
-    niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
-    given = " ".join(sys.argv[1:] if argv is None else argv)
-    lines = [SECTION_OPEN, "", f"{date}; {machine()}; commit {head} (plus uncommitted changes of others in the "
-             f"shared tree, if any); `{niced}.venv/bin/python tests/benchmarks/bench_diagnosis.py {given}`. "
-             "All data synthetic (lab configurations of the twin), not validation against reality.", ""]
+    lines = [SECTION_OPEN, "", _run_line(argv, f"commit {head} (plus uncommitted changes of others in the shared "
+                                                "tree, if any)"), ""]
     if not args.skip_timing:
         wall, d, params = time_one(args.workers)
         print(f"one diagnosis, 5 tests, {len(d.candidates)} candidates: {wall:.1f} s", flush=True)
@@ -172,12 +178,7 @@ def main(argv=None) -> int:
 
     from thor_twin.diagnosis.selfcheck import self_check
 
-    date = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
-    niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
-    given = " ".join(sys.argv[1:] if argv is None else argv)
-    lines = [SECTION, "", f"{date}; {machine()}; `{niced}.venv/bin/python "
-             f"tests/benchmarks/bench_diagnosis.py{' ' + given if given else ''}`. "
-             "All data synthetic (lab configurations of the twin), not validation against reality.", ""]
+    lines = [SECTION, "", _run_line(argv), ""]
     if not args.skip_timing:
         wall, d, params = time_one(args.workers)
         print(f"one diagnosis, 5 tests, {len(d.candidates)} candidates: {wall:.1f} s "
