@@ -1,0 +1,312 @@
+"""Head-neck calibration and evaluation against the NBDL 15 g volunteers (issue 13).
+
+Run by path (not collected by pytest):
+
+    .venv/bin/python tests/benchmarks/bench_neck.py evaluate --volunteers /tmp/nbdl [--model FILE]
+    .venv/bin/python tests/benchmarks/bench_neck.py calibrate --volunteers /tmp/nbdl --evals 160
+    .venv/bin/python tests/benchmarks/bench_neck.py pendulum [--model FILE]
+
+``/tmp/nbdl`` is a folder from ``thor-twin import-nbdl ../shared/data/nbdl_15g_frontal``.
+
+The split of the seven runs is fixed here, before any calibration, and is the one the diagnosis
+example uses (docs/NBDL_WORKED_EXAMPLE.md section 5): the calibration sees runs CALIBRATION_RUNS only
+(their own family corridor); VALIDATION_RUNS are never simulated by ``calibrate``. ``evaluate``
+rates the twin on the calibration family, on the validation family (its own corridor from the
+three validation runs: a family nothing was tuned on) and on all seven.
+
+``calibrate`` searches the head-neck parameters of CALIBRATED (each inside the range the model
+file documents) with CMA-ES in coordinates normalised to the ranges (log for the scales), on
+J = (1 - ISO/TS 18571 total) + 0.1 (1 - ISO 9790 / 10) of the calibration family, and prints the
+best point with where it lies in each range. It does not write the model file: the values are
+put into thor50m.yaml by hand with their provenance.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+
+CALIBRATION_RUNS = ("1635", "1637", "1639", "1644")
+VALIDATION_RUNS = ("1636", "1638", "1641")
+# name: "log" (scale spanning a decade or more) or "lin"
+CALIBRATED = {
+    "neck.puck_stiffness_scale": "log",
+    "neck.puck_unloading_scale": "log",
+    "neck.puck_damping_ratio": "lin",
+    "neck.puck_bending_stiffness": "log",   # with a bending curve: the shear (S) mode and damping only
+    "neck.cable_preload": "lin",
+    "oc_joint.stiffness_scale": "log",
+    "oc_joint.damping": "lin",
+    "neck.cable_friction": "lin",
+    "neck.cable_damping": "lin",
+    "chin_contact.stiffness": "log",
+}
+ISO9790_WEIGHT = 0.1
+
+
+def family(folder, runs):
+    from thor_twin.biofidelity import VolunteerFamily, load_volunteers
+
+    fam = load_volunteers(folder)
+    recs = [r for r in fam.records if str(r.metadata.get("run")) in runs]
+    if len(recs) != len(runs):
+        raise SystemExit(f"{folder}: runs {runs} not all found")
+    return VolunteerFamily(fam.folder, fam.manifest, recs, fam.codes, fam.input_codes)
+
+
+def use_model(path):
+    """Point the solver at another model file (the calibration's candidates, a before/after)."""
+    if path:
+        import thor_twin.solver.model as model_mod
+
+        model_mod.MODEL_FILE = Path(path).resolve()
+
+
+def rate(fam, params=None):
+    from thor_twin.biofidelity import rate_biofidelity
+
+    res = rate_biofidelity(fam, params=params, progress_desc=None)
+    return res
+
+
+def summary(res) -> dict:
+    return {"iso18571": round(res.iso18571_total, 4), "cora": round(res.cora_total, 4),
+            "iso9790": round(res.biofidelity_rating, 3),
+            "paired_iso18571": round(res.paired_iso18571_total, 4),
+            "energy_balance_error_max": res.twin_metadata.get("energy_balance_error_max"),
+            "channels": {c: {"iso18571": round(ch.iso18571_score, 4), "cora": round(ch.cora_score, 4),
+                             "iso9790": round(ch.biofidelity_score, 2)}
+                         for c, ch in res.channels.items()}}
+
+
+class Objective:
+    """The calibration's cost on a volunteer family, the same ISO/TS 18571 and ISO 9790 numbers as
+    ``rate_biofidelity`` (the family's characteristic average and corridor, each twin run rated
+    against it, equal channel weights) without its CORA and paired ratings."""
+
+    def __init__(self, fam):
+        from thor_twin.channels import load_channel_map
+
+        self.fam = fam
+        self.cmap = load_channel_map()
+        # the corridors exactly as rate_biofidelity builds them (its method and k)
+        self.corridors = {c: ch.corridor for c, ch in rate(fam).channels.items()}
+        self.codes = list(self.corridors)
+
+    def __call__(self, params):
+        from thor_twin.biofidelity import simulate_twin, twin_channel
+        from thor_twin.rating import biofidelity as iso9790
+        from thor_twin.rating import iso18571
+
+        iso, bio = [], []
+        for rec in self.fam.records:
+            sim = simulate_twin(rec, params=params)
+            ys = {c: twin_channel(sim, c, self.corridors[c].t, self.cmap)[0] for c in self.codes}
+            iso.append(np.mean([iso18571(self.corridors[c].t, self.corridors[c].average, ys[c]).total
+                                for c in self.codes]))
+            res = iso9790(self.corridors, {c: (self.corridors[c].t, ys[c]) for c in self.codes},
+                          weights={c: 1.0 / len(self.codes) for c in self.codes})
+            bio.append(np.mean([res.channels[c].rating for c in self.codes]))
+        return float(np.mean(iso)), float(np.mean(bio))
+
+
+def to_unit(name, value, spec):
+    lo, hi = spec.lo, spec.hi
+    if CALIBRATED[name] == "log":
+        return (math.log(value) - math.log(lo)) / (math.log(hi) - math.log(lo))
+    return (value - lo) / (hi - lo)
+
+
+def from_unit(name, u, spec):
+    u = min(max(float(u), 0.0), 1.0)
+    lo, hi = spec.lo, spec.hi
+    if CALIBRATED[name] == "log":
+        return float(math.exp(math.log(lo) + u * (math.log(hi) - math.log(lo))))
+    return float(lo + u * (hi - lo))
+
+
+def cmd_evaluate(args):
+    use_model(args.model)
+    out = {}
+    for label, runs in (("calibration", CALIBRATION_RUNS), ("validation", VALIDATION_RUNS),
+                        ("all", CALIBRATION_RUNS + VALIDATION_RUNS)):
+        res = rate(family(args.volunteers, runs))
+        out[label] = summary(res)
+        print(f"{label:12s} ({len(runs)} runs): ISO/TS 18571 {res.iso18571_total:.3f}  CORA "
+              f"{res.cora_total:.3f}  ISO 9790 {res.biofidelity_rating:.2f}  paired "
+              f"{res.paired_iso18571_total:.3f}  energy {res.twin_metadata['energy_balance_error_max']:.1e}")
+        for c, ch in res.channels.items():
+            print(f"    {c}  {ch.iso18571_score:.3f}  {ch.cora_score:.3f}  {ch.biofidelity_score:.1f}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=1))
+    return out
+
+
+def cmd_calibrate(args):
+    import cma
+
+    from thor_twin.solver.model import load_model
+
+    use_model(args.model)
+    fam = family(args.volunteers, CALIBRATION_RUNS)
+    objective = Objective(fam)
+    specs = load_model().specs
+    names = list(CALIBRATED)
+    model = load_model()
+    start = json.loads(Path(args.start).read_text())["best"]["params"] if args.start else {}
+    x0 = []
+    for n in names:
+        part, _, p = n.partition(".")
+        x0.append(to_unit(n, start.get(n, model.parts[part][p]), specs[n]))
+    history = []
+    t0 = time.time()
+
+    def cost(u):
+        params = {n: from_unit(n, v, specs[n]) for n, v in zip(names, u)}
+        try:
+            iso, bio = objective(params)
+        except Exception as exc:  # a diverged candidate is a bad point, not the end of the search
+            print("  failed:", type(exc).__name__, str(exc)[:120], flush=True)
+            return 10.0
+        j = (1.0 - iso) + ISO9790_WEIGHT * (1.0 - bio / 10.0)
+        history.append((j, iso, bio, params))
+        return j
+
+    es = cma.CMAEvolutionStrategy(x0, args.sigma, {"bounds": [0.0, 1.0], "maxfevals": args.evals,
+                                                    "popsize": args.popsize, "seed": args.seed,
+                                                    "verbose": -9})
+    while not es.stop():
+        xs = es.ask()
+        es.tell(xs, [cost(x) for x in xs])
+        best = min(history, key=lambda h: h[0])
+        print(f"{len(history):4d} evals {time.time() - t0:6.0f} s  best J {best[0]:.4f} ISO "
+              f"{best[1]:.3f} ISO9790 {best[2]:.2f}", flush=True)
+    best = min(history, key=lambda h: h[0])
+    print("best point (value, position in its range 0..1):")
+    for n, v in best[3].items():
+        print(f"  {n} = {v:.6g}  ({to_unit(n, v, specs[n]):.2f} of [{specs[n].lo:g}, {specs[n].hi:g}])")
+    if args.json:
+        Path(args.json).write_text(json.dumps({"best": {"J": best[0], "iso18571": best[1],
+                                                        "iso9790": best[2], "params": best[3]},
+                                               "evals": len(history),
+                                               "calibration_runs": CALIBRATION_RUNS}, indent=1))
+
+
+def pendulum_response(direction="flexion", params=None):
+    """The neck pendulum rig (test neck_pendulum_flexion; extension = the same pendulum pulse with
+    the head-neck mounted facing the other way, i.e. the pulse reversed): peak head rotation
+    relative to the pendulum, peak upper-neck moment, their times, the time the moment first
+    decays to 10 % of its peak after it, and the energy balance."""
+    from thor_twin.pulses import SLED_X, SLED_Z, get_test, sled_input
+    from thor_twin.solver import simulate
+
+    spec = get_test("neck_pendulum_flexion")
+    t, ch = sled_input(spec, 10_000)
+    sign = 1.0 if direction == "flexion" else -1.0
+    r = simulate(spec, params=params, input={"t": t, SLED_X: ch[SLED_X], SLED_Z: sign * ch[SLED_Z]})
+    rot = np.degrees(r.channels["11HEAD0000THANY0"])
+    my = r.channels["11NECKUP00THMOY0"]
+    i = int(np.argmax(np.abs(rot)))
+    j = int(np.argmax(np.abs(my)))
+    after = np.nonzero(np.abs(my[j:]) < 0.1 * abs(my[j]))[0]
+    decay = float(r.t[j + after[0]]) if after.size else float("nan")
+    return {"direction": direction, "peak_rotation_deg": float(rot[i]), "t_rotation_ms": 1e3 * float(r.t[i]),
+            "peak_upper_my_nm": float(my[j]), "t_my_ms": 1e3 * float(r.t[j]), "my_decay_10pct_ms": 1e3 * decay,
+            "head_resultant_peak_g": float(np.max(np.hypot(r.channels["11HEAD0000THACX0"],
+                                                           r.channels["11HEAD0000THACZ0"])) / 9.80665),
+            "energy_balance_error": float(r.energy_balance_error)}
+
+
+def cmd_pendulum(args):
+    use_model(args.model)
+    out = [pendulum_response(d) for d in ("flexion", "extension")]
+    for o in out:
+        print(f"{o['direction']:9s}: head rotation {o['peak_rotation_deg']:7.1f} deg at {o['t_rotation_ms']:5.1f} ms,"
+              f" upper neck My {o['peak_upper_my_nm']:7.1f} N*m at {o['t_my_ms']:5.1f} ms (10 % by "
+              f"{o['my_decay_10pct_ms']:5.1f} ms), head {o['head_resultant_peak_g']:5.1f} g (raw), "
+              f"energy {o['energy_balance_error']:.1e}")
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=1))
+    return out
+
+
+MATRIX_CHANNELS = ("11HEAD0000THACX0", "11HEAD0000THACZ0", "11HEAD0000THANY0", "11NECKUP00THMOY0",
+                   "11NECKUP00THFOZ0", "11NECKLO00THMOY0", "11LUSP0000THFOZ0")
+
+
+def cmd_matrix(args):
+    """Key peaks (largest magnitude, signed; raw channels) of every seated matrix test and the
+    neck pendulum, for a before/after comparison of a model change."""
+    from thor_twin.pulses import load_test_matrix
+    from thor_twin.solver import simulate
+
+    use_model(args.model)
+    out = {}
+    for name, spec in load_test_matrix().items():
+        if spec.rig == "nbdl":
+            continue
+        r = simulate(spec)
+        row = {"energy_balance_error": float(r.energy_balance_error)}
+        for c in MATRIX_CHANNELS:
+            if c in r.channels:
+                y = r.channels[c]
+                row[c] = float(y[np.argmax(np.abs(y))])
+        out[name] = row
+    if args.compare:
+        before = json.loads(Path(args.compare).read_text())
+        worst = {}
+        for name, row in out.items():
+            for c, v in row.items():
+                if c == "energy_balance_error" or c not in before.get(name, {}):
+                    continue
+                b = before[name][c]
+                ratio = v / b if b else float("nan")
+                worst.setdefault(c, []).append((ratio, name))
+        for c, rows in worst.items():
+            rs = sorted(rows)
+            print(f"{c}: after/before median {np.median([x for x, _ in rs]):.3f}, range {rs[0][0]:.3f} "
+                  f"({rs[0][1]}) .. {rs[-1][0]:.3f} ({rs[-1][1]})")
+    print("energy balance error max", max(r["energy_balance_error"] for r in out.values()))
+    if args.json:
+        Path(args.json).write_text(json.dumps(out, indent=1))
+    return out
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    ev = sub.add_parser("evaluate")
+    ev.add_argument("--volunteers", required=True)
+    ev.add_argument("--model")
+    ev.add_argument("--json")
+    ca = sub.add_parser("calibrate")
+    ca.add_argument("--volunteers", required=True)
+    ca.add_argument("--model")
+    ca.add_argument("--evals", type=int, default=160)
+    ca.add_argument("--popsize", type=int, default=8)
+    ca.add_argument("--sigma", type=float, default=0.25)
+    ca.add_argument("--seed", type=int, default=1)
+    ca.add_argument("--start", help="JSON of an earlier calibrate run: start from its best point")
+    ca.add_argument("--json")
+    pe = sub.add_parser("pendulum")
+    pe.add_argument("--model")
+    pe.add_argument("--json")
+    ma = sub.add_parser("matrix")
+    ma.add_argument("--model")
+    ma.add_argument("--json")
+    ma.add_argument("--compare", help="JSON of an earlier matrix run: print after/before ratios")
+    args = ap.parse_args(argv)
+    {"evaluate": cmd_evaluate, "calibrate": cmd_calibrate, "pendulum": cmd_pendulum,
+     "matrix": cmd_matrix}[args.cmd](args)
+
+
+if __name__ == "__main__":
+    main()
