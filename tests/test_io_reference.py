@@ -10,7 +10,7 @@ from thor_twin.cli import main
 from thor_twin.errors import OutputError
 from thor_twin.instrumentation import SensorConfig, instrument
 from thor_twin.io.bag import read_test_bag
-from thor_twin.io.reference import (REFERENCE_TESTS, build_reference, config_hash, load_reference,
+from thor_twin.io.reference import (MAX_BYTES, REFERENCE_TESTS, build_reference, config_hash, load_reference,
                                     reference_seed)
 from thor_twin.pulses import get_test, sled_input
 from thor_twin.testdata import TestRecord
@@ -41,7 +41,7 @@ EFFECTS = {"sensor_mount_resonance": {"f0_hz": 700.0, "zeta": 0.1}, "neck_dampin
 def test_library_manifest_and_bags(tmp_path):
     tests = ["hia_6g_40ms", "drop_trapezoid_a"]
     out, manifest = build_reference(tmp_path / "ref", tests=tests, simulate=StandIn, effects=EFFECTS)
-    assert manifest["synthetic"] is True and manifest["total_bytes"] <= 20_000_000
+    assert manifest["synthetic"] is True and manifest["total_bytes"] <= MAX_BYTES
     on_disk = yaml.safe_load((out / "manifest.yaml").read_text())
     assert on_disk == manifest
     for entry, test in zip(manifest["bags"], tests):
@@ -118,3 +118,45 @@ def test_committed_library_is_labelled_and_small():
     entry = manifest["bags"][0]
     rec = read_test_bag(folder / entry["bag"])
     assert rec.metadata["synthetic"] is True and rec.metadata["config_hash"] == entry["config_hash"]
+
+
+def test_committed_library_opens_with_mcap_and_rosbags():
+    """Every reference bag opens with the plain mcap reader (MCAP chunk compression, what
+    Foxglove and the mcap CLI expect) and with rosbags; each carries the dummy's markers and the
+    static transform for a viewer. The messages of the first millisecond are decoded by both
+    (every chunk's index and counts checked; read_test_bag reads one bag whole above)."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    from rosbags.rosbag2 import Reader
+
+    from thor_twin.display import J211_FRAME, MARKERS_TOPIC, TF_STATIC_TOPIC
+    from thor_twin.io.bag import METADATA_TOPIC
+    from thor_twin.io.reference import load_manifest
+    from thor_twin.paths import reference_dir
+
+    folder = reference_dir()
+    if not (folder / "manifest.yaml").is_file():
+        pytest.skip("bags/reference not generated yet (thor-twin reference)")
+    for entry in load_manifest(folder)["bags"]:
+        bag = folder / entry["bag"]
+        info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        assert info["relative_file_paths"] == [f"{entry['bag']}.mcap"] and not info["compression_format"], bag
+        counts = {t["topic_metadata"]["name"]: t["message_count"] for t in info["topics_with_message_count"]}
+        assert counts[TF_STATIC_TOPIC] == 1 and counts[MARKERS_TOPIC] > 50, bag
+        with open(bag / f"{entry['bag']}.mcap", "rb") as fh:
+            reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+            summary = reader.get_summary()
+            assert {c.compression for c in summary.chunk_indexes} == {"zstd"}, bag
+            stats = summary.statistics
+            assert {summary.channels[c].topic: n for c, n in stats.channel_message_counts.items()} == counts, bag
+            assert sum(c.message_index_length > 0 for c in summary.chunk_indexes) == len(summary.chunk_indexes)
+            first = {ch.topic: msg for _, ch, _, msg in reader.iter_decoded_messages(
+                starting_at=stats.message_start_time, ending_before=stats.message_start_time + 1_000_000)}
+        assert entry["bag"] in first[METADATA_TOPIC].data and first["/sled/accel"].header.frame_id == J211_FRAME
+        assert first[TF_STATIC_TOPIC].transforms[0].child_frame_id == J211_FRAME
+        assert any(m.ns == "body/head" for m in first[MARKERS_TOPIC].markers), bag
+        with Reader(bag) as rb:
+            assert {c.topic: c.msgcount for c in rb.connections} == counts, bag
+            start = rb.start_time
+            got = {c.topic for c, _, _ in rb.messages(start=start, stop=start + 1_000_000)}
+        assert got == set(first), bag

@@ -25,7 +25,9 @@ from ..errors import OutputError
 from .atomic import atomic_dir
 from .bag import read_test_bag, write_test_bag
 
-MAX_BYTES = 20_000_000
+# Size limit of the library: 21 bags with chunk compression and markers measured 29.7 MB
+# (2026-12-17); file compression, which Foxglove and the mcap tools do not open, had 15.0 MB.
+MAX_BYTES = 32_000_000
 # Markers of the dummy in the library's bags (Hz): a frame every 2 ms.
 REFERENCE_MARKER_RATE_HZ = 500.0
 REFERENCE_TESTS = tuple(
