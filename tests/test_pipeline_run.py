@@ -133,6 +133,7 @@ def _alive(pid: int) -> bool:
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(2400)  # a cold compile of every kernel: ~3 min on 2 idle cores, 13 min seen at load 10
 def test_first_run_from_a_fresh_clone_with_a_cold_kernel_cache(tmp_path):
     """What a new user does first: run_lab.sh in a fresh clone with nothing compiled (empty
     NUMBA_CACHE_DIR; the existing environment reused read-only through THOR_TWIN_VENV, the
@@ -158,8 +159,11 @@ def test_first_run_from_a_fresh_clone_with_a_cold_kernel_cache(tmp_path):
     assert r.returncode == 0, r.stderr[-3000:]
     assert "[warmup] 1/" in r.stderr and "numba kernels ready in" in r.stderr, r.stderr[-3000:]
     compiled = {p.relative_to(cache) for p in cache.rglob("*.nb[ic]")}
-    # numba files the clone's kernels under <cache>/<source folder>: the clone's code ran
-    assert compiled and all(str(p).startswith(str(clone).lstrip("/")) for p in compiled), sorted(compiled)[:5]
+    assert compiled
+    r = subprocess.run([str(venv / "bin" / "python"), "-c", "import thor_twin, thor_twin_nodes; "
+                        "print(thor_twin.__file__, thor_twin_nodes.__file__)"], env=env, capture_output=True,
+                       text=True, timeout=60)
+    assert r.stdout.split() == [str(clone / "thor_twin" / "__init__.py"), str(nodes_pkg / "__init__.py")], r.stdout
     r = subprocess.run(["bash", str(clone / "launch_scripts" / "run_lab.sh")], env=env, capture_output=True,
                        text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-3000:]
