@@ -3,8 +3,8 @@ description: 'Synthetic reference test library: the thor_twin lab configuration 
   use it for replay, rating, calibration and diagnosis until real tests exist.'
 synthetic: true
 regenerate: thor-twin reference --overwrite
-storage: rosbag2 v9, MCAP, rosbag2 file compression zstd (<bag>.mcap.zstd; thor_twin.io.bag
-  layout)
+storage: rosbag2 v9, MCAP, chunk compression zstd (<bag>.mcap; thor_twin.io.bag layout);
+  /twin/markers at 500 Hz and /tf_static for a viewer (thor_twin.display)
 lab_effects:
 - pelvis_foam_rate
 - pelvis_foam_hysteresis
@@ -14,9 +14,9 @@ lab_effects:
 - belt_slack
 - sensor_mount_resonance
 sensors: thor_twin.instrumentation.SensorConfig.lab(seed)
-model_hash: 7ac77da727172e7c
-total_bytes: 14980924
-max_bytes: 20000000
+model_hash: fc558d72f7ddac7a
+total_bytes: 29745870
+max_bytes: 32000000
 bags:
 - bag: hia_6g_40ms_lab
   test: hia_6g_40ms
@@ -28,8 +28,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 63db29e19567432f
-  model_hash: 7ac77da727172e7c
+  config_hash: 8c734ea8a10898ad
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -57,7 +57,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 594026
+  bytes: 1175998
 - bag: hia_6g_70ms_lab
   test: hia_6g_70ms
   rig: hia
@@ -68,8 +68,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: dba390f5979a6613
-  model_hash: 7ac77da727172e7c
+  config_hash: 1248f675a990932b
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -97,7 +97,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 721613
+  bytes: 1432717
 - bag: hia_6g_100ms_lab
   test: hia_6g_100ms
   rig: hia
@@ -108,8 +108,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 759add96b2e2aee4
-  model_hash: 7ac77da727172e7c
+  config_hash: 9c71b37024da1d70
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -137,7 +137,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 883598
+  bytes: 1763457
 - bag: hia_8g_40ms_lab
   test: hia_8g_40ms
   rig: hia
@@ -148,8 +148,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 21624ab6e4a23ea1
-  model_hash: 7ac77da727172e7c
+  config_hash: 547cbb4f40848f3c
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -177,7 +177,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 599655
+  bytes: 1179736
 - bag: hia_8g_70ms_lab
   test: hia_8g_70ms
   rig: hia
@@ -188,8 +188,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 76910af987726476
-  model_hash: 7ac77da727172e7c
+  config_hash: 07f7a30585151b56
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -217,7 +217,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 731796
+  bytes: 1442892
 - bag: hia_8g_100ms_lab
   test: hia_8g_100ms
   rig: hia
@@ -228,8 +228,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 3a68412c4cc4bbe6
-  model_hash: 7ac77da727172e7c
+  config_hash: a74b660b943c9b90
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -257,7 +257,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 895345
+  bytes: 1775939
 - bag: hia_10g_40ms_lab
   test: hia_10g_40ms
   rig: hia
@@ -268,8 +268,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: b2baab1d4db5d77f
-  model_hash: 7ac77da727172e7c
+  config_hash: c66e4d50e5656e62
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -297,7 +297,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 605455
+  bytes: 1184152
 - bag: hia_10g_70ms_lab
   test: hia_10g_70ms
   rig: hia
@@ -308,8 +308,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 22b50e39a9de4cd0
-  model_hash: 7ac77da727172e7c
+  config_hash: 478f389bf7a81e1e
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -337,7 +337,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 739658
+  bytes: 1450356
 - bag: hia_10g_100ms_lab
   test: hia_10g_100ms
   rig: hia
@@ -348,8 +348,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: f64c300c16b4100e
-  model_hash: 7ac77da727172e7c
+  config_hash: 6d47217be725999d
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -377,7 +377,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 912795
+  bytes: 1792331
 - bag: vdt_6g_40ms_lab
   test: vdt_6g_40ms
   rig: vdt
@@ -388,8 +388,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 6f1aa6f19ac665b0
-  model_hash: 7ac77da727172e7c
+  config_hash: a6a4b7324dd17e06
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -417,7 +417,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 578377
+  bytes: 1161749
 - bag: vdt_6g_70ms_lab
   test: vdt_6g_70ms
   rig: vdt
@@ -428,8 +428,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: fac8a583cd7243ca
-  model_hash: 7ac77da727172e7c
+  config_hash: b1bece420b0b190b
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -457,7 +457,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 698711
+  bytes: 1409015
 - bag: vdt_6g_100ms_lab
   test: vdt_6g_100ms
   rig: vdt
@@ -468,8 +468,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: bb9d9c0a2434b0bb
-  model_hash: 7ac77da727172e7c
+  config_hash: a6652828f6039741
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -497,7 +497,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 843871
+  bytes: 1722443
 - bag: vdt_8g_40ms_lab
   test: vdt_8g_40ms
   rig: vdt
@@ -508,8 +508,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 62db9451ba254629
-  model_hash: 7ac77da727172e7c
+  config_hash: 156111ab562b192d
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -537,7 +537,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 595076
+  bytes: 1175571
 - bag: vdt_8g_70ms_lab
   test: vdt_8g_70ms
   rig: vdt
@@ -548,8 +548,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 20d57f26e20c753f
-  model_hash: 7ac77da727172e7c
+  config_hash: 61914aa6af0a6cea
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -577,7 +577,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 708777
+  bytes: 1422190
 - bag: vdt_8g_100ms_lab
   test: vdt_8g_100ms
   rig: vdt
@@ -588,8 +588,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: b2a13f3fb16e3b54
-  model_hash: 7ac77da727172e7c
+  config_hash: f6f3dfb0c9fae7fe
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -617,7 +617,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 854851
+  bytes: 1732274
 - bag: vdt_10g_40ms_lab
   test: vdt_10g_40ms
   rig: vdt
@@ -628,8 +628,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: a0f24948144b42c7
-  model_hash: 7ac77da727172e7c
+  config_hash: f127083b79a31783
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -657,7 +657,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 602421
+  bytes: 1182580
 - bag: vdt_10g_70ms_lab
   test: vdt_10g_70ms
   rig: vdt
@@ -668,8 +668,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: c41826f581389dfa
-  model_hash: 7ac77da727172e7c
+  config_hash: dfab8e2eac60378c
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -697,7 +697,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 724549
+  bytes: 1439108
 - bag: vdt_10g_100ms_lab
   test: vdt_10g_100ms
   rig: vdt
@@ -708,8 +708,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: ab5e8ea3eb598be7
-  model_hash: 7ac77da727172e7c
+  config_hash: bc60d63777472efc
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -737,7 +737,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 865802
+  bytes: 1742582
 - bag: drop_trapezoid_a_lab
   test: drop_trapezoid_a
   rig: drop_tower
@@ -750,8 +750,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: a0c16370e509b238
-  model_hash: 7ac77da727172e7c
+  config_hash: 97933268742e241e
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -779,7 +779,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 596241
+  bytes: 1177418
 - bag: drop_trapezoid_b_lab
   test: drop_trapezoid_b
   rig: drop_tower
@@ -792,8 +792,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: f07453589c5fab37
-  model_hash: 7ac77da727172e7c
+  config_hash: 8e9e1a5dd9773224
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -821,7 +821,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 622313
+  bytes: 1198540
 - bag: drop_halfsine_orion_lab
   test: drop_halfsine_orion
   rig: drop_tower
@@ -832,8 +832,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 96fbb97e90a5f4c0
-  model_hash: 7ac77da727172e7c
+  config_hash: f13b6b6c9d1d17b9
+  model_hash: fc558d72f7ddac7a
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -861,4 +861,4 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 605994
+  bytes: 1184822

@@ -1,19 +1,19 @@
 rosbag2_bagfile_information:
-  compression_format: zstd
-  compression_mode: file
+  compression_format: ''
+  compression_mode: ''
   custom_data: null
   duration:
     nanoseconds: 244900000
   files:
   - duration:
       nanoseconds: 244900000
-    message_count: 36751
-    path: hia_10g_70ms_lab.mcap.zstd
+    message_count: 36876
+    path: hia_10g_70ms_lab.mcap
     starting_time:
       nanoseconds_since_epoch: 0
-  message_count: 36751
+  message_count: 36876
   relative_file_paths:
-  - hia_10g_70ms_lab.mcap.zstd
+  - hia_10g_70ms_lab.mcap
   ros_distro: rosbags
   starting_time:
     nanoseconds_since_epoch: 0
@@ -387,4 +387,50 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/JointState
       type_description_hash: 
         RIHS01_a13ee3a330e346c9d87b5aa18d24e11690752bd33a0350f11c5882bc9179260e
+  - message_count: 1
+    topic_metadata:
+      name: /tf_static
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 1
+        durability: transient_local
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: reliable
+      serialization_format: cdr
+      type: tf2_msgs/msg/TFMessage
+      type_description_hash: 
+        RIHS01_e369d0f05a23ae52508854b66f6aa0437f3449d652e8cbf22d5abe85d020f087
+  - message_count: 124
+    topic_metadata:
+      name: /twin/markers
+      offered_qos_profiles:
+      - avoid_ros_namespace_conventions: false
+        deadline:
+          nsec: 0
+          sec: 0
+        depth: 10
+        durability: volatile
+        history: keep_last
+        lifespan:
+          nsec: 0
+          sec: 0
+        liveliness: automatic
+        liveliness_lease_duration:
+          nsec: 0
+          sec: 0
+        reliability: best_effort
+      serialization_format: cdr
+      type: visualization_msgs/msg/MarkerArray
+      type_description_hash: 
+        RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf
   version: 9
