@@ -30,7 +30,7 @@ if [[ -z "$PY" ]]; then
 fi
 
 # Everything that decides the environment's content goes into the stamp.
-want="$(cat "$ROOT/requirements.txt" "$ROOT/requirements-test.txt" "$ROOT/constraints.txt" "$ROOT/setup.py" "$ROOT/setup.cfg" | sha256sum | cut -d' ' -f1)"
+want="$(cat "$ROOT/requirements.txt" "$ROOT/requirements-ros.txt" "$ROOT/requirements-test.txt" "$ROOT/constraints.txt" "$ROOT/setup.py" "$ROOT/setup.cfg" | sha256sum | cut -d' ' -f1)"
 
 # numba keys each cached kernel on its source file's path, size and modification time: so does
 # the "kernels warm" marker (next to the cache it describes), with the environment's stamp.

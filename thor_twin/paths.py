@@ -6,7 +6,8 @@ from pathlib import Path
 
 from .errors import ConfigError
 
-_REPO_ROOT = Path(__file__).resolve().parents[1]
+_PACKAGE_DIR = Path(__file__).resolve().parent
+_REPO_ROOT = _PACKAGE_DIR.parent
 
 
 def repo_root() -> Path | None:
@@ -15,7 +16,8 @@ def repo_root() -> Path | None:
 
 
 def config_dir() -> Path:
-    """The msg_configs folder: $THOR_TWIN_CONFIG_DIR, the checkout's, or the installed share."""
+    """The msg_configs folder: $THOR_TWIN_CONFIG_DIR, the checkout's, the installed package's
+    (package data ``thor_twin/msg_configs``: pip install, colcon), or the ament share."""
     env = os.environ.get("THOR_TWIN_CONFIG_DIR")
     if env:
         path = Path(env)
@@ -25,6 +27,8 @@ def config_dir() -> Path:
     root = repo_root()
     if root is not None and (root / "msg_configs").is_dir():
         return root / "msg_configs"
+    if (_PACKAGE_DIR / "msg_configs").is_dir():
+        return _PACKAGE_DIR / "msg_configs"
     try:  # installed by colcon / ament: share/thor_twin/msg_configs
         from ament_index_python.packages import get_package_share_directory
 
