@@ -427,7 +427,7 @@ def self_check(effects=None, seeds: int = 3, null_cases: int = 5, candidates="al
     draws less visible than this are redrawn (0: keep every draw). ``seed_base``: case seeds are
     ``seed_base + 1 ...`` (a final run draws its cases from seeds that development never saw).
     ``a_cases``: class a on that many effects drawn from ``seed_base`` (one seed each) instead of
-    every effect × ``seeds``."""
+    every effect × ``seeds``, and the plan goes round by round, one case of every class a round."""
     from ..calibration.campaign import Campaign
     from .candidates import make_candidate
     from .core import diagnose
@@ -458,14 +458,22 @@ def self_check(effects=None, seeds: int = 3, null_cases: int = 5, candidates="al
     # round by round (every effect at seed 1, a null case, every effect at seed 2, ...), so that a
     # partial run already covers the whole catalog; then the other classes, case by case in turn
     plan = []
-    if "a" in classes or "e" in classes:
-        for r in range(1, max(seeds if "a" in classes else 0, null_cases if "e" in classes else 0) + 1):
-            plan += [("a", n, r) for n in names] if "a" in classes and r <= seeds else []
+    if a_cases is not None:
+        # one case of every class per round (a partial run covers every class)
+        for r in range(1, max(a_cases, class_cases, null_cases) + 1):
+            plan += [("a", names[r - 1], r)] if "a" in classes and r <= a_cases else []
+            plan += [(k, loo[(r - 1) % len(loo)] if k == "c" else None, r) for k in ("b", "c", "d")
+                     if k in classes and r <= class_cases and (k != "c" or loo)]
             plan += [("e", None, r)] if "e" in classes and r <= null_cases else []
-    for r in range(1, class_cases + 1):
-        plan += [("b", None, r)] if "b" in classes else []
-        plan += [("c", loo[(r - 1) % len(loo)], r)] if "c" in classes and loo else []
-        plan += [("d", None, r)] if "d" in classes else []
+    else:
+        if "a" in classes or "e" in classes:
+            for r in range(1, max(seeds if "a" in classes else 0, null_cases if "e" in classes else 0) + 1):
+                plan += [("a", n, r) for n in names] if "a" in classes and r <= seeds else []
+                plan += [("e", None, r)] if "e" in classes and r <= null_cases else []
+        for r in range(1, class_cases + 1):
+            plan += [("b", None, r)] if "b" in classes else []
+            plan += [("c", loo[(r - 1) % len(loo)], r)] if "c" in classes and loo else []
+            plan += [("d", None, r)] if "d" in classes else []
     if not plan:
         raise ConfigError("self-check with no cases: give effects and seeds >= 1, null cases or class cases")
     out = SelfCheck(calibration_pulses=tuple(cal_pulses), validation_pulses=tuple(val_pulses), metric=metric,
