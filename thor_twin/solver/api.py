@@ -18,7 +18,7 @@ from ..units import G0
 from . import assemble
 from .effects import EFFECTS, SENSOR_LAYER, resolve_effects
 from .kernels import integrator as integ
-from .kernels.static import static_solve
+from .kernels.static import chord_solve, static_solve
 from .model import load_model, shared_model
 from .outputs import (ROTATION_SIGN, body_tracks, channel_units, channels_from_history,
                       new_reference, produced_codes)
@@ -39,6 +39,7 @@ LAB_POSTURE_SD_DEG = {"head_pitch_deg": 1.0, "thorax_pitch_deg": 0.5}
 LAB_TRIGGER_SD_S = 1.0e-4
 DT_SAFETY = 0.5          # default time step = DT_SAFETY x the stable limit, or smaller
 STATIC_TOL_N = 1e-3
+CHORD_MAX_ITER = 200  # chord iterations of a warm-started seating solve before a full solve
 
 
 @dataclass
@@ -55,6 +56,33 @@ class SimulationResult:
     bodies: dict = field(default_factory=dict)
     geometry: dict = field(default_factory=dict)
     truth: dict | None = None
+    # the drawing is described on first use (``geometry``): a callable that gives it, or None
+    _describe: object = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self):
+        if self._describe is not None:
+            # ``geometry`` becomes the lazily described drawing (describe takes 10-45 ms per
+            # assembly, more than a run; campaigns never draw)
+            self.__dict__.pop("geometry", None)
+
+    def __getattr__(self, name):
+        if name == "geometry":
+            describe = self.__dict__.get("_describe")
+            geo = describe() if describe is not None else {}
+            self.__dict__["geometry"] = geo
+            self.__dict__["_describe"] = None
+            return geo
+        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        if "geometry" not in state:
+            state["geometry"] = self.geometry
+        state["_describe"] = None
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
 
     def to_record(self, name: str | None = None):
         from ..testdata import TestRecord
@@ -132,17 +160,25 @@ def _prepared(model_key: str, rig: str, posture_s: str, seat_s: str, pretension:
     for i in tighten:
         belt_i[i, 2] = 1   # static solve: straps pull with their pretension
     q = asm.q0.copy()
-    if params and warm:
-        # warm start: the nominal configuration's seating displacement from its design posture
-        # (same rig, posture, seat and effects), so that a parameter variant settles in a few
-        # Newton iterations instead of from the design posture
-        nominal = _prepared(model_key, rig, posture_s, seat_s, pretension, effects_s, "{}")
-        if nominal.q0.shape == q.shape:
-            q = q + (nominal.q_static - nominal.q0)
     gx, gz = asm.gravity
     dofs = np.argwhere(asm.static_dof_mask).astype(np.int64)
     jac = np.zeros((len(dofs), len(dofs)))
-    it, res = static_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N, 400, jac)
+    it = -1
+    if params and warm:
+        # warm start: the nominal configuration's seating displacement from its design posture
+        # (same rig, posture, seat and effects), solved with the nominal's last Jacobian (chord
+        # iterations, one force evaluation each); a full solve from there if that stalls
+        nominal = _prepared(model_key, rig, posture_s, seat_s, pretension, effects_s, "{}")
+        if nominal.q0.shape == q.shape and nominal.static_jacobian.shape == jac.shape:
+            q = q + (nominal.q_static - nominal.q0)
+            it, res = chord_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N,
+                                  CHORD_MAX_ITER, nominal.static_jacobian)
+            if res <= STATIC_TOL_N:
+                jac = nominal.static_jacobian
+            else:
+                it = -1
+    if it < 0:
+        it, res = static_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N, 400, jac)
     if not (res <= max(STATIC_TOL_N * 100, 1e-2)):
         raise SimulationError(f"static seating solve did not converge for rig {rig} "
                               f"(max residual {res:.3g} N after {it} iterations)")
@@ -155,6 +191,7 @@ def _prepared(model_key: str, rig: str, posture_s: str, seat_s: str, pretension:
         belt_f[i, 0] = length + slack if slack > 0 else length - pre / k
         belt_i[i, 2] = 0
     asm.q_static = q
+    asm.static_jacobian = jac
     asm.static_iterations = it
     asm.static_residual = res
     dt_crit, limiting = stable_time_step(asm)
@@ -331,24 +368,28 @@ class SolverSession:
             raise SimulationError("nbdl rig: prescribed T1 displacement above 2 m is absurd")
         return gx - ax, gz - az, presc, sled
 
-    def step(self, block: dict) -> dict:
-        """Advance by the samples of ``block`` and return their channels (truth)."""
+    def _block_input(self, block: dict):
+        """The checked rig input of a block: (field x, field z, prescribed, sled channels, n)."""
         if not block:
             raise InputDataError("step: empty input block")
         n = len(next(iter(block.values())))
         if n < 1:
             raise InputDataError("step: an input block needs at least one sample")
         fx, fz, presc, sled = self._input_arrays(block, n)
+        return fx, fz, presc, sled, n
+
+    def step(self, block: dict) -> dict:
+        """Advance by the samples of ``block`` and return their channels (truth)."""
+        fx, fz, presc, sled, n = self._block_input(block)
         asm = self.asm
         nb = self.q.shape[0]
-        ne = sum(len(f.names) for f in asm.families.values())
         # one history buffer per block; when continuing a stream its row 0 stands for the
         # previous sample (the kernel writes rows k0.. only), so ``hq`` is a view from row ``off``
         off = 0 if self.k == 0 else 1
         hq_all = np.empty((n + off, nb, 3))
         hv_all = np.empty_like(hq_all)
         ha_all = np.empty_like(hq_all)
-        ho_all = np.empty((n + off, ne, 6))
+        ho_all = np.empty((n + off, asm.n_elements, 6))
         he_all = np.empty((n + off, 5))
         hq, hv, ha, ho, he = hq_all[off:], hv_all[off:], ha_all[off:], ho_all[off:], he_all[off:]
         start = 0
@@ -374,6 +415,12 @@ class SolverSession:
                                  he_all)
             if done < n + off - 1:
                 self._raise(self.k + start + done)
+        return self._collect(fx, fz, presc, sled, hq, hv, ha, ho, he)
+
+    def _collect(self, fx, fz, presc, sled, hq, hv, ha, ho, he) -> dict:
+        """Channels of an integrated block (histories ``hq`` .. ``he``); the session moves on."""
+        asm = self.asm
+        n = hq.shape[0]
         self._last_field = (fx[-1], fz[-1])
         self._last_presc = presc[-1].copy()
         if self._ref is None:
@@ -442,7 +489,7 @@ class SolverSession:
             energy={"kinetic": ke, "internal": e_int, "damping": e_damp, "contact": e_con,
                     "external_work": w_ext, "balance_residual": residual},
             energy_balance_error=err, metadata=meta, bodies=body_tracks(asm, hq),
-            geometry=self.geometry(), truth=truth)
+            truth=truth, _describe=self.geometry)
 
     def config_hash(self, spec_dict: dict | None = None) -> str:
         blob = _freeze({"model": self.asm.model_hash,
@@ -531,6 +578,16 @@ def _input_block(spec: TestSpec, t: np.ndarray, input, rate: float, trigger_s: f
     return out
 
 
+def check_duration(spec: TestSpec, duration, output_rate) -> float:
+    """The run's duration (s): the test's or ``duration``, in (0, 5] and >= 2 output samples."""
+    dur = spec.duration_s if duration is None else float(duration)
+    if not (0 < dur <= 5.0):
+        raise ConfigError(f"duration {duration!r} s must be in (0, 5]")
+    if int(round(dur * float(output_rate))) < 2:
+        raise ConfigError(f"duration {dur} s gives fewer than 2 samples at {output_rate} Hz")
+    return dur
+
+
 def simulate(test, effects=None, params=None, duration=None, output_rate=10_000, lab=False,
              seed=None, input=None, dt=None, channels=None, warm_start=False) -> SimulationResult:
     """Simulate one test of the matrix (name, TestSpec or dict): the THOR-50M twin on its rig.
@@ -548,12 +605,8 @@ def simulate(test, effects=None, params=None, duration=None, output_rate=10_000,
     spec = get_test(test)
     sess = SolverSession(spec, effects=effects, params=params, lab=lab, seed=seed,
                          output_rate=output_rate, dt=dt, channels=channels, warm_start=warm_start)
-    dur = spec.duration_s if duration is None else float(duration)
-    if not (0 < dur <= 5.0):
-        raise ConfigError(f"duration {duration!r} s must be in (0, 5]")
+    dur = check_duration(spec, duration, sess.output_rate)
     n = int(round(dur * sess.output_rate))
-    if n < 2:
-        raise ConfigError(f"duration {dur} s gives fewer than 2 samples at {output_rate} Hz")
     t = np.arange(n) / sess.output_rate
     block = _input_block(spec, t, input, sess.output_rate, sess.trigger_s)
     sess.step(block)

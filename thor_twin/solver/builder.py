@@ -85,6 +85,11 @@ class Assembly:
     def body(self, name):
         return self.body_names.index(name)
 
+    @property
+    def n_elements(self) -> int:
+        """Rows of the element output history (every element of every family)."""
+        return sum(len(f.names) for f in self.families.values())
+
     def local(self, b, world):
         """Body-local coordinates of a sled-frame point, for body ``b`` (index) where the assembly
         put it (q0, as :meth:`Builder.local`)."""

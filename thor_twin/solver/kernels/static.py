@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "c9915b27bf628e93"
+SOURCES_STAMP = "df643c188ecc0747"
 
 import numpy as np
 from numba import njit
@@ -134,3 +134,49 @@ def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out
             k_anchor *= 0.5
     _reset(tables)
     return total, res
+
+
+@njit(cache=True, nogil=True)
+def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac):
+    """Solve the net force of the free DOFs ``dofs`` to zero from a start close to the solution
+    with a fixed Jacobian ``jac`` (of a nearby configuration, e.g. the nominal seated state of
+    :func:`static_solve`): Newton's chord method, each iteration one force evaluation instead of
+    the ``2 n`` of a finite-difference Jacobian, with backtracking on the 2-norm. Returns
+    (iterations, max |residual|); the caller falls back to :func:`static_solve` when the residual
+    is above ``tol`` (a start too far, or a Jacobian that does not fit)."""
+    n = dofs.shape[0]
+    f = np.zeros((q.shape[0], 3))
+    r = np.zeros(n)
+    r2 = np.zeros(n)
+    energy = np.zeros(4)
+    status = np.zeros(5, dtype=np.int64)
+    a = -jac.copy()
+    lam = 1e-9 * np.max(np.abs(np.diag(a))) + 1e-12
+    for i in range(n):
+        a[i, i] += lam
+    inv = np.linalg.inv(a)
+    _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status)
+    res = np.max(np.abs(r))
+    it = 0
+    q_save = q.copy()
+    while it < max_iter and res > tol:
+        it += 1
+        dx = inv @ r
+        q_save[:, :] = q
+        step = 1.0
+        accepted = False
+        for _ in range(12):
+            for j in range(n):
+                q[dofs[j, 0], dofs[j, 1]] = q_save[dofs[j, 0], dofs[j, 1]] + step * dx[j]
+            _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r2, energy, status)
+            if np.sum(r2 * r2) < np.sum(r * r):
+                accepted = True
+                break
+            step *= 0.5
+        if not accepted:
+            q[:, :] = q_save
+            break
+        r[:] = r2
+        res = np.max(np.abs(r))
+    _reset(tables)
+    return it, res

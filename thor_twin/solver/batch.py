@@ -1,0 +1,168 @@
+"""simulate_batch: N variants of one test in lockstep, one kernel call per group of variants.
+
+Each variant is set up as a single run is (:class:`api.SolverSession`: model copy, assembly,
+static seating solve, stable step — cached per configuration, several set-ups at a time in
+threads, since the seating solve releases the GIL), then the variants whose assemblies have the
+same structure (bodies, table shapes, prescribed bodies) are integrated together by
+:func:`kernels.batch.run_variants` (structure of arrays across variants, ``prange`` over them)
+and each one's channels and result are assembled as for a single run. Every variant runs the
+arithmetic of its single run, so results are bit-identical to ``simulate`` with the same
+arguments (tests/test_solver_batch.py).
+"""
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..pulses import get_test
+from .api import SimulationResult, SolverSession, _input_block, check_duration
+from .kernels.batch import run_variants
+
+# variants integrated per kernel call: bounds the history buffers (about 4.5 MB per variant of
+# a 200 ms full-dummy test at 10 kHz)
+CHUNK = 16
+
+
+def _per_variant(name, values, n):
+    if values is None:
+        return [None] * n
+    if not isinstance(values, (list, tuple)):
+        raise ConfigError(f"simulate_batch: {name} must be a list with one entry per variant, "
+                          f"got {type(values).__name__}")
+    if len(values) != n:
+        raise ConfigError(f"simulate_batch: {name} has {len(values)} entries for {n} variants")
+    return list(values)
+
+
+def simulate_batch(test, params=None, effects=None, *, seeds=None, lab=False, duration=None,
+                   output_rate=10_000, input=None, dt=None, channels=None, warm_start=False,
+                   threads=None) -> list[SimulationResult]:
+    """Simulate N variants of one test: ``params`` (a list of parameter dicts), ``effects`` (a
+    list of per-variant effects: None, {name: {param: value}} or a list of names) and ``seeds``
+    (a list, for lab runs) give one entry per variant (the lists given must have the same
+    length); the other arguments are those of :func:`api.simulate` and hold for every variant.
+    Returns the SimulationResults in variant order, each bit-identical to
+    ``simulate(test, effects=effects[i], params=params[i], seed=seeds[i], ...)``. A failing
+    variant raises its error (the lowest failing index). ``threads``: threads for the set-ups
+    and the kernel (default: numba's thread count, one per core)."""
+    import numba
+
+    spec = get_test(test)
+    sizes = {k: len(v) for k, v in (("params", params), ("effects", effects), ("seeds", seeds))
+             if isinstance(v, (list, tuple))}
+    if not sizes:
+        raise ConfigError("simulate_batch: give params, effects or seeds as a list with one entry "
+                          "per variant")
+    n_var = max(sizes.values())
+    params = _per_variant("params", params, n_var)
+    effects = _per_variant("effects", effects, n_var)
+    seeds = _per_variant("seeds", seeds, n_var)
+    dur = check_duration(spec, duration, output_rate)
+    threads = numba.config.NUMBA_NUM_THREADS if threads is None else int(threads)
+    if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
+        raise ConfigError(f"simulate_batch: threads {threads} outside 1 .. "
+                          f"{numba.config.NUMBA_NUM_THREADS}")
+
+    def setup(i):
+        sess = SolverSession(spec, effects=effects[i], params=params[i], lab=lab, seed=seeds[i],
+                             output_rate=output_rate, dt=dt, channels=channels,
+                             warm_start=warm_start)
+        n = int(round(dur * sess.output_rate))
+        t = np.arange(n) / sess.output_rate
+        block = _input_block(spec, t, input, sess.output_rate, sess.trigger_s)
+        return sess, sess._block_input(block)
+
+    results: list = [None] * n_var
+    errors: dict[int, BaseException] = {}
+    prepared = {}
+    if threads > 1:
+        with ThreadPoolExecutor(threads) as ex:
+            futures = [ex.submit(setup, i) for i in range(n_var)]
+            for i, fut in enumerate(futures):
+                try:
+                    prepared[i] = fut.result()
+                except Exception as exc:
+                    errors[i] = exc
+    else:
+        for i in range(n_var):
+            try:
+                prepared[i] = setup(i)
+            except Exception as exc:
+                errors[i] = exc
+                break
+    if errors:
+        raise errors[min(errors)]
+    # group by structure (sessions with other effects may have other tables), then chunks
+    groups: dict = {}
+    for i, (sess, _) in prepared.items():
+        groups.setdefault(_signature(sess), []).append(i)
+    old_threads = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        for members in groups.values():
+            for c in range(0, len(members), CHUNK):
+                chunk = members[c:c + CHUNK]
+                _run_chunk([prepared[i] for i in chunk], chunk, results, errors)
+    finally:
+        numba.set_num_threads(old_threads)
+    if errors:
+        raise errors[min(errors)]
+    return results
+
+
+def _signature(sess: SolverSession) -> tuple:
+    asm = sess.asm
+    return (tuple((a.shape, a.dtype.str) for a in sess.tables), sess.q.shape,
+            asm.kind.tobytes(), asm.presc_idx.tobytes())
+
+
+def _run_chunk(items, index, results, errors) -> None:
+    """Integrate the sessions of ``items`` ((session, block input) of one structure) in one
+    kernel call and finish each one into ``results``; a failure goes to ``errors``."""
+    sessions = [s for s, _ in items]
+    inputs = [b for _, b in items]
+    m = len(items)
+    s0 = sessions[0]
+    n = inputs[0][4]
+    nb = s0.q.shape[0]
+    ne = s0.asm.n_elements
+    presc_idx = s0.asm.presc_idx
+    for sess, (_, _, presc, _, _) in zip(sessions, inputs):
+        if len(presc_idx):
+            sess.q[presc_idx] = presc[0]
+    q = np.stack([s.q for s in sessions])
+    v = np.stack([s.v for s in sessions])
+    f = np.stack([s.f for s in sessions])
+    fprev = np.stack([s.fprev for s in sessions])
+    inv_mass = np.stack([s.asm.inv_mass for s in sessions])
+    tabs = tuple(np.stack([s.tables[j] for s in sessions]) for j in range(len(s0.tables)))
+    dt = np.array([s.dt for s in sessions])
+    n_sub = np.array([s.n_sub for s in sessions], dtype=np.int64)
+    energy = np.stack([s.energy for s in sessions])
+    field_x = np.stack([b[0] for b in inputs])
+    field_z = np.stack([b[1] for b in inputs])
+    presc_q = np.stack([b[2] for b in inputs])
+    first = np.stack([s.first_step for s in sessions])
+    status = np.stack([s.status for s in sessions])
+    hq = np.empty((m, n, nb, 3))
+    hv = np.empty_like(hq)
+    ha = np.empty_like(hq)
+    ho = np.empty((m, n, ne, 6))
+    he = np.empty((m, n, 5))
+    done = np.zeros(m, dtype=np.int64)
+    run_variants(q, v, f, fprev, inv_mass, s0.asm.kind, tabs, dt, n_sub, energy, field_x, field_z,
+                 presc_idx, presc_q, first, status, hq, hv, ha, ho, he, done)
+    for k, (i, sess, (fx, fz, presc, sled, _)) in enumerate(zip(index, sessions, inputs)):
+        # the session continues from the variant's final state, as after its own step()
+        sess.q, sess.v, sess.f, sess.fprev = q[k], v[k], f[k], fprev[k]
+        sess.energy, sess.first_step, sess.status = energy[k], first[k], status[k]
+        sess.tables = tuple(t[k] for t in tabs)
+        try:
+            if done[k] < n:
+                sess._raise(int(done[k]))
+            sess._collect(fx, fz, presc, sled, hq[k], hv[k], ha[k], ho[k], he[k])
+            results[i] = sess.finish()
+        except Exception as exc:
+            errors[i] = exc
