@@ -101,3 +101,38 @@ def test_simulate_marker_rate_option(tmp_path, capsys):
     assert main(["simulate", "hia_8g_100ms", "--duration", "0.01", "--rate", "2000", "--marker-rate", "5000",
                  "--out", str(tmp_path / "x")]) == 2
     assert "--marker-rate 5000" in capsys.readouterr().err and not (tmp_path / "x").exists()
+
+
+def _field_exists(msgtype: str, fields: list[str]) -> bool:
+    from thor_twin.io.bag import typestore
+
+    ts = typestore()
+    for name in fields:
+        defs = dict(ts.fielddefs[msgtype][1])
+        if name not in defs:
+            return False
+        nodetype, desc = defs[name]
+        msgtype = desc if nodetype == 2 else None
+        if msgtype is None:
+            return name == fields[-1]
+    return True
+
+
+def test_foxglove_layout_paths_exist_in_the_bags(sim_bag):
+    """The shipped Foxglove layout (README, docs/foxglove/thor_twin.json) names topics and
+    fields that simulated bags hold, and looks at the display frame."""
+    import json
+    from pathlib import Path
+
+    layout = json.loads((Path(__file__).resolve().parents[1] / "docs" / "foxglove" / "thor_twin.json").read_text())
+    topics = {t: bt.msgtype for t, bt in read_bag_topics(sim_bag).items()}
+    panels = layout["configById"]
+    paths = [p["value"] for cfg in panels.values() for p in cfg.get("paths", [])]
+    paths += [cfg["topicPath"] for cfg in panels.values() if "topicPath" in cfg]
+    assert len(paths) >= 8
+    for path in paths:
+        topic = next(t for t in sorted(topics, key=len, reverse=True) if path.startswith(t + "."))
+        assert _field_exists(topics[topic], path[len(topic) + 1:].split(".")), path
+    view = panels["3D!dummy"]
+    assert view["followTf"] == DISPLAY_FRAME and set(view["topics"]) <= set(topics)
+    assert not _field_exists("geometry_msgs/msg/AccelStamped", ["accel", "linear", "w"])   # the check can fail
