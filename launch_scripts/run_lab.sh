@@ -27,6 +27,13 @@ export AMENT_PREFIX_PATH="${THOR_TWIN_VENV:-$ROOT/.venv}${AMENT_PREFIX_PATH:+:$A
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( 100 + $$ % 100 ))}"
 export PYTHONUNBUFFERED=1
+# The ROS wheels' start-up hook re-executes every interpreter once to set the library path
+# (DESIGN.md section 4): set it here, once, for all seven interpreters of a run.
+if [[ -z "${_ROS_WHEELS_BOOTSTRAP_COMPLETE:-}" ]]; then
+  libs="$(dirname "$PY")/../lib"
+  for d in "$libs"/python3*/site-packages/ros_*.libs; do [[ -d "$d" ]] && libs="$libs:$(cd "$d" && pwd)"; done
+  export LD_LIBRARY_PATH="$libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" _ROS_WHEELS_BOOTSTRAP_COMPLETE=1
+fi
 TIMEOUT="${THOR_TWIN_RUN_TIMEOUT:-120}"
 NODES=(recorder rating instrumentation dummy_solver pulse_generator)
 
@@ -73,7 +80,7 @@ interrupted() {
 trap 'interrupted SIGINT 130' INT
 trap 'interrupted SIGTERM 143' TERM
 
-start_node recorder -p "bag_path:=$BAG"
+start_node recorder -p "bag_path:=$BAG" -p "summary_path:=$LOGS/summary.txt"
 start_node rating
 start_node instrumentation
 start_node dummy_solver
@@ -125,5 +132,7 @@ done
 trap - INT TERM
 mark nodes_done
 
-"$PY" -m thor_twin.pipeline_cli check "$BAG" || exit $?
+# the recorder read the finished bag back and wrote the summary (a bag that fails the check
+# failed the recorder); without it (recorder started by hand) check it here
+if [[ -s "$LOGS/summary.txt" ]]; then cat "$LOGS/summary.txt"; else "$PY" -m thor_twin.pipeline_cli check "$BAG" || exit $?; fi
 mark checked

@@ -60,6 +60,7 @@
     bag_path: ""             # "" = bags/runs/<test>_<date-time> (thor_twin.paths.runs_dir())
     wait_for_rating: true    # close the bag once /rating/results is in
     compression: zstd        # MCAP chunk compression: zstd or ""
+    summary_path: ""         # read the complete bag back and write the run summary here; "" = no check
     start_timeout_s: 60.0
     end_timeout_s: 20.0
     compile_timeout_s: 900.0

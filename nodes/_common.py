@@ -426,7 +426,24 @@ def with_default_params(argv: list[str]) -> list[str]:
 
 def run(node_cls, args=None) -> int:
     """Run one node in its own context until its part of the test is done or a signal stops it.
-    Returns the exit status (0 done, 2 thor_twin error, 130 SIGINT, 143 SIGTERM)."""
+    Returns the exit status (0 done, 2 thor_twin error, 130 SIGINT, 143 SIGTERM). Run as the
+    program (``args`` None: ``python -m``, ``ros2 run``), it ends the process with that status
+    once the node is shut down cleanly, skipping the interpreter's teardown (0.5-2 s of module
+    finalisation with numba, scipy and rclpy loaded, on every node of every run)."""
+    code = _run(node_cls, args)
+    if args is None:
+        import resource
+
+        use = resource.getrusage(resource.RUSAGE_SELF)  # the benchmark's per-node CPU figure
+        print(f"{node_cls.node_name}: exit {code}, cpu {use.ru_utime:.2f} s user {use.ru_stime:.2f} s system",
+              file=sys.stderr)
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(code)
+    return code
+
+
+def _run(node_cls, args) -> int:
     from rclpy.experimental import EventsExecutor
 
     name = node_cls.node_name

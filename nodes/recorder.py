@@ -42,6 +42,9 @@ class Recorder(LabNode):
         "bag_path": Param("", '"" = bags/runs/<test>_<date-time> (thor_twin.paths.runs_dir())'),
         "wait_for_rating": Param(True, "close the bag once /rating/results is in"),
         "compression": Param("zstd", 'MCAP chunk compression: zstd or ""'),
+        "summary_path": Param("", "once the bag is complete: read it back (rosbags and the mcap reader: "
+                              "continuity, rates, rating results) and write the run summary here "
+                              "(run_lab.sh prints it); \"\" = no check"),
     }
 
     def __init__(self, context=None, **kwargs):
@@ -148,7 +151,21 @@ class Recorder(LabNode):
         self.inner.rmdir()
         self.stack.close()  # renames the folder into place
         self.get_logger().info(f"bag complete: {self.path}")
+        if self.params["summary_path"]:
+            self.write_summary(Path(self.params["summary_path"]))
         self.finish(0)
+
+    def write_summary(self, target: Path) -> None:
+        """The bag check of run_lab.sh, done here where rosbags and mcap are loaded already
+        instead of in a new interpreter after the run (~1.4 s CPU). It reads the completed bag
+        from disk like any other reader; a bag that fails it fails the run (exit 2)."""
+        from thor_twin.io.atomic import atomic_file
+        from thor_twin.pipeline_cli import check
+
+        lines = check(str(self.path))
+        with atomic_file(target, overwrite=True) as fh:
+            fh.write("\n".join(lines) + "\n")
+        self.get_logger().info(f"bag checked: {len(lines)} summary lines in {target}")
 
     def abort(self, reason: str) -> None:
         if self.writer is not None:
