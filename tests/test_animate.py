@@ -38,8 +38,9 @@ def test_gif_and_html(twin_bag, tmp_path, capsys):
     assert "http://" not in html.replace("http://www.w3.org/2000/svg", "")  # no network
     data = json.loads(re.search(r'id="anim-data">(.*?)</script>', html, re.S).group(1))
     assert len(data["t_ms"]) == 7 and data["channel"]["label"] == "11CHST0000THACX0"
-    for name in ("head", "neck", "thorax", "pelvis", "thighs", "legs.shank", "legs.foot", "arms.hand"):
-        assert len(data["segments"][name]) == 7
+    assert {"head", "neck", "thorax", "pelvis", "thighs", "legs.shank", "legs.foot", "arms.hand"} <= set(data["order"])
+    assert set(data["segments"]) == {"neck"} and len(data["segments"]["neck"]) == 7   # the neck bends
+    assert all(len(data["poses"][s["body"]]) == 7 for s in data["shapes"].values())
     assert {"belt_shoulder", "belt_lap"} <= set(data["belts"])
     assert {"seat_pan", "seat_back", "foot_rest", "sled_base"} <= set(data["rig"])
     assert {"oc", "shoulder", "hip", "knee"} <= set(data["joints"]) and len(data["joints"]["knee"]) == 7
@@ -62,7 +63,19 @@ def test_frames_follow_the_motion(twin_bag):
     assert np.allclose(lap[0, 0], lap[-1, 0])
     imgs = render_frames(anim, 320, 160)
     assert len(imgs) == 4 and imgs[0].shape == (160, 320, 3)
-    assert animation_json(anim, 10)["fps"] == 10
+    data = animation_json(anim, 10)
+    assert data["fps"] == 10
+    # the player places each rigid shape by its body's pose: the same outline as the frames
+    for name in data["order"]:
+        for k in range(anim.n_frames):
+            if name in data["shapes"]:
+                x, z, th = data["poses"][data["shapes"][name]["body"]][k]
+                p = np.asarray(data["shapes"][name]["local"])
+                got = np.stack([x + np.cos(th) * p[:, 0] - np.sin(th) * p[:, 1],
+                                z + np.sin(th) * p[:, 0] + np.cos(th) * p[:, 1]], axis=1)
+            else:
+                got = np.asarray(data["segments"][name][k])
+            np.testing.assert_allclose(got, anim.segments[name][k], atol=2e-4, err_msg=name)
 
 
 def test_bad_bags(twin_bag, tmp_path):

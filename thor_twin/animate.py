@@ -56,6 +56,9 @@ class Animation:
     source: str = "re-simulated"
     replay_deviation: float | None = None
     metadata: dict = field(default_factory=dict)
+    # the rigid shapes as body-local polygons and the body poses (the HTML player places them)
+    shapes: dict = field(default_factory=dict)   # name -> (body, (points, 2) body-local)
+    poses: dict = field(default_factory=dict)    # body -> (frames, 3) x, z, theta
 
     @property
     def n_frames(self) -> int:
@@ -102,7 +105,7 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
     """Re-simulate the test of ``record`` (a TestRecord from a bag) and build the frames."""
     from .diagnosis.inputs import test_spec_of
     from .solver import simulate
-    from .solver.geometry import NECK_PREFIX, drawing
+    from .solver.geometry import NECK_PREFIX, drawing, local_shapes
 
     if not (isinstance(frames, int) and 2 <= frames <= 2000):
         raise ConfigError(f"frames = {frames!r}: need 2 .. 2000")
@@ -121,7 +124,9 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
     geo = sim.geometry
     t_sim = sim.t + float(record.t[0])
     idx = np.unique(np.round(np.linspace(0, t_sim.size - 1, frames)).astype(int))
-    drawn = drawing(geo, {n: np.asarray(v)[idx] for n, v in sim.bodies.items()})
+    tracks = {n: np.asarray(v)[idx] for n, v in sim.bodies.items()}
+    drawn = drawing(geo, tracks)
+    shapes = {name: (body, local) for name, body, local in local_shapes(geo) if body is not None}
     # the neck cables run inside the neck line
     belts = {n: b for n, b in drawn["belts"].items() if not n.startswith(NECK_PREFIX)}
     y, unit = _display(ch.values, ch.unit)
@@ -136,7 +141,8 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
                      replay_deviation=deviation,
                      metadata={"test": spec.name, "source": meta.get("source"), "synthetic": meta.get("synthetic"),
                                "lab": lab, "seed": seed, "effects": meta.get("effects"),
-                               "frames": int(idx.size), "tracks": "re-simulated from the bag's test and input"})
+                               "frames": int(idx.size), "tracks": "re-simulated from the bag's test and input"},
+                     shapes=shapes, poses={b: tracks[b] for b, _ in shapes.values() if b in tracks})
 
 
 # ------------------------------------------------------------------------------- raster
@@ -251,7 +257,13 @@ def animation_json(anim: Animation, fps: float, max_series_points: int = 600) ->
     return {"name": anim.name, "rig": anim.rig, "fps": fps, "t_ms": _r(anim.t * 1e3, 2),
             "bounds": anim.bounds(), "frame": "sled frame, x forward, z up (m)",
             "colors": {n: segment_color(n) for n in list(anim.segments) + ["belt", "joint", "seat", "sled"]},
-            "segments": {n: _r(v) for n, v in anim.segments.items()}, "neck": _r(anim.neck),
+            "order": list(anim.segments),
+            "shapes": {n: {"body": b, "local": _r(local, 5)} for n, (b, local) in anim.shapes.items()
+                       if b in anim.poses},
+            "poses": {b: _r(p, 5) for b, p in anim.poses.items()},
+            "segments": {n: _r(v) for n, v in anim.segments.items()
+                         if n not in anim.shapes or anim.shapes[n][0] not in anim.poses},
+            "neck": _r(anim.neck),
             "belts": {n: _r(v) for n, v in anim.belts.items()},
             "joints": {n: _r(v) for n, v in anim.joints.items()}, "joint_radius": JOINT_RADIUS_M,
             "rig": {n: {"points": _r(p), "color": segment_color("seat" if n.startswith(("seat", "foot")) else "sled")}
@@ -275,7 +287,12 @@ const pts = a => a.map(p => `${p[0]},${-p[1]}`).join(' ');
 const sw = (x1 - x0) / 300;
 for (const n in D.rig) el('polygon', {points: pts(D.rig[n].points), fill: D.rig[n].color, stroke: '#333', 'stroke-width': 0.6 * sw});
 const polys = {};
-for (const n in D.segments) polys[n] = el('polygon', {fill: D.colors[n], stroke: '#333', 'stroke-width': 0.7 * sw, 'stroke-linejoin': 'round'});
+for (const n of D.order) polys[n] = el('polygon', {fill: D.colors[n], stroke: '#333', 'stroke-width': 0.7 * sw, 'stroke-linejoin': 'round'});
+// a rigid shape: its body-local polygon placed by the body's pose (x, z, theta) of frame i
+function placed(n, i) {
+  const s = D.shapes[n], [x, z, th] = D.poses[s.body][i], c = Math.cos(th), si = Math.sin(th);
+  return s.local.map(p => [x + c * p[0] - si * p[1], z + si * p[0] + c * p[1]]);
+}
 const belts = {};
 for (const n in D.belts) belts[n] = el('polyline', {fill: 'none', stroke: D.colors.belt, 'stroke-width': 3 * sw, 'stroke-linecap': 'round'});
 const joints = {};
@@ -296,7 +313,7 @@ const cursors = [chart('pulse', D.pulse), chart('channel', D.channel)];
 const slider = document.getElementById('slider'), clock = document.getElementById('clock');
 slider.max = D.t_ms.length - 1;
 function show(i) {
-  for (const n in polys) polys[n].setAttribute('points', pts(D.segments[n][i]));
+  for (const n in polys) polys[n].setAttribute('points', pts(n in D.shapes ? placed(n, i) : D.segments[n][i]));
   for (const n in belts) belts[n].setAttribute('points', pts(D.belts[n][i]));
   for (const n in joints) { joints[n].setAttribute('cx', D.joints[n][i][0]); joints[n].setAttribute('cy', -D.joints[n][i][1]); }
   for (const c of cursors) c(D.t_ms[i]);

@@ -134,31 +134,15 @@ class _Builder:
         return self.pts(tri, y)
 
 
-def _body_of(name: str) -> str:
-    return name.split(".")[0]
-
-
-def _local_shapes(geo: dict) -> list:
-    """[(name, body, local polygon)] in drawing order."""
-    from .solver.geometry import DRAW_ORDER
-
-    out = []
-    for body in DRAW_ORDER:
-        shapes = geo["segments"].get(body, {}).get("shapes", {})
-        for part, local in shapes.items():
-            out.append((body if len(shapes) == 1 else f"{body}.{part}", body, np.asarray(local, dtype=float)))
-    return out
-
-
 class MarkerPainter:
     """Marker arrays of one geometry: the static rig and the body shapes' points are built once
     and copied into every frame; only stamps, body poses, neck, belts and joints change."""
 
     def __init__(self, geo: dict, frame: str = DISPLAY_FRAME):
-        from .solver.geometry import PALETTE, rig_shapes
+        from .solver.geometry import PALETTE, local_shapes, rig_shapes
 
         self.geo, self.frame = geo, frame
-        self.shapes = _local_shapes(geo)
+        self.shapes = [(n, b, local) for n, b, local in local_shapes(geo) if b is not None]
         b = _Builder(frame, 0)
         rig = rig_shapes(geo.get("seat") or {})
         for name, poly in rig.items():

@@ -214,6 +214,25 @@ def rig_shapes(seat: dict) -> dict:
     return shapes
 
 
+def local_shapes(geo: dict) -> list:
+    """[(name, body, body-local polygon (points, 2))] of the rigid shapes in :data:`DRAW_ORDER`
+    (a body's shapes are named after the body, or ``body.part`` when it has several; the neck,
+    which bends, is the entry ``("neck", None, None)``), then outlines of segments of other
+    models."""
+    out = []
+    for body in DRAW_ORDER:
+        if body == "neck":
+            out.append(("neck", None, None))
+            continue
+        shapes = geo["segments"].get(body, {}).get("shapes", {})
+        for part, local in shapes.items():
+            out.append((body if len(shapes) == 1 else f"{body}.{part}", body, np.asarray(local, dtype=float)))
+    for body, seg in geo["segments"].items():
+        if body not in DRAW_ORDER and not body.startswith(NECK_PREFIX) and len(seg["outline"]) >= 3:
+            out.append((body, body, np.asarray(seg["outline"], dtype=float)))
+    return out
+
+
 def drawing(geo: dict, tracks: dict) -> dict:
     """What is drawn, in the sled frame, from :func:`describe`'s geometry and body tracks
     ``{body: (frames, 3) x, z, theta}`` (``SimulationResult.bodies``; a body without a track,
@@ -243,17 +262,12 @@ def drawing(geo: dict, tracks: dict) -> dict:
 
     neck = anchored(geo.get("neck_line", []))
     segments = {}
-    for body in DRAW_ORDER:
-        if body == "neck":
+    for name, body, local in local_shapes(geo):
+        if name == "neck":
             if neck.shape[1] >= 2:
                 segments["neck"] = tube(neck, NECK_HALF_WIDTH_M)
-            continue
-        shapes = geo["segments"].get(body, {}).get("shapes", {})
-        for part, local in shapes.items():
-            segments[body if len(shapes) == 1 else f"{body}.{part}"] = world_points(track_of(body), local)
-    for body, seg in geo["segments"].items():   # segments of other models, drawn last
-        if body not in DRAW_ORDER and not body.startswith(NECK_PREFIX) and len(seg["outline"]) >= 3:
-            segments[body] = world_points(track_of(body), seg["outline"])
+        else:
+            segments[name] = world_points(track_of(body), local)
     joints = {name: world_points(track_of(j["body"]), [j["local"]])[:, 0, :]
               for name, j in geo.get("joints", {}).items()}
     return {"segments": segments, "neck": neck, "joints": joints,
