@@ -407,15 +407,48 @@ class Campaign:
     def simulate(self, runs: list[dict], desc: str = "simulate") -> list:
         """Run ``thor_twin.solver.simulate(**kwargs)`` for each dict of ``runs`` and return the
         SimulationResults in order (cached by :func:`simulation_hash`)."""
+        from ..solver.batch import batch_arguments
+
         runs = [dict(r) for r in runs]
         keys = [simulation_hash(r) for r in runs] if self.cache is not None else None
+        if self._client is None and batch_arguments(runs) is not None:
+            return self._simulate_batched(runs, keys, desc)
         return self.map(_simulate_job, runs, keys=keys, desc=desc)
+
+    def _simulate_batched(self, runs: list[dict], keys, desc: str) -> list:
+        """Variants of one test (solver issue 16): the uncached runs go to the workers in one
+        contiguous chunk each, which the solver integrates in lockstep (simulate_many ->
+        simulate_batch); results are cached per run as :meth:`map` caches them."""
+        results: list = [None] * len(runs)
+        todo = []
+        for i in range(len(runs)):
+            hit, value = self.cache.get(keys[i]) if keys is not None else (False, None)
+            if hit:
+                results[i] = value
+            else:
+                todo.append(i)
+        size = -(-len(todo) // max(1, self.workers)) if todo else 1
+        chunks = [todo[c:c + size] for c in range(0, len(todo), size)]
+        done = self.map(_simulate_chunk_job, [[runs[i] for i in ch] for ch in chunks], desc=desc)
+        for chunk, values in zip(chunks, done):
+            for i, value in zip(chunk, values):
+                results[i] = value
+                if keys is not None:
+                    self.cache.put(keys[i], value)
+        self.computed += len(todo) - len(chunks)   # map counted one per chunk
+        return results
 
 
 def _simulate_job(context, kwargs: dict):
     from ..solver import simulate
 
     return simulate(**kwargs)
+
+
+def _simulate_chunk_job(context, runs: list):
+    from ..solver import simulate_many
+
+    return simulate_many(runs, workers=1)
 
 
 def simulation_hash(kwargs: dict) -> str:

@@ -613,30 +613,6 @@ def simulate(test, effects=None, params=None, duration=None, output_rate=10_000,
     return sess.finish()
 
 
-# the simulate arguments that simulate_batch takes per variant (as lists)
-_PER_VARIANT = {"params": "params", "effects": "effects", "seed": "seeds"}
-
-
-def _batch_common(runs: list[dict]) -> dict | None:
-    """simulate_batch arguments for ``runs`` when they are variants of one test (the same
-    arguments but params / effects / seed, no measured input), else None."""
-    if len(runs) < 2:
-        return None
-    try:
-        others = [_freeze({k: v for k, v in r.items() if k not in _PER_VARIANT}) for r in runs]
-    except TypeError:
-        return None
-    if len(set(others)) != 1 or "input" in runs[0] or "test" not in runs[0]:
-        return None
-    common = {k: v for k, v in runs[0].items() if k not in _PER_VARIANT and k != "seed"}
-    for key, name in _PER_VARIANT.items():
-        if any(key in r for r in runs):
-            common[name] = [r.get(key) for r in runs]
-    if not any(name in common for name in _PER_VARIANT.values()):
-        common["params"] = [None] * len(runs)
-    return common
-
-
 def _run_one(kwargs):
     return simulate(**kwargs)
 
@@ -653,12 +629,12 @@ def simulate_many(runs: list[dict], workers: int | None = None) -> list[Simulati
 
     # no more processes than runs (a helper without a run would only be forked and joined)
     workers = min(len(runs), (os.cpu_count() or 1) if workers is None else workers)
-    common = _batch_common(runs)
+    from .batch import batch_arguments, simulate_batch
+
+    common = batch_arguments(runs)
     if common is not None:
         # variants of one test: integrated in lockstep, one kernel call per 16 (simulate_batch)
         import numba
-
-        from .batch import simulate_batch
 
         return simulate_batch(**common, threads=max(1, min(workers, numba.config.NUMBA_NUM_THREADS)))
     if workers <= 1:

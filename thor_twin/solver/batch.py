@@ -17,12 +17,37 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..pulses import get_test
-from .api import SimulationResult, SolverSession, _input_block, check_duration
+from .api import SimulationResult, SolverSession, _freeze, _input_block, check_duration
 from .kernels.batch import run_variants
 
 # variants integrated per kernel call: bounds the history buffers (about 4.5 MB per variant of
 # a 200 ms full-dummy test at 10 kHz)
 CHUNK = 16
+
+
+# the simulate arguments that simulate_batch takes per variant (as lists)
+_PER_VARIANT = {"params": "params", "effects": "effects", "seed": "seeds"}
+
+
+def batch_arguments(runs: list[dict]) -> dict | None:
+    """simulate_batch arguments for ``runs`` (dicts of simulate arguments) when they are
+    variants of one test (the same arguments but params / effects / seed, no measured input),
+    else None."""
+    if len(runs) < 2:
+        return None
+    try:
+        others = [_freeze({k: v for k, v in r.items() if k not in _PER_VARIANT}) for r in runs]
+    except TypeError:
+        return None
+    if len(set(others)) != 1 or "input" in runs[0] or "test" not in runs[0]:
+        return None
+    common = {k: v for k, v in runs[0].items() if k not in _PER_VARIANT and k != "seed"}
+    for key, name in _PER_VARIANT.items():
+        if any(key in r for r in runs):
+            common[name] = [r.get(key) for r in runs]
+    if not any(name in common for name in _PER_VARIANT.values()):
+        common["params"] = [None] * len(runs)
+    return common
 
 
 def _per_variant(name, values, n):
