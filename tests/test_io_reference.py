@@ -139,7 +139,8 @@ def test_committed_library_opens_with_mcap_and_rosbags():
         pytest.skip("bags/reference not generated yet (thor-twin reference)")
     for entry in load_manifest(folder)["bags"]:
         bag = folder / entry["bag"]
-        info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+        info = yaml.load((bag / "metadata.yaml").read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        info = info["rosbag2_bagfile_information"]
         assert info["relative_file_paths"] == [f"{entry['bag']}.mcap"] and not info["compression_format"], bag
         counts = {t["topic_metadata"]["name"]: t["message_count"] for t in info["topics_with_message_count"]}
         assert counts[TF_STATIC_TOPIC] == 1 and counts[MARKERS_TOPIC] > 50, bag

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.ros
 pytest.importorskip("visualization_msgs")
 
 from visualization_msgs.msg import Marker  # noqa: E402
