@@ -105,7 +105,7 @@ def open_world(args, argv) -> int:
                   f"{', '.join(f'{k} {v:.1f}' for k, v in d.timing_s.items())}. Steps: "
                   f"{' + '.join(st.name for st in d.verdict.steps) or 'none'} (total shrink "
                   f"{d.verdict.shrink * 100:.1f} %).", ""]
-    log = None if args.no_write else REPO / "docs" / "figures" / "diagnosis" / "selfcheck_open.jsonl"
+    log = None if args.no_write or args.from_log else REPO / "docs" / "figures" / "diagnosis" / "selfcheck_open.jsonl"
     if log is not None:
         log.parent.mkdir(parents=True, exist_ok=True)
         log.write_text("")
@@ -119,10 +119,18 @@ def open_world(args, argv) -> int:
               f"{case.shrink * 100:5.1f} %; hit {case.hit}; {case.seconds:.0f} s", flush=True)
 
     t0 = time.perf_counter()
-    sc = self_check(effects=args.effects, seeds=args.seeds, null_cases=args.null_cases, workers=args.workers,
-                    on_case=show, classes=args.classes, class_cases=args.class_cases, seed_base=args.seed_base,
-                    a_cases=args.a_cases)
-    wall = time.perf_counter() - t0
+    if args.from_log:  # the cases a run already logged (a run cut short), none run again
+        from thor_twin.diagnosis.selfcheck import CaseResult, SelfCheck
+
+        sc = SelfCheck(cases=[CaseResult.from_json(json.loads(x)) for x in Path(args.from_log).read_text().splitlines()
+                              if x.strip()])
+        wall = sum(c.seconds for c in sc.cases)
+        log = None
+    else:
+        sc = self_check(effects=args.effects, seeds=args.seeds, null_cases=args.null_cases, workers=args.workers,
+                        on_case=show, classes=args.classes, class_cases=args.class_cases, seed_base=args.seed_base,
+                        a_cases=args.a_cases)
+        wall = time.perf_counter() - t0
     print(sc.summary())
     cs = sc.class_summary()
     target = {"a": ("right verdict", ">= 95 %"), "b": ("both effects named", ">= 80 %"),
@@ -168,6 +176,8 @@ def main(argv=None) -> int:
     ap.add_argument("--class-cases", type=int, default=4)
     ap.add_argument("--effects", nargs="+", default=None)
     ap.add_argument("--a-cases", type=int, default=None, help="class a on this many effects drawn from --seed-base")
+    ap.add_argument("--from-log", metavar="JSONL", help="--open-world: write the section from the cases of a logged "
+                    "run (one cut short) instead of running them")
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-write", action="store_true")
     ap.add_argument("--workers", type=int, default=None)

@@ -248,6 +248,17 @@ class CaseResult:
             return None
         return (self.gap_before - self.oracle_gap_after) / self.gap_before
 
+    @classmethod
+    def from_json(cls, d: dict) -> "CaseResult":
+        """The case back from :meth:`to_json` (a self-check log line)."""
+        return cls(d["truth"], d["seed"], d["params"], d["predicted"], d["best_candidate"], d["gap_before"],
+                   d["gap_after"], d["shrink"], d["best_shrink"], d["noise_floor"], d["seconds"],
+                   d.get("rank_of_truth"), d.get("oracle_gap_after"), d.get("nuisance_gap"), d.get("draws", 0),
+                   d.get("signature_gap"), d.get("class", "a"), bool(d.get("explained")),
+                   d.get("kind", "unexplained"),
+                   [(st["name"], st["kind"], tuple(st["parts"])) for st in d.get("steps", [])],
+                   list(d.get("truth_parts", [])), d.get("explained_fraction"))
+
     @property
     def first_parts(self) -> list:
         return list(self.steps[0][2]) if self.steps else []
