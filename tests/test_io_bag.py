@@ -102,6 +102,8 @@ def test_mcap_tools_decode_it(bag):
     got, frames, stamps, logs = [], set(), [], []
     with open(path / "test_bag.mcap", "rb") as fh:
         reader = make_reader(fh, decoder_factories=[DecoderFactory()])
+        # MCAP chunk compression by default: what Foxglove and the mcap CLI open
+        assert {c.compression for c in reader.get_summary().chunk_indexes} == {"zstd"}
         for schema, channel, message, msg in reader.iter_decoded_messages(topics=[spec.topic]):
             assert schema.name == "geometry_msgs/msg/WrenchStamped"
             got.append(msg.wrench.force.z)
@@ -135,6 +137,36 @@ def test_rclpy_serialized_bytes_read(tmp_path, bag):
     back = read_test_bag(out)
     for code in rec.codes:
         assert np.array_equal(back.values(code), rec.values(code)), code
+
+
+def test_extra_topics_merged_in_time_with_their_qos(tmp_path):
+    """Extra topics (markers, /tf_static, results) are written among the samples in log-time
+    order, with the QoS kind given or implied by the topic."""
+    from mcap.reader import make_reader
+
+    rec = make_record(n=60)
+    ts = typestore()
+    text = ts.types["std_msgs/msg/String"]
+    stamps = [round(x * 1e9) for x in rec.t]
+    extra = {"/twin/note": ("std_msgs/msg/String", [(stamps[k], text(data=str(k))) for k in (0, 17, 59)], "display"),
+             "/tf_static": ("std_msgs/msg/String", [(stamps[0], text(data="tf"))]),
+             "/rating/late": ("std_msgs/msg/String", [(stamps[-1] + 5_000_000, text(data="after"))])}
+    path = write_test_bag(tmp_path / "extra", rec, extra_topics=extra)
+    with open(path / "extra.mcap", "rb") as fh:
+        logs = [m.log_time for _, _, m in make_reader(fh).iter_messages(log_time_order=False)]
+    assert logs == sorted(logs)                          # the file itself is in time order
+    topics = read_bag_topics(path)
+    assert [deserialize_text(r) for r in topics["/twin/note"].raw] == ["0", "17", "59"]
+    assert topics["/twin/note"].qos[0].reliability.name == "BEST_EFFORT"
+    assert topics["/tf_static"].qos[0].durability.name == "TRANSIENT_LOCAL"
+    assert topics["/rating/late"].log_times == [stamps[-1] + 5_000_000]
+    assert read_test_bag(path).t.size == 60
+
+
+def deserialize_text(raw):
+    from thor_twin.io.bag import deserialize
+
+    return deserialize(raw, "std_msgs/msg/String").data
 
 
 def test_negative_start_time_round_trips(tmp_path):
