@@ -49,6 +49,11 @@ def test_simulated_bag_opens_with_the_mcap_reader_markers_and_tf(sim_bag):
     tf = tfs[0].transforms[0]
     assert (tf.header.frame_id, tf.child_frame_id) == (DISPLAY_FRAME, J211_FRAME)
     assert (tf.transform.rotation.x, tf.transform.rotation.w) == (1.0, 0.0)
+    # filled shapes face the viewer at the dummy's right: counter-clockwise in (x, z)
+    for m in markers[0][1].markers:
+        if m.type == 11:   # TRIANGLE_LIST
+            for a, b, c in zip(m.points[0::3], m.points[1::3], m.points[2::3]):
+                assert (b.x - a.x) * (c.z - a.z) - (b.z - a.z) * (c.x - a.x) >= -1e-12, m.ns
     # the markers move: the head's pose differs between the first and the last frame
     head = [next(m for m in arr.markers if m.ns == "body/head") for _, arr in markers]
     assert head[0].header.frame_id == DISPLAY_FRAME

@@ -128,8 +128,11 @@ class _Builder:
         return [P(x=float(a), y=float(y), z=float(b)) for a, b in np.asarray(xz, dtype=float).reshape(-1, 2)]
 
     def fan(self, poly, y):
-        """Triangles of a convex polygon (a fan from its first vertex)."""
+        """Triangles of a convex polygon (a fan from its first vertex), counter-clockwise seen
+        from the dummy's right (-y), so that a viewer culling back faces shows them from there."""
         p = np.asarray(poly, dtype=float)
+        if np.sum(p[:, 0] * np.roll(p[:, 1], -1) - np.roll(p[:, 0], -1) * p[:, 1]) < 0:
+            p = p[::-1]
         tri = np.stack([np.repeat(p[:1], len(p) - 2, axis=0), p[1:-1], p[2:]], axis=1).reshape(-1, 2)
         return self.pts(tri, y)
 
