@@ -43,6 +43,7 @@ def test_replay_scores_itself_one_and_penalises_a_change(lab_data):
     assert obj.evaluate(TRUE) is at_truth  # memoised
 
 
+@pytest.mark.slow
 def test_recovery_small_budget(lab_data):
     """Two parameters from a spinal pulse, CMA-ES with 60 evaluations; validated on another pulse."""
     cal, val = lab_data
@@ -58,6 +59,7 @@ def test_recovery_small_budget(lab_data):
         assert key in js
 
 
+@pytest.mark.slow
 def test_dask_cluster_gives_the_local_results(lab_data):
     from distributed import LocalCluster
 
@@ -110,6 +112,7 @@ def test_objective_input_errors(lab_data):
         ReplayObjective([bare])
 
 
+@pytest.mark.slow
 def test_calibrate_and_sensitivity_commands(lab_data, tmp_path, capsys):
     from thor_twin.io.bag import write_test_bag
 

@@ -93,6 +93,7 @@ def helmet_case():
     return d, params
 
 
+@pytest.mark.slow
 def test_diagnosis_names_the_withheld_effect(helmet_case):
     d, params = helmet_case
     assert d.verdict.explained and d.verdict.name == "helmet_mass", d.summary()
@@ -103,6 +104,7 @@ def test_diagnosis_names_the_withheld_effect(helmet_case):
     assert set(d.calibration_tests).isdisjoint(d.validation_tests)
 
 
+@pytest.mark.slow
 def test_json_schema(helmet_case):
     d, _ = helmet_case
     j = json.loads(d.dumps())
@@ -137,6 +139,7 @@ def test_json_schema(helmet_case):
     assert v["residual"] and {"channel", "gap", "window_s", "band_hz", "component"} <= set(v["residual"][0])
 
 
+@pytest.mark.slow
 def test_report_is_written(helmet_case, tmp_path):
     from thor_twin.diagnosis import write_report
     from thor_twin.errors import OutputError
@@ -152,6 +155,7 @@ def test_report_is_written(helmet_case, tmp_path):
         write_report(d, tmp_path / "rep")
 
 
+@pytest.mark.slow
 def test_null_case_is_unexplained():
     """No effect in the lab: the diagnosis must not name one."""
     from thor_twin.diagnosis import diagnose
@@ -164,6 +168,7 @@ def test_null_case_is_unexplained():
     assert d.verdict.shrink == 0.0 and d.verdict.gap_after == d.verdict.gap_before
 
 
+@pytest.mark.slow
 def test_self_check_redraws_an_effect_the_rated_channels_cannot_see():
     """A mount resonance at 3 kHz lies above every rated band: its own signature gap (ideal twin
     with vs without it) is below the visibility limit, while one at 150 Hz is plainly visible;

@@ -115,6 +115,7 @@ def test_mcap_tools_decode_it(bag):
     assert stamps == logs == [round(x * 1e9) for x in rec.t]
 
 
+@pytest.mark.ros
 def test_rclpy_serialized_bytes_read(tmp_path, bag):
     """A recorder that stores rclpy's CDR (padding bytes not zeroed) is read the same."""
     rclpy_ser = pytest.importorskip("rclpy.serialization")

@@ -120,6 +120,7 @@ def test_committed_library_is_labelled_and_small():
     assert rec.metadata["synthetic"] is True and rec.metadata["config_hash"] == entry["config_hash"]
 
 
+@pytest.mark.slow
 def test_committed_library_opens_with_mcap_and_rosbags():
     """Every reference bag opens with the plain mcap reader (MCAP chunk compression, what
     Foxglove and the mcap CLI expect) and with rosbags; each carries the dummy's markers and the

@@ -10,6 +10,7 @@ import time
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.ros  # rclpy / DDS
 pytest.importorskip("rclpy")
 
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String  # noqa: E402
@@ -138,6 +139,7 @@ def _player_factory(record, drop=None):
     return _P
 
 
+@pytest.mark.slow
 def test_recorder_and_rating_write_the_bag_layout_and_results(tmp_path):
     rec = _record()
     bag = tmp_path / "runs" / "played"
@@ -245,6 +247,7 @@ def _slow_harness(domain, delay=0.0, freeze=False):
                             stderr=subprocess.PIPE, text=True)
 
 
+@pytest.mark.slow
 def test_a_node_alive_but_compiling_is_waited_for_beyond_the_start_timeout():
     """The harness (own process) spends 7 s 'compiling' after the spec, longer than the pulse
     generator's start_timeout_s of 4 s: its heartbeats keep the test waiting, then it runs."""

@@ -16,6 +16,7 @@ REPO = Path(__file__).resolve().parents[1]
 NODES = ["pulse_generator", "dummy_solver", "instrumentation", "rating", "recorder"]
 
 
+@pytest.mark.slow
 def test_colcon_build_installs_every_node(tmp_path):
     colcon = Path(sys.executable).parent / "colcon"
     if not colcon.exists():

@@ -75,6 +75,7 @@ def test_block_check_and_truth_blocks():
         check.push(0, 10)
 
 
+@pytest.mark.ros
 def test_codec_bytes_equal_rclpy_and_rosbags_serialisation():
     from geometry_msgs.msg import WrenchStamped
     from rclpy.serialization import deserialize_message, serialize_message
@@ -173,6 +174,7 @@ def _run(cmd, env=None, **kw):
     return subprocess.run(cmd, cwd=REPO, env=full, capture_output=True, text=True, timeout=120, **kw)
 
 
+@pytest.mark.slow
 def test_run_lab_unknown_test_is_a_clear_error(tmp_path):
     r = _run(["bash", "launch_scripts/run_lab.sh", "vdt_10g_40m"], env={"THOR_TWIN_RUNS_DIR": str(tmp_path)})
     assert r.returncode == 2

@@ -19,6 +19,7 @@ def evaluation(tmp_path_factory):
     return replay(BAG, report_dir=out), out
 
 
+@pytest.mark.slow
 def test_reference_bag_replays_with_the_baseline_twin_below_one(evaluation):
     ev, _ = evaluation
     assert ev["replay"]["twin"] == "baseline"
@@ -29,6 +30,7 @@ def test_reference_bag_replays_with_the_baseline_twin_below_one(evaluation):
     assert len(scores) >= 10 and min(scores.values()) < total < max(scores.values())
 
 
+@pytest.mark.slow
 def test_report_shows_where(evaluation):
     ev, out = evaluation
     index = (out / "index.html").read_text()
@@ -42,6 +44,7 @@ def test_report_shows_where(evaluation):
     assert "Synthetic data: " in index and "not validation against reality" in index
 
 
+@pytest.mark.slow
 def test_replay_script_prints_the_baseline_and_refuses_an_existing_report(tmp_path):
     if not BAG.is_dir():
         pytest.skip("reference library not generated")

@@ -17,6 +17,7 @@ CODES = ["11HEAD0000THACX0", "11HEAD0000THACZ0", "11NECKUP00THFOZ0", "11NECKUP00
          "11LUSP0000THFOZ0"]
 
 
+@pytest.mark.slow
 def test_report_folder(tmp_path):
     ref, cand = synthetic_pair(codes=CODES, n=1200)
     rating = rate_tests(ref, cand)
@@ -53,6 +54,7 @@ def _write_bags(tmp_path):
     return ref, cand
 
 
+@pytest.mark.slow
 def test_cli_rate_bags(tmp_path, capsys):
     ref, cand = _write_bags(tmp_path)
     rc = main(["rate", str(tmp_path / "ref_bag"), str(tmp_path / "twin_bag"), "--json", str(tmp_path / "r.json"),

@@ -192,6 +192,7 @@ def test_simulate_many_equals_serial():
             assert np.array_equal(p.channels[code], s.channels[code])
 
 
+@pytest.mark.slow
 def test_simulate_many_in_order_and_identical_with_the_caller_working():
     """More runs than workers: the calling process and its helpers share the runs; every result
     (channels, energy, body tracks) equals the serial one at its own position."""

@@ -180,6 +180,7 @@ def test_free_flight_conserves_energy():
 
 
 # ---------------------------------------------------------------- element forces vs energy gradients
+@pytest.mark.slow
 def test_beam_forces_are_the_gradient_of_the_beam_energy():
     b = _builder()
     a = b.add_body("a", FREE, mass=1.0, inertia=0.01, cg=(0.0, 0.0), angle=0.1)
