@@ -23,6 +23,7 @@ def volunteers(tmp_path_factory):
     return import_nbdl(shared_data("nbdl_15g_frontal"), tmp_path_factory.mktemp("nbdl") / "runs")
 
 
+@pytest.mark.slow
 def test_cli_rates_twin_against_family(volunteers, tmp_path, capsys):
     out_json, report = tmp_path / "bio.json", tmp_path / "report"
     rc = main(["biofidelity", "--volunteers", str(volunteers), "--channels", *CHANNELS,

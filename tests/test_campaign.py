@@ -100,6 +100,7 @@ def test_unreachable_scheduler_is_a_clear_error_quickly():
     assert time.monotonic() - t0 < 15
 
 
+@pytest.mark.slow
 def test_dask_local_cluster_equals_local_pool():
     from distributed import LocalCluster
 
@@ -137,6 +138,7 @@ _INTERRUPTIBLE = textwrap.dedent("""
 """)
 
 
+@pytest.mark.slow
 def test_killed_campaign_resumes_and_no_entry_is_corrupt(tmp_path):
     script = tmp_path / "camp.py"
     script.write_text(_INTERRUPTIBLE.format(tests=str(REPO / "tests")))

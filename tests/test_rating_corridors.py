@@ -107,6 +107,7 @@ def test_arclength_without_registration_equals_arcgen():
         assert np.max(_corridor_distance(cor, poly, span)) < 0.02
 
 
+@pytest.mark.slow
 @pytest.mark.filterwarnings("ignore:divide by zero:RuntimeWarning")
 def test_arclength_with_registration_agrees_with_arcgen():
     curves = _shifted_family()

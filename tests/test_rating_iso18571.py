@@ -84,6 +84,7 @@ def _orm(t, ref, cmp_):
                 o.magnitude_rating(-1), o.slope_rating(-1))
 
 
+@pytest.mark.slow
 def test_agrees_with_objective_rating_metrics_on_60_pairs():
     pairs = _pairs()
     assert len(pairs) >= 50

@@ -172,6 +172,7 @@ def test_ellipse_envelope_kernel_matches_plain_python():
     np.testing.assert_allclose(a[1], b[1], equal_nan=True)
 
 
+@pytest.mark.slow
 def test_nbdl_volunteer_corridor_real_data():
     """Real data: the 7 NBDL 15 g frontal volunteer runs (head x acceleration and x
     displacement). The arc-length (ARCGen, registered) average follows the distributed point-wise
