@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+pytestmark = pytest.mark.ros  # rclpy / DDS
 pytest.importorskip("rclpy")
 
 from thor_twin import pipeline  # noqa: E402
@@ -27,6 +28,7 @@ def _env(runs, domain):
             "THOR_TWIN_RUNS_DIR": str(runs)}
 
 
+@pytest.mark.slow
 def test_whole_graph_in_one_process(tmp_path, monkeypatch):
     from thor_twin_nodes import dummy_solver, instrumentation, pulse_generator, rating, recorder
     from thor_twin_nodes._common import run_in_process
@@ -51,6 +53,7 @@ def test_whole_graph_in_one_process(tmp_path, monkeypatch):
     assert summary["messages"][pipeline.MARKERS] >= 10  # 50 Hz display rate over 0.2 s
 
 
+@pytest.mark.slow
 def test_run_lab_records_a_complete_bag_and_replay_rates_it(tmp_path):
     runs = tmp_path / "runs"
     r = subprocess.run(["bash", "launch_scripts/run_lab.sh"], cwd=REPO, env=_env(runs, DOMAIN + 1),
@@ -90,6 +93,7 @@ def test_run_lab_records_a_complete_bag_and_replay_rates_it(tmp_path):
     assert float(total.split("total ")[1].split()[0]) >= 0.99
 
 
+@pytest.mark.slow
 def test_sigint_mid_test_stops_every_node_and_leaves_no_bag(tmp_path):
     runs = tmp_path / "runs"
     env = _env(runs, DOMAIN + 2)
