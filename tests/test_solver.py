@@ -121,7 +121,9 @@ def test_calibration_parameters_exposed():
     assert CALIBRATED <= set(cal)
     for name, spec in cal.items():
         assert spec.lo <= spec.nominal <= spec.hi and spec.source and spec.unit
-    assert cal["neck.cable_friction"].nominal == pytest.approx(0.6)
+    # calibrated on the NBDL runs (issue 13); the study's 0.6 -> 0.99 stays in its provenance
+    assert cal["neck.cable_friction"].nominal == pytest.approx(load_model().parts["neck"]["cable_friction"])
+    assert "0.6 -> 0.99" in cal["neck.cable_friction"].source
 
 
 def test_parameters_change_the_response(vdt):

@@ -131,27 +131,27 @@ parts:
     pin_damping: {value: 200.0, unit: N*s/m, range: [0.0, 5000.0], source: 'ASSUMED: numerical damping of the pin'}
     loading_curve: {value: [[-1.0, -92.72], [-0.4, -18.54], [-0.1, -4.28], [-0.021, -2.14], [0.0, 0.0], [0.021, 2.14], [0.1, 4.28], [0.4, 52.07], [1.0, 228.23]], unit: 'rad, N*m', source: 'H95 upper neck (OC) moment-angle curve x lm, stiffer branch taken as flexion (PARAMETERS.md leaves the sign open); Putnam used NHTSA quasi-static OC tests (values not public here)'}
     unloading_curve: {value: [[-0.5, -92.72], [-0.2, -18.54], [-0.05, -4.28], [0.0, 0.0], [0.05, 4.28], [0.2, 52.07], [0.5, 228.23]], unit: 'rad, N*m', source: 'ASSUMED: loading curve at half the angle (stiffer unloading) - calibrate'}
-    stiffness_scale: {value: 1.0, unit: '1', range: [0.2, 5.0], calibration: true, source: 'PUTNAM: OC joint stiffness calibrated by the study; nominal 1'}
-    damping: {value: 0.32, unit: N*m*s/rad, range: [0.0, 60.0], source: 'H95 lower-neck rotational damping 0.5 x 0.63742 (the H95 upper neck value 90 is far above critical and left out: OC damping is an effect, neck_damping)'}
+    stiffness_scale: {value: 4.069, unit: '1', range: [0.2, 5.0], calibration: true, source: 'calibrated on NBDL 15 g runs 1635 1637 1639 1644 (bench_neck.py calibrate --hold neck.puck_stiffness_scale chin_contact.stiffness, CMA-ES 168 evaluations, 2026-12-17); before: 1.0 (PUTNAM: OC joint stiffness calibrated by the study; nominal 1)'}
+    damping: {value: 1.07, unit: N*m*s/rad, range: [0.0, 60.0], source: 'calibrated on NBDL 15 g runs 1635 1637 1639 1644 (bench_neck.py calibrate --hold neck.puck_stiffness_scale chin_contact.stiffness, CMA-ES 168 evaluations, 2026-12-17); before: 0.32 (H95 lower-neck rotational damping 0.5 x 0.63742 (the H95 upper neck value 90 is far above critical and left out: OC damping is an effect, neck_damping))'}
     stop: {value: [-1.0, 1.0], unit: rad, source: 'ASSUMED: OC rotation stops'}
     stop_stiffness: {value: 2000.0, unit: N*m/rad, range: [100.0, 20000.0], source: 'ASSUMED'}
   neck:
     kind: neck
     puck_axial_stiffness: {value: 8.0e5, unit: N/m, range: [1.0e5, 5.0e6], source: 'ASSUMED: butyl pucks, about 2e5 N/m for the four in series'}
-    puck_bending_stiffness: {value: 240.0, unit: N*m/rad, range: [20.0, 1000.0], source: 'ASSUMED: EI/L per puck, about 60 N*m/rad for the column (plus the cables)'}
+    puck_bending_stiffness: {value: 103.6, unit: N*m/rad, range: [20.0, 1000.0], source: 'calibrated on NBDL 15 g runs 1635 1637 1639 1644 (bench_neck.py calibrate --hold neck.puck_stiffness_scale chin_contact.stiffness, CMA-ES 168 evaluations, 2026-12-17); before: 240.0 (ASSUMED: EI/L per puck, about 60 N*m/rad for the column (plus the cables))'}
     puck_shear_factor: {value: 12.0, unit: '1', range: [1.0, 12.0], source: 'Euler-Bernoulli 12 EI/L for the antisymmetric mode'}
-    puck_damping_ratio: {value: 0.05, unit: '1', range: [0.0, 0.5], source: 'ASSUMED: rubber loss'}
+    puck_damping_ratio: {value: 0.4569, unit: '1', range: [0.0, 0.5], source: 'calibrated on NBDL 15 g runs 1635 1637 1639 1644 (bench_neck.py calibrate --hold neck.puck_stiffness_scale chin_contact.stiffness, CMA-ES 168 evaluations, 2026-12-17); before: 0.05 (ASSUMED: rubber loss)'}
     puck_stiffness_scale: {value: 1.0, unit: '1', range: [0.2, 5.0], calibration: true, source: 'PUTNAM: neck puck stiffness scale calibrated by the study; nominal 1'}
     cable_curve: {value: [[0.0, 0.0], [0.010, 100.0], [0.040, 1300.0]], unit: 'm, N', source: 'PUTNAM: two-phase neck spring curves, max displacement 40 mm; force levels ASSUMED - calibrate'}
     cable_stop_stiffness: {value: 1.0e6, unit: N/m, range: [1.0e4, 1.0e7], source: 'ASSUMED: spring coil-bound beyond 40 mm'}
-    cable_preload: {value: 0.0, unit: N, range: [0.0, 500.0], source: 'ASSUMED: springs set neutral in the design posture'}
+    cable_preload: {value: 0.131, unit: N, range: [0.0, 500.0], source: 'calibrated on NBDL 15 g runs 1635 1637 1639 1644 (bench_neck.py calibrate --hold neck.puck_stiffness_scale chin_contact.stiffness, CMA-ES 168 evaluations, 2026-12-17); before: 0.0 (ASSUMED: springs set neutral in the design posture)'}
     cable_offset: {value: 0.025, unit: m, range: [0.01, 0.05], source: 'ASSUMED: cables 25 mm anterior / posterior of the neck axis'}
-    cable_damping: {value: 20.0, unit: N*s/m, range: [0.0, 2000.0], source: 'ASSUMED'}
-    cable_friction: {value: 0.6, unit: '1', range: [0.0, 1.2], calibration: true, source: 'PUTNAM: cable-plate friction calibrated 0.6 -> 0.99; nominal the pre-calibration 0.6 (capstan friction in the vertebral guides)'}
-    puck_bending_curve: {value: [], unit: 'rad, N*m', source: 'empty: linear elastic pucks of puck_bending_stiffness'}
-    puck_unloading_curve: {value: [], unit: 'rad, N*m', source: 'empty: no puck hysteresis'}
-    puck_unloading_scale: {value: 1.0, unit: '1', range: [0.2, 5.0], source: 'unloading curve force scale (MAT_SPRING_GENERAL_NONLINEAR style); 1 with no unloading curve'}
-    cable_unloading_curve: {value: [], unit: 'm, N', source: 'empty: elastic cable springs'}
+    cable_damping: {value: 316.3, unit: N*s/m, range: [0.0, 2000.0], source: 'calibrated on NBDL 15 g runs 1635 1637 1639 1644 (bench_neck.py calibrate --hold neck.puck_stiffness_scale chin_contact.stiffness, CMA-ES 168 evaluations, 2026-12-17); before: 20.0 (ASSUMED)'}
+    cable_friction: {value: 0.3083, unit: '1', range: [0.0, 1.2], calibration: true, source: 'calibrated on NBDL 15 g runs 1635 1637 1639 1644 (bench_neck.py calibrate --hold neck.puck_stiffness_scale chin_contact.stiffness, CMA-ES 168 evaluations, 2026-12-17); before: 0.6 (PUTNAM: cable-plate friction calibrated 0.6 -> 0.99; nominal the pre-calibration 0.6 (capstan friction in the vertebral guides))'}
+    puck_bending_curve: {value: [[-1.0, -240.0], [0.0, 0.0], [1.0, 240.0]], unit: 'rad, N*m', source: 'ASSUMED - calibrate: per puck, linear at the former puck_bending_stiffness 240 N*m/rad (its own assumption); scaled by puck_stiffness_scale. With a curve, puck_bending_stiffness sets only the shear (S) mode and the damping'}
+    puck_unloading_curve: {value: [[-0.3333, -240.0], [0.0, 0.0], [0.3333, 240.0]], unit: 'rad, N*m', source: 'ASSUMED - calibrate: butyl-rubber puck hysteresis as MAT_SPRING_GENERAL_NONLINEAR unloading at 3x the loading stiffness (force scaled by puck_unloading_scale); Putnam modelled the pucks as rubber with hysteresis, values not public'}
+    puck_unloading_scale: {value: 4.849, unit: '1', range: [0.2, 5.0], source: 'calibrated on NBDL 15 g runs 1635 1637 1639 1644 (bench_neck.py calibrate --hold neck.puck_stiffness_scale chin_contact.stiffness, CMA-ES 168 evaluations, 2026-12-17); before: 1.0 (unloading curve force scale (MAT_SPRING_GENERAL_NONLINEAR style); 1 with no unloading curve)'}
+    cable_unloading_curve: {value: [[0.0, 0.0], [0.005, 100.0], [0.020, 1300.0]], unit: 'm, N', source: 'ASSUMED - calibrate: PUTNAM calibrated separate loading and unloading curves of the front and rear neck springs (values not public); here the loading curve at half the displacement'}
   neck_lower_load_cell:
     kind: mount
     stiffness: {value: 2.0e7, unit: N/m, range: [1.0e6, 1.0e8], source: 'ASSUMED: stiff load-cell mount (neck bracket)'}
@@ -272,7 +272,7 @@ parts:
     damping: {value: 100.0, unit: N*s/m, range: [0.0, 5000.0], source: 'ASSUMED'}
     radius: {value: 0.02, unit: m, range: [0.005, 0.1], source: 'ASSUMED'}
     friction: {value: 0.3, unit: '1', range: [0.0, 1.5], source: 'ASSUMED'}
-    head_neck_rig: {value: 0, unit: '1', source: '1: the contact also on the head-neck rig (nbdl), 0: seated rigs only'}
+    head_neck_rig: {value: 0, unit: '1', source: '0: off on the head-neck rig. Tried (issue 13): with it on, the NBDL calibration drove chin_contact.stiffness to its lower bound (1.03e3 N/m), i.e. the contact as placed (chin, upper_chest points, assumed) does not help the fit; 1 switches it on for the nbdl rig'}
 
   # ---------------------------------------------------------------- harness
   harness:
