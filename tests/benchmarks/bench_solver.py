@@ -1,190 +1,232 @@
-"""Solver benchmark (issue 7). Run by path: .venv/bin/python tests/benchmarks/bench_solver.py
-[--runs 200] [--write]. With --write the results replace the "Solver" section of
-docs/BENCHMARKS.md (date and machine included)."""
+"""Solver benchmark (issues 7, 16): this tree against a pinned previous solver, side by side.
+
+Run by path:
+
+    git worktree add /tmp/solver_base <commit>          # the previous solver, kept as it is
+    git show <commit>:thor_twin/model/thor50m.yaml > /tmp/thor50m_base.yaml
+    nice .venv/bin/python tests/benchmarks/bench_solver.py --baseline /tmp/solver_base \
+        --model /tmp/thor50m_base.yaml [--runs 200] [--rounds 3] [--write]
+
+Every measurement runs in child processes of this script, one per tree (``--child``), with the
+same model file in both (``--model``: the neck work changes thor50m.yaml meanwhile), alternating
+old / new so that both see the same machine load; ratios are of medians measured in this one run.
+With --write the results replace the "Solver" section of docs/BENCHMARKS.md.
+"""
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import platform
-import resource
 import statistics
 import subprocess
 import sys
 import time
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT))
+TEST = "vdt_10g_40ms"
+DAQ8 = ["11HEAD0000THACX0", "11HEAD0000THACZ0", "11NECKUP00THFOZ0", "11NECKLO00THMOY0",
+        "11SPIN0100THACZ0", "11CHST0000THDSX0", "11LUSP0000THFOZ0", "11PELV0000THACZ0"]
 
 
-# the numbers of the Solver section before the performance work (issue 7), kept for comparison
-BEFORE = """Before the performance work (2026-12-13 00:46, the code before commit cb6f3c1, load average
-11.5 / 10.7, wall times only):
+# ------------------------------------------------------------------ child side (either tree)
+def _variants(n, seed=5):
+    """n distinct draws of the calibration parameters (uniform in their ranges)."""
+    import numpy as np
+    from thor_twin.solver.model import shared_model
 
-| measure | result | target |
-|---|---|---|
-| one 200 ms test (vdt_10g_40ms), 10 kHz output, full dummy, `simulate` | 62.8 ms median, 55.3 ms best of 15 | <= 20 ms |
-| same, session set-up + integration + channels (no result assembly) | 57.6 ms median | |
-| 200 ms with the meshed cushion (vdt_6g_100ms, 36 quads, dt 16.7 us) | 769 ms median of 5 | <= 1 s |
-| fresh process: import + first simulate from the numba cache | 2.30 s median of 3 | <= 2 s |
-| 200-run batch (distinct pelvis_flesh.qs_scale, each with its seating solve), 1 vs 2 workers | 42.9 s vs 47.0 s: 0.91x, identical: True | >= 1.8x |
-"""
-
-NOTE = """How the batch runs: the calling process and one forked helper per further worker take
-the next run from one shared counter; helpers leave each result as a file in /dev/shm (pickle
-protocol 5, arrays out of band and aligned), which the caller maps copy-on-write between its own
-runs instead of reading and unpickling a copy (`thor_twin.solver.api._forked_batch`; measured
-once, 2026-12-13 with commit 177f85e, not by this script: +4 % on the ratio against plain pickle
-files, 1.86x vs 1.79x, medians of 3 side-by-side pairs).
-The "machine ceiling" row is what two forked halves reach when they keep and return nothing. The earlier design, a
-ProcessPoolExecutor with the caller working too, measured 1.33x with +27 % CPU (2026-12-13
-01:59, load < 1): the helper finished only 76-86 of 200 runs because the caller's executor
-threads, which hand out runs and read back the 1.3 MB results, waited for the GIL that the
-caller's kernels held. The ratio needs two free cores: on this shared VM other sessions' jobs can
-take the second one, and the wall ratio then measures the machine, not the solver; the CPU row
-is the overhead of going parallel.
-"""
+    m = shared_model()
+    rng = np.random.default_rng(seed)
+    names = sorted(m.calibration)
+    return [{k: float(rng.uniform(m.specs[k].lo, m.specs[k].hi)) for k in names} for _ in range(n)]
 
 
-def median_time(fn, n):
-    """(median wall, best wall, median CPU of this thread) in s over n calls."""
-    ts, cs = [], []
+def _times(fn, n):
+    walls, cpus = [], []
     for _ in range(n):
-        t0 = time.perf_counter()
-        c0 = time.thread_time()
+        t0, c0 = time.perf_counter(), time.thread_time()
         fn()
-        cs.append(time.thread_time() - c0)
-        ts.append(time.perf_counter() - t0)
-    return statistics.median(ts), min(ts), statistics.median(cs)
+        cpus.append(time.thread_time() - c0)
+        walls.append(time.perf_counter() - t0)
+    return walls, cpus
 
 
-def children_cpu():
-    r = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return r.ru_utime + r.ru_stime
+def child(mode: str, n: int, threads: int) -> dict:
+    import numpy as np
+
+    from thor_twin.solver import api, simulate, simulate_many
+
+    simulate(TEST)   # JIT (cache) and the cached seating solve
+    if mode == "single":
+        w, c = _times(lambda: simulate(TEST), n)
+        return {"wall": w, "cpu": c}
+    if mode == "single_daq8":
+        w, c = _times(lambda: simulate(TEST, channels=DAQ8), n)
+        return {"wall": w, "cpu": c}
+    if mode == "breakdown":
+        from thor_twin.pulses import get_test, sled_input
+        from thor_twin.solver.kernels import integrator as integ
+
+        spec = get_test(TEST)
+        _, ch = sled_input(spec, 10_000)
+        out = {}
+        out["session set-up (cached configuration)"] = _times(lambda: api.SolverSession(spec), n)[1]
+        s = api.SolverSession(spec)
+        fx, fz, presc, sled = s._input_arrays(ch, len(fx0 := ch[next(iter(ch))]))
+        asm = s.asm
+        nb, ne, m = s.q.shape[0], sum(len(f.names) for f in asm.families.values()), len(fx0)
+        hist = [np.zeros((m, nb, 3)), np.zeros((m, nb, 3)), np.zeros((m, nb, 3)),
+                np.zeros((m, ne, 6)), np.zeros((m, 5))]
+
+        def kernel():
+            k = api.SolverSession(spec)
+            integ.initialize(k.q, k.v, k.f, asm.inv_mass, asm.kind, k.tables, k.dt, k.energy,
+                             fx[0], fz[0], k.status, *hist)
+            c0 = time.thread_time()
+            integ.advance(k.q, k.v, k.f, asm.inv_mass, asm.kind, k.tables, k.dt, k.n_sub, k.energy,
+                          k.fprev, fx, fz, asm.presc_idx, presc, 1, k.first_step, k.status, *hist)
+            return time.thread_time() - c0
+        out["time loop (integrator.advance, 4000 steps, history buffers touched)"] = [kernel() for _ in range(n)]
+        from thor_twin.solver.outputs import channels_from_history, new_reference
+
+        out["channel assembly (channels_from_history, all channels)"] = _times(
+            lambda: channels_from_history(asm, *hist[:4], (fx, fz), sled, 1e-4, new_reference(hist[0])), n)[1]
+        s = api.SolverSession(spec)
+        s.step(ch)
+        out["result assembly (finish)"] = _times(lambda: s.finish(), n)[1]
+        var = iter(_variants(n * 2 + 2, seed=9))
+        out["new parameter set, cold seating solve (model copy, build, static solve, stable step)"] = _times(
+            lambda: api.SolverSession(spec, params=next(var)), n)[1]
+        return {"cpu": out}
+    if mode in ("many", "batch_cold", "batch_warm"):
+        variants = _variants(n)
+        api._prepared.cache_clear()
+        simulate(TEST)
+        t0, c0 = time.perf_counter(), time.process_time()
+        if mode == "many":
+            res = simulate_many([dict(test=TEST, params=p) for p in variants], workers=threads)
+        else:
+            from thor_twin.solver.batch import simulate_batch
+
+            res = simulate_batch(TEST, params=variants, threads=threads,
+                                 warm_start=(mode == "batch_warm"))
+        wall = time.perf_counter() - t0
+        cpu = time.process_time() - c0
+        import resource
+
+        kids = resource.getrusage(resource.RUSAGE_CHILDREN)
+        digest = [float(r.channels["11HEAD0000THACZ0"].sum()) for r in res]
+        return {"wall": wall, "cpu": cpu + kids.ru_utime + kids.ru_stime, "digest": digest}
+    raise SystemExit(f"unknown mode {mode}")
+
+
+# ------------------------------------------------------------------ parent side
+def run_child(tree: Path, model: Path, mode: str, n: int, threads: int = 1) -> dict:
+    env = dict(os.environ, PYTHONPATH=str(tree), THOR_TWIN_BENCH_MODEL=str(model))
+    out = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--child", mode,
+                          "--n", str(n), "--threads", str(threads), "--tree", str(tree)],
+                         capture_output=True, text=True, env=env, cwd=tree, check=False)
+    if out.returncode != 0:
+        raise SystemExit(f"child {mode} in {tree} failed:\n{out.stderr[-3000:]}")
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def med(xs):
+    return statistics.median(xs)
 
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("--runs", type=int, default=200)
-    ap.add_argument("--repeat", type=int, default=7, help="1-worker / 2-worker batch pairs")
+    ap.add_argument("--baseline", type=Path, help="worktree of the previous solver")
+    ap.add_argument("--model", type=Path, help="model file used by both trees")
+    ap.add_argument("--runs", type=int, default=200, help="variants in the batch measurement")
+    ap.add_argument("--rounds", type=int, default=3, help="alternating old/new rounds of 15 runs")
+    ap.add_argument("--skip-batch", action="store_true")
     ap.add_argument("--write", action="store_true")
+    ap.add_argument("--child")
+    ap.add_argument("--n", type=int, default=15)
+    ap.add_argument("--threads", type=int, default=1)
+    ap.add_argument("--tree", type=Path)
     args = ap.parse_args()
-    from thor_twin.pulses import get_test
-    from thor_twin.pulses import sled_input
-    from thor_twin.solver import SolverSession, api, simulate, simulate_many
+    if args.child:
+        sys.path.insert(0, str(args.tree))
+        model = os.environ.get("THOR_TWIN_BENCH_MODEL")
+        if model:
+            import thor_twin.solver.model as solver_model
 
-    lines = []
-    simulate("vdt_10g_40ms")  # JIT warm-up (cache) and the cached seating solve
+            solver_model.MODEL_FILE = Path(model)
+        print(json.dumps(child(args.child, args.n, args.threads)))
+        return
+    if args.baseline is None or args.model is None:
+        raise SystemExit("give --baseline (a worktree of the previous solver) and --model")
+    base = args.baseline.resolve()
+    old_rev = subprocess.run(["git", "-C", str(base), "rev-parse", "--short", "HEAD"], capture_output=True,
+                             text=True).stdout.strip()
+    old_dirty = subprocess.run(["git", "-C", str(base), "diff", "--stat"], capture_output=True,
+                               text=True).stdout.strip()
+    new_rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
+                             text=True).stdout.strip()
     load0 = os.getloadavg()
-    med, best, cpu = median_time(lambda: simulate("vdt_10g_40ms"), 15)
-    lines.append(f"| one 200 ms test (vdt_10g_40ms), 10 kHz output, full dummy, `simulate` | "
-                 f"{med * 1e3:.1f} ms median, {best * 1e3:.1f} ms best of 15 (CPU {cpu * 1e3:.1f} ms median) "
-                 f"| <= 20 ms |")
-    spec = get_test("vdt_10g_40ms")
-    t, ch = sled_input(spec, 10_000)
-
-    def kernel_only():
-        s = SolverSession(spec)
-        s.step(ch)
-    med, best, cpu = median_time(kernel_only, 15)
-    lines.append(f"| same, session set-up + integration + channels (no result assembly) | "
-                 f"{med * 1e3:.1f} ms median (CPU {cpu * 1e3:.1f} ms) | |")
-    api._prepared.cache_clear()
-    qs = iter(np.linspace(0.8, 1.2, 9))
-    med, best, cpu = median_time(lambda: SolverSession(spec, params={"pelvis_flesh.qs_scale": float(next(qs))}), 9)
-    lines.append(f"| session with a new parameter set (model build + static seating solve + stable step) | "
-                 f"{med * 1e3:.1f} ms median of 9 (CPU {cpu * 1e3:.1f} ms) | |")
-    r = simulate("vdt_10g_40ms")
-    lines.append(f"| time step / sub-steps per output sample | {r.metadata['dt_s'] * 1e6:.0f} us / "
-                 f"{round(1e-4 / r.metadata['dt_s'])} (stable limit {r.metadata['dt_stable_s'] * 1e6:.0f} us, "
-                 f"{r.metadata['dt_limiting_element']}) | |")
-    mesh = get_test("vdt_6g_100ms").with_(seat={"cushion": True, "cushion_model": "meshed"},
-                                          duration_s=0.2)
-    simulate(mesh)
-    med, best, cpu = median_time(lambda: simulate(mesh), 5)
-    rm = simulate(mesh)
-    lines.append(f"| 200 ms with the meshed cushion (vdt_6g_100ms, {len(rm.geometry['cushion']['quads'])} quads, "
-                 f"dt {rm.metadata['dt_s'] * 1e6:.1f} us) | {med * 1e3:.0f} ms median of 5 (CPU {cpu * 1e3:.0f} ms) | <= 1 s |")
-    code = ("import time; t0=time.perf_counter(); from thor_twin.solver import simulate; "
-            "simulate('vdt_10g_40ms'); print(time.perf_counter()-t0)")
-    fresh = []
-    for _ in range(3):
-        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT,
-                             check=True)
-        fresh.append(float(out.stdout.strip().splitlines()[-1]))
-    lines.append(f"| fresh process: import + first simulate from the numba cache | "
-                 f"{statistics.median(fresh):.2f} s median of 3 | <= 2 s |")
-    n = args.runs
-    runs = [dict(test="vdt_10g_40ms", params={"pelvis_flesh.qs_scale": float(v)})
-            for v in np.linspace(0.6, 1.6, n)]
-    # 1 and 2 workers side by side, alternating; the in-process seating cache is cleared before
-    # each batch so that every run pays its static solve (the workers are forked from here)
-    walls = {1: [], 2: []}
-    cpus = {1: [], 2: []}
-    loads = []
-    serial = par = None
-    for k in range(args.repeat):
-        for w in ((1, 2) if k % 2 == 0 else (2, 1)):
-            api._prepared.cache_clear()
-            loads.append(os.getloadavg()[0])
-            c0, k0, t0 = time.process_time(), children_cpu(), time.perf_counter()
-            res = simulate_many(runs, workers=w)
-            walls[w].append(time.perf_counter() - t0)
-            cpus[w].append(time.process_time() - c0 + children_cpu() - k0)
-            if w == 1:
-                serial = res
-            else:
-                par = res
-    same = all(np.array_equal(a.channels[c], b.channels[c]) for a, b in zip(serial, par) for c in a.channels)
-    w1, w2 = statistics.median(walls[1]), statistics.median(walls[2])
-    c1, c2 = statistics.median(cpus[1]), statistics.median(cpus[2])
-    ratios = [a / b for a, b in zip(walls[1], walls[2])]
-    lines.append(f"| {n}-run batch (distinct pelvis_flesh.qs_scale, each with its seating solve), 1 vs 2 workers, "
-                 f"{args.repeat} pairs side by side | median of the pair ratios {statistics.median(ratios):.2f}x "
-                 f"(range {min(ratios):.2f}-{max(ratios):.2f}); median walls {w1:.1f} s vs {w2:.1f} s "
-                 f"(pairs: {', '.join(f'{a:.1f}/{b:.1f}' for a, b in zip(walls[1], walls[2]))}; "
-                 f"load average at each start {', '.join(f'{x:.1f}' for x in loads)}); identical: {same} | >= 1.8x |")
-    lines.append(f"| same, CPU time of all processes (parent + workers) | {c1:.1f} s vs {c2:.1f} s "
-                 f"(parallel overhead {100 * (c2 / c1 - 1):+.0f} %) | |")
-    # the machine's own ceiling: the same runs split into two forked halves that keep and return
-    # nothing, against the serial loop that keeps nothing either, side by side
-    ceil = []
-    for _ in range(3):
-        api._prepared.cache_clear()
-        t0 = time.perf_counter()
-        for r in runs:
-            simulate(**r)
-        t_serial = time.perf_counter() - t0
-        api._prepared.cache_clear()
-        t0 = time.perf_counter()
-        pid = os.fork()
-        if pid == 0:
-            for r in runs[1::2]:
-                simulate(**r)
-            os._exit(0)
-        for r in runs[0::2]:
-            simulate(**r)
-        os.waitpid(pid, 0)
-        ceil.append(t_serial / (time.perf_counter() - t0))
-    lines.append(f"| machine ceiling: the same runs in two forked halves that return nothing, vs serial, "
-                 f"3 pairs | {statistics.median(ceil):.2f}x (range {min(ceil):.2f}-{max(ceil):.2f}) | |")
+    lines = []
+    # one run, old and new alternating
+    single = {"old": {"wall": [], "cpu": []}, "new": {"wall": [], "cpu": []}, "daq8": {"wall": [], "cpu": []}}
+    for k in range(args.rounds):
+        order = (("old", base, "single"), ("new", ROOT, "single"), ("daq8", ROOT, "single_daq8"))
+        for tag, tree, mode in (order if k % 2 == 0 else order[::-1]):
+            r = run_child(tree, args.model, mode, 15)
+            single[tag]["wall"] += r["wall"]
+            single[tag]["cpu"] += r["cpu"]
+    ow, nw, dw = (med(single[t]["wall"]) for t in ("old", "new", "daq8"))
+    oc, nc, dc = (med(single[t]["cpu"]) for t in ("old", "new", "daq8"))
+    n1 = len(single["old"]["wall"])
+    lines.append(f"| one 200 ms test ({TEST}), 10 kHz, full dummy, `simulate`, median of {n1} each "
+                 f"| old {ow * 1e3:.1f} ms wall / {oc * 1e3:.1f} ms CPU; new {nw * 1e3:.1f} ms / "
+                 f"{nc * 1e3:.1f} ms | **{ow / nw:.2f}x** wall, {oc / nc:.2f}x CPU | >= 3x |")
+    lines.append(f"| same, new, `channels=` the 8 DAQ channels of the rating | {dw * 1e3:.1f} ms wall / "
+                 f"{dc * 1e3:.1f} ms CPU | {ow / dw:.2f}x wall vs old | |")
+    # where the time goes (CPU, medians), old and new
+    bo = run_child(base, args.model, "breakdown", 9)["cpu"]
+    bn = run_child(ROOT, args.model, "breakdown", 9)["cpu"]
+    prof = ["| part of a run (CPU, median of 9) | old | new |", "|---|---|---|"]
+    for key in bo:
+        prof.append(f"| {key} | {med(bo[key]) * 1e3:.2f} ms | {med(bn[key]) * 1e3:.2f} ms |")
+    if not args.skip_batch:
+        n = args.runs
+        rows = {}
+        for tag, tree, mode, th in (("old simulate_many, 2 workers", base, "many", 2),
+                                    ("new simulate_batch, 2 threads", ROOT, "batch_cold", 2),
+                                    ("new simulate_batch, 2 threads, warm_start", ROOT, "batch_warm", 2),
+                                    ("old simulate_many, 1 worker", base, "many", 1),
+                                    ("new simulate_batch, 1 thread", ROOT, "batch_cold", 1)):
+            rows[tag] = (run_child(tree, args.model, mode, n, th), os.getloadavg()[0])
+        ref = rows["old simulate_many, 2 workers"][0]
+        same = rows["new simulate_batch, 2 threads"][0]["digest"] == ref["digest"]
+        for tag, (r, la) in rows.items():
+            lines.append(f"| {n} variants of {TEST} (distinct draws of the 11 calibration parameters): {tag} | "
+                         f"{r['wall']:.1f} s, {n / r['wall']:.1f} runs/s (CPU {r['cpu']:.1f} s; load {la:.1f}) | "
+                         f"{ref['wall'] / r['wall']:.2f}x the runs/s of old 2 workers | >= 5x |")
+        lines.append(f"| batch results equal the old solver's runs (head z sums of all {n} variants, cold "
+                     f"seating) | {same} | | |")
     load = os.getloadavg()
     niced = "nice " if os.nice(0) > 0 else ""
-    head = (f"## Solver (issue 7)\n\n`{niced}.venv/bin/python tests/benchmarks/bench_solver.py --write --repeat {args.repeat}` — "
-            f"{time.strftime('%Y-%m-%d %H:%M')} on {platform.node()} ({os.cpu_count()} cores, "
-            f"{platform.processor() or platform.machine()}), load average (1 / 5 min) {load0[0]:.1f} / "
-            f"{load0[1]:.1f} at the start, {load[0]:.1f} / {load[1]:.1f} at the end (shared machine; "
-            f"wall times depend on the load, CPU times much less).\n\n| measure | result | target |\n|---|---|---|\n")
-    section = head + "\n".join(lines) + "\n\n" + NOTE + "\n" + BEFORE + "\n"  # blank line before the next section
+    head = (f"## Solver (issues 7, 16)\n\n`{niced}.venv/bin/python tests/benchmarks/bench_solver.py --baseline "
+            f"/tmp/solver_base --model /tmp/thor50m_base.yaml --runs {args.runs} --rounds {args.rounds}"
+            f"{' --skip-batch' if args.skip_batch else ''} --write` — {time.strftime('%Y-%m-%d %H:%M')} on "
+            f"{platform.node()} ({os.cpu_count()} cores, {platform.processor() or platform.machine()}); old = "
+            f"{old_rev}{' with ' + old_dirty.splitlines()[-1] if old_dirty else ''} (worktree), new = {new_rev} and "
+            f"the working tree; both on the same model file; load average (1 / 5 min) {load0[0]:.1f} / "
+            f"{load0[1]:.1f} at the start, {load[0]:.1f} / {load[1]:.1f} at the end (shared machine: "
+            f"the ratios were measured side by side, absolute times depend on the load).\n\n"
+            f"| measure | result | ratio | target |\n|---|---|---|---|\n")
+    section = head + "\n".join(lines) + "\n\n" + "\n".join(prof) + "\n\n" + NOTES + "\n"
     print(section)
     if args.write:
         from thor_twin.io.atomic import atomic_file
 
         path = ROOT / "docs" / "BENCHMARKS.md"
         text = path.read_text()
-        start = text.find("## Solver (issue 7)")
+        start = text.find("## Solver (issue")
         if start >= 0:
             end = text.find("\n## ", start + 5)
             text = text[:start] + section + (text[end + 1:] if end >= 0 else "")
@@ -192,6 +234,16 @@ def main():
             text = text.rstrip("\n") + "\n\n" + section
         with atomic_file(path, overwrite=True) as fh:
             fh.write(text)
+
+
+NOTES = """Notes (issue 16). The profile rows are CPU medians in each tree's own child process.
+`simulate_batch` sets the variants up in threads (the seating solve releases the GIL), integrates
+structurally equal variants in one `prange` kernel call (16 at a time) and assembles each result as
+a single run does; each variant is bit-identical to `simulate` with the same arguments
+(tests/test_solver_batch.py). `warm_start=True` starts a parameter variant's seating solve from the
+nominal seated state; its seated state then differs from the cold solve's within the solve's
+tolerance, which changes its outputs (up to a few % of a channel's peak on the near-slack neck
+cables), so it is off by default."""
 
 
 if __name__ == "__main__":

@@ -39,7 +39,7 @@ LAB_POSTURE_SD_DEG = {"head_pitch_deg": 1.0, "thorax_pitch_deg": 0.5}
 LAB_TRIGGER_SD_S = 1.0e-4
 DT_SAFETY = 0.5          # default time step = DT_SAFETY x the stable limit, or smaller
 STATIC_TOL_N = 1e-3
-CHORD_MAX_ITER = 200  # chord iterations of a warm-started seating solve before a full solve
+CHORD_MAX_ITER = 60   # chord iterations of a warm-started seating solve before a full solve
 
 
 @dataclass

@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "df643c188ecc0747"
+SOURCES_STAMP = "cfbbe36bb338ff29"
 
 import numpy as np
 from numba import njit
@@ -136,34 +136,63 @@ def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out
     return total, res
 
 
+@njit(cache=True, _nrt=False)
+def _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status):
+    """Central-difference Jacobian of the net force of ``dofs`` (no anchor springs)."""
+    n = dofs.shape[0]
+    for j in range(n):
+        b, c = dofs[j, 0], dofs[j, 1]
+        h = 1e-7 if c < 2 else 1e-6
+        q0 = q[b, c]
+        q[b, c] = q0 + h
+        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r2, energy, status)
+        q[b, c] = q0 - h
+        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, jac[:, j], energy, status)
+        q[b, c] = q0
+        for i in range(n):
+            jac[i, j] = (r2[i] - jac[i, j]) / (2 * h)
+
+
 @njit(cache=True, nogil=True)
 def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac):
     """Solve the net force of the free DOFs ``dofs`` to zero from a start close to the solution
-    with a fixed Jacobian ``jac`` (of a nearby configuration, e.g. the nominal seated state of
-    :func:`static_solve`): Newton's chord method, each iteration one force evaluation instead of
-    the ``2 n`` of a finite-difference Jacobian, with backtracking on the 2-norm. Returns
-    (iterations, max |residual|); the caller falls back to :func:`static_solve` when the residual
-    is above ``tol`` (a start too far, or a Jacobian that does not fit)."""
+    (a warm start): Newton's chord method with the Jacobian ``jac`` of a nearby configuration
+    (the nominal seated state of :func:`static_solve`), each iteration one force evaluation
+    instead of the ``2 n`` of a finite-difference Jacobian; when a step fails to lower the
+    residual's 2-norm (backtracking) the Jacobian is recomputed here (up to 6 times), and when a
+    fresh one fails too its Levenberg-Marquardt damping grows (x100; it shrinks x10 after each
+    accepted step), which handles the near-mechanisms of the seated dummy that
+    :func:`static_solve` holds with anchor springs. Steps are shortened to at most 5 mm /
+    0.03 rad as in :func:`static_solve`. Returns (iterations,
+    max |residual|); the caller falls back to :func:`static_solve` when the residual is above
+    ``tol``."""
     n = dofs.shape[0]
     f = np.zeros((q.shape[0], 3))
     r = np.zeros(n)
     r2 = np.zeros(n)
     energy = np.zeros(4)
     status = np.zeros(5, dtype=np.int64)
-    a = -jac.copy()
-    lam = 1e-9 * np.max(np.abs(np.diag(a))) + 1e-12
-    for i in range(n):
-        a[i, i] += lam
-    inv = np.linalg.inv(a)
+    jw = jac.copy()
     _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status)
     res = np.max(np.abs(r))
     it = 0
+    refresh = 0
     q_save = q.copy()
+    fresh = False
+    damp = 1e-9
     while it < max_iter and res > tol:
         it += 1
-        dx = inv @ r
-        q_save[:, :] = q
+        a = -jw
+        lam = damp * np.max(np.abs(np.diag(a))) + 1e-12
+        for i in range(n):
+            a[i, i] += lam
+        dx = np.linalg.solve(a, r)
         step = 1.0
+        for j in range(n):
+            lim = 0.005 if dofs[j, 1] < 2 else 0.03
+            if abs(dx[j]) * step > lim:
+                step = lim / abs(dx[j])
+        q_save[:, :] = q
         accepted = False
         for _ in range(12):
             for j in range(n):
@@ -175,7 +204,17 @@ def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac):
             step *= 0.5
         if not accepted:
             q[:, :] = q_save
-            break
+            if not fresh and refresh < 6:
+                _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jw, r2, energy, status)
+                refresh += 1
+                fresh = True
+            elif damp < 1.0:
+                damp *= 100.0
+            else:
+                break
+            continue
+        fresh = False
+        damp = max(damp * 0.1, 1e-9)
         r[:] = r2
         res = np.max(np.abs(r))
     _reset(tables)
