@@ -39,7 +39,7 @@ NODES=(recorder rating instrumentation dummy_solver pulse_generator)
 
 if [[ $# -gt 1 ]]; then echo "usage: run_lab.sh [TEST]" >&2; exit 2; fi
 T0="$(date +%s.%N)"
-line="$("$PY" -m thor_twin.pipeline_cli resolve "${1:-}")" || exit $?
+line="$("$PY" -P -m thor_twin.pipeline_cli resolve "${1:-}")" || exit $?
 IFS=$'\t' read -r TEST BAG PARAMS <<<"$line"
 LOGS="$BAG.logs"
 mkdir -p "$LOGS" || { echo "run_lab: error: cannot create $LOGS" >&2; exit 2; }
@@ -47,14 +47,49 @@ mark() { echo "$1 $(date +%s.%N)" >>"$LOGS/timing"; }  # phase marks for the ben
 echo "setup_done $T0" >"$LOGS/timing"
 echo "run_lab: test $TEST, domain $ROS_DOMAIN_ID, logs in $LOGS" >&2
 
+# How the node processes start: `ros2 run thor_twin NODE` each when ros2 is on PATH; else forked
+# from one interpreter that imported rclpy, numpy and the node modules once (thor_twin_nodes.lab:
+# five separate node processes without five interpreter start-ups); THOR_TWIN_FORK=0: one
+# `python -m thor_twin_nodes.NODE` each.
+FORK=""
+if ! command -v ros2 >/dev/null 2>&1 && [[ "${THOR_TWIN_FORK:-1}" != 0 ]]; then FORK=1; fi
 declare -A PID=()
+LAB_ARGS=()
+LAUNCHER=""
 start_node() {  # NODE [ros args...]
   local node="$1"; shift
+  # shellcheck disable=SC2206
+  local args=(--ros-args --params-file "$PARAMS" "$@" ${THOR_TWIN_NODE_ARGS:-})
+  if [[ -n "$FORK" ]]; then LAB_ARGS+=(--node "$node" "${args[@]}"); return; fi
   local cmd
-  if command -v ros2 >/dev/null 2>&1; then cmd=(ros2 run thor_twin "$node"); else cmd=("$PY" -m "thor_twin_nodes.$node"); fi
-  # shellcheck disable=SC2086
-  "${cmd[@]}" --ros-args --params-file "$PARAMS" "$@" ${THOR_TWIN_NODE_ARGS:-} >"$LOGS/$node.log" 2>&1 &
+  if command -v ros2 >/dev/null 2>&1; then cmd=(ros2 run thor_twin "$node"); else cmd=("$PY" -P -m "thor_twin_nodes.$node"); fi
+  "${cmd[@]}" "${args[@]}" >"$LOGS/$node.log" 2>&1 &
   PID[$node]=$!
+}
+start_forked() {  # the launcher forks every node queued by start_node; wait for their pids
+  [[ -n "$FORK" ]] || return 0
+  "$PY" -P -m thor_twin_nodes.lab --logs "$LOGS" "${LAB_ARGS[@]}" >"$LOGS/lab.log" 2>&1 &
+  LAUNCHER=$!
+  while [[ ! -f "$LOGS/pids" ]]; do
+    if ! kill -0 "$LAUNCHER" 2>/dev/null; then
+      echo "run_lab: error: the node launcher failed:" >&2; tail -5 "$LOGS/lab.log" >&2
+      echo "run_lab: no bag written for $TEST (logs: $LOGS)" >&2
+      exit 2
+    fi
+    sleep 0.02
+  done
+  while read -r node pid; do PID[$node]=$pid; done <"$LOGS/pids"
+}
+node_rc() {  # exit status of a node that has ended (a forked one: as its launcher recorded it)
+  local n="$1"
+  if [[ -z "$FORK" ]]; then wait "${PID[$n]}"; return $?; fi
+  local t=0
+  while [[ ! -f "$LOGS/$n.rc" ]] && (( t < 100 )); do
+    kill -0 "$LAUNCHER" 2>/dev/null || break
+    sleep 0.01; t=$(( t + 1 ))
+  done
+  [[ -f "$LOGS/$n.rc" ]] && return "$(cat "$LOGS/$n.rc")"
+  return 1
 }
 
 stop_nodes() {  # signal every node still running; KILL what is left after 5 s
@@ -67,8 +102,9 @@ stop_nodes() {  # signal every node still running; KILL what is left after 5 s
     sleep 0.1; t=$(( t + 1 ))
   done
   for n in "${!PID[@]}"; do kill -KILL "${PID[$n]}" 2>/dev/null; done
+  [[ -n "$LAUNCHER" ]] && kill -KILL "$LAUNCHER" 2>/dev/null
   wait 2>/dev/null
-  "$PY" -m thor_twin.pipeline_cli cleanup "$BAG" 2>/dev/null
+  "$PY" -P -m thor_twin.pipeline_cli cleanup "$BAG" 2>/dev/null
 }
 
 interrupted() {
@@ -80,11 +116,13 @@ interrupted() {
 trap 'interrupted SIGINT 130' INT
 trap 'interrupted SIGTERM 143' TERM
 
+mark resolved
 start_node recorder -p "bag_path:=$BAG" -p "summary_path:=$LOGS/summary.txt"
 start_node rating
 start_node instrumentation
 start_node dummy_solver
 start_node pulse_generator -p "test:=$TEST"
+start_forked
 mark nodes_started
 
 last_line() { [[ -s "$LOGS/$1.log" ]] && tail -n 1 "$LOGS/$1.log" || echo "(no output)"; }
@@ -103,7 +141,7 @@ while (( ${#RC[@]} < ${#PID[@]} )); do
   for n in "${NODES[@]}"; do
     [[ -n "${RC[$n]:-}" ]] && continue
     if ! kill -0 "${PID[$n]}" 2>/dev/null; then
-      wait "${PID[$n]}"; RC[$n]=$?
+      node_rc "$n"; RC[$n]=$?
       mark "exit_$n"
       if (( RC[$n] != 0 )); then
         echo "run_lab: error: node $n failed (exit ${RC[$n]}):" >&2
@@ -130,9 +168,10 @@ while (( ${#RC[@]} < ${#PID[@]} )); do
   sleep 0.05
 done
 trap - INT TERM
+[[ -n "$LAUNCHER" ]] && wait "$LAUNCHER" 2>/dev/null  # (exits with its last node) for the CPU accounting
 mark nodes_done
 
 # the recorder read the finished bag back and wrote the summary (a bag that fails the check
 # failed the recorder); without it (recorder started by hand) check it here
-if [[ -s "$LOGS/summary.txt" ]]; then cat "$LOGS/summary.txt"; else "$PY" -m thor_twin.pipeline_cli check "$BAG" || exit $?; fi
+if [[ -s "$LOGS/summary.txt" ]]; then cat "$LOGS/summary.txt"; else "$PY" -P -m thor_twin.pipeline_cli check "$BAG" || exit $?; fi
 mark checked

@@ -45,7 +45,7 @@ warm_kernels() {
   [[ -f "$WARM" && "$(cat "$WARM")" == "$key" ]] && return 0
   log "compiling the numba kernels of the solver, instrumentation and rating (first run or changed"
   log "kernel sources: a few minutes on 2 cores; later runs load them from the cache)"
-  if "$VENV/bin/python" -m thor_twin.pipeline_cli warmup --key-file "$WARM" --key "$key"; then
+  if "$VENV/bin/python" -P -m thor_twin.pipeline_cli warmup --key-file "$WARM" --key "$key"; then
     log "kernels ready"
   else  # never block the tests on it: a broken kernel is for the test suite to name
     log "warning: the kernel warm-up failed (see above); the nodes will compile on their first run"

@@ -93,8 +93,10 @@ COMMON_PARAMS = {
 }
 
 
-class Stop(Exception):
-    """Raised in the spin loop when a signal asks the node to stop."""
+class Stop(BaseException):
+    """Raised in the spin loop when a signal asks the node to stop — or straight from the
+    signal handler while the node is blocked in long start-up work (``LabNode.starting``). A
+    BaseException, like KeyboardInterrupt, so that no callback guard takes it for a failure."""
 
     def __init__(self, signum: int):
         super().__init__(signal.Signals(signum).name)
@@ -131,17 +133,26 @@ class LabNode(Node):
         self.started_wall = time.monotonic()
         self.running_wall: float | None = None  # when the test started (status running)
         self._announced = False
+        self.busy = False  # inside starting(): long work in a callback
+        self.stop_signal: int | None = None  # set by the signal handler of run()
         self.aborted_by = None
         self._gated: dict[str, object] = {}  # topic -> publisher waiting for its subscribers
         self.create_timer(CHECK_PERIOD_S, self._closing, clock=self.steady)
         self._ready_pub = self.create_publisher(String, pipeline.READY, self.qos_for(pipeline.READY))
+        # heartbeats of a node still loading go on a topic of their own: on /lab/ready (keep
+        # last 32 for all writers) a flood of them pushed other nodes' ready out of a reader
+        # whose executor was blocked meanwhile
+        self._heartbeat_pub = self.create_publisher(String, pipeline.HEARTBEAT, self.qos_for(pipeline.HEARTBEAT))
+        self.heartbeats: dict[str, dict] = {}
         self._status_pub = self.create_publisher(String, pipeline.STATUS, self.qos_for(pipeline.STATUS))
         self._progress_pub = self.create_publisher(String, pipeline.PROGRESS, self.qos_for(pipeline.PROGRESS))
         self.progress_docs: dict[str, dict] = {}
         self._subs = [self.create_subscription(String, pipeline.READY, self.guard(self._on_ready),
                                                self.qos_for(pipeline.READY)),
                       self.create_subscription(String, pipeline.PROGRESS, self.guard(self._on_progress),
-                                               self.qos_for(pipeline.PROGRESS))]
+                                               self.qos_for(pipeline.PROGRESS)),
+                      self.create_subscription(String, pipeline.HEARTBEAT, self.guard(self._on_heartbeat),
+                                               self.qos_for(pipeline.HEARTBEAT))]
 
     def _declare_params(self, table: dict[str, Param]) -> dict:
         """Declare every parameter of ``table`` with its descriptor; name -> value. A value of
@@ -251,9 +262,11 @@ class LabNode(Node):
     @contextmanager
     def starting(self, what: str):
         """Long work before this node can be ready (loading or compiling numba kernels): logs
-        what it is, and a heartbeat thread tells the graph 'alive, <what>' on /lab/ready every
-        HEARTBEAT_S while the executor is blocked in it, so that the pulse generator waits
+        what it is, and a heartbeat thread tells the graph 'alive, <what>' on /lab/heartbeat
+        every HEARTBEAT_S while the executor is blocked in it, so that the pulse generator waits
         instead of giving up on a node that is merely compiling."""
+        if self.stop_signal is not None:  # a signal came in before this work began
+            raise Stop(self.stop_signal)
         self.get_logger().info(f"{what} (compiling them takes minutes when the numba cache is cold)")
         t0 = time.monotonic()
         stop = threading.Event()
@@ -262,26 +275,32 @@ class LabNode(Node):
             while True:
                 doc = {"node": self.get_name(), "pid": os.getpid(), "state": "starting", "what": what,
                        "elapsed_s": round(time.monotonic() - t0, 1), "subscribes": list(self.subscribes)}
-                self._ready_pub.publish(String(data=pipeline.dumps(doc)))
+                self._heartbeat_pub.publish(String(data=pipeline.dumps(doc)))
                 if stop.wait(HEARTBEAT_S):
                     return
 
         thread = threading.Thread(target=beat, name=f"{self.get_name()}-heartbeat", daemon=True)
         thread.start()
+        self.busy = True  # a signal now interrupts the work itself (see run)
         try:
             yield
         finally:
+            self.busy = False
             stop.set()
             thread.join()
         self.get_logger().info(f"{what}: done in {time.monotonic() - t0:.1f} s")
 
     def _on_ready(self, msg):
         doc = pipeline.loads(msg.data, pipeline.READY)
-        doc["received"] = time.monotonic()
         self.ready_docs[str(doc.get("node"))] = doc
 
+    def _on_heartbeat(self, msg):
+        doc = pipeline.loads(msg.data, pipeline.HEARTBEAT)
+        doc["received"] = time.monotonic()
+        self.heartbeats[str(doc.get("node"))] = doc
+
     def is_ready(self, node: str) -> bool:
-        return self.ready_docs.get(node, {}).get("state", "ready") == "ready" and node in self.ready_docs
+        return node in self.ready_docs
 
     def report_progress(self, count: int) -> None:
         """Tell the pulse generator how many samples of every channel topic arrived (its flow
@@ -336,7 +355,7 @@ class LabNode(Node):
         now = time.monotonic()
         wanted = self.status.get("nodes") or getattr(self, "wait_for", [])
         missing = [n for n in wanted if not self.is_ready(n)]
-        busy = {n: self.ready_docs[n] for n in missing if n in self.ready_docs}
+        busy = {n: self.heartbeats[n] for n in missing if n in self.heartbeats}
         lapsed = [n for n, d in busy.items() if now - d["received"] > HEARTBEAT_LAPSE_S]
         if lapsed:
             raise TransportError(f"{self.get_name()}: {what} not reached: "
@@ -432,15 +451,39 @@ def run(node_cls, args=None) -> int:
     finalisation with numba, scipy and rclpy loaded, on every node of every run)."""
     code = _run(node_cls, args)
     if args is None:
-        import resource
-
-        use = resource.getrusage(resource.RUSAGE_SELF)  # the benchmark's per-node CPU figure
-        print(f"{node_cls.node_name}: exit {code}, cpu {use.ru_utime:.2f} s user {use.ru_stime:.2f} s system",
-              file=sys.stderr)
-        sys.stdout.flush()
-        sys.stderr.flush()
-        os._exit(code)
+        _exit_process(node_cls.node_name, code)
     return code
+
+
+def _exit_process(name: str, code: int):
+    """End this node process now, after a line with its CPU time (the benchmark's figure)."""
+    import resource
+
+    use = resource.getrusage(resource.RUSAGE_SELF)
+    print(f"{name}: exit {code}, cpu {use.ru_utime:.2f} s user {use.ru_stime:.2f} s system", file=sys.stderr)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)
+
+
+#: node name -> class name in thor_twin_nodes.<name>
+NODE_MODULES = {"pulse_generator": "PulseGenerator", "dummy_solver": "DummySolver",
+                "instrumentation": "Instrumentation", "rating": "Rating", "recorder": "Recorder"}
+
+
+def run_child(node_cls, argv: list[str], log_path: str):
+    """The rest of a process forked by thor_twin_nodes.lab: output to the node's log, the node
+    run as its own program, its exit status. Never returns."""
+    try:
+        fd = os.open(log_path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        os.dup2(fd, 1)
+        os.dup2(fd, 2)
+        os.close(fd)
+        _exit_process(node_cls.node_name, _run(node_cls, argv))
+    except BaseException:  # noqa: BLE001 - a forked child must never return into the launcher
+        traceback.print_exc()
+        sys.stderr.flush()
+        os._exit(1)
 
 
 def _run(node_cls, args) -> int:
@@ -465,7 +508,14 @@ def _run(node_cls, args) -> int:
         context.try_shutdown()
         return EXIT_ERROR
     stop: list[int] = []
-    previous = {s: signal.signal(s, lambda signum, _f: stop.append(signum)) for s in EXIT_SIGNAL}
+
+    def on_signal(signum, _frame):
+        stop.append(signum)
+        node.stop_signal = signum
+        if node.busy:  # blocked in a callback for seconds (loading kernels): stop that work now
+            raise Stop(signum)
+
+    previous = {s: signal.signal(s, on_signal) for s in EXIT_SIGNAL}
     executor = EventsExecutor(context=context)
     executor.add_node(node)
     try:

@@ -60,8 +60,6 @@ class DummySolver(LabNode):
         self.every(0.01, self.tick)
 
     def on_spec(self, doc):
-        from thor_twin.solver import SolverSession
-
         self.test = pipeline.test_spec_of(doc)
         tb = doc["time_base"]
         self.n = int(tb["n"])
@@ -70,6 +68,8 @@ class DummySolver(LabNode):
         self.codec = pipeline.TopicCodec.for_codes(pipeline.SLED_TOPIC, self.sled_codes)
         self.check = pipeline.SampleCheck(pipeline.SLED_TOPIC, pipeline.expected_stamps(tb), "dummy_solver: ")
         def session():
+            from thor_twin.solver import SolverSession  # numba and the solver: inside starting()
+
             return SolverSession(self.test, effects=self.effects, params=self.model_params, lab=self.lab,
                                  seed=self.seed, output_rate=rate)
 

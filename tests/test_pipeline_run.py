@@ -54,10 +54,11 @@ def test_whole_graph_in_one_process(tmp_path, monkeypatch):
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(1200)  # setup.sh compiles the kernels first when a kernel source changed
 def test_run_lab_records_a_complete_bag_and_replay_rates_it(tmp_path):
     runs = tmp_path / "runs"
     r = subprocess.run(["bash", "launch_scripts/run_lab.sh"], cwd=REPO, env=_env(runs, DOMAIN + 1),
-                       capture_output=True, text=True, timeout=180)
+                       capture_output=True, text=True, timeout=900)
     assert r.returncode == 0, r.stderr[-3000:]
     lines = r.stdout.splitlines()
     bag = Path(lines[0].removeprefix("bag: "))
@@ -108,7 +109,7 @@ def test_sigint_mid_test_stops_every_node_and_leaves_no_bag(tmp_path):
             break
         time.sleep(0.05)
     assert logs is not None, "the run never started recording"
-    pids = _node_pids(proc.pid)
+    pids = _node_pids(proc.pid, logs)
     assert len(pids) == 5, pids
     t0 = time.monotonic()
     os.kill(proc.pid, signal.SIGINT)
@@ -122,7 +123,14 @@ def test_sigint_mid_test_stops_every_node_and_leaves_no_bag(tmp_path):
     assert not [p for p in runs.iterdir() if ".partial" in p.name]
 
 
-def _node_pids(parent: int) -> list[int]:
+def _node_pids(parent: int, logs: Path) -> list[int]:
+    """The node processes: forked by thor_twin_nodes.lab (it lists them in <logs>/pids), or
+    run_lab's own children (``python -m thor_twin_nodes.NODE`` / ``ros2 run``)."""
+    deadline = time.monotonic() + 30
+    while not (logs / "pids").exists() and (logs / "lab.log").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    if (logs / "pids").exists():
+        return [int(line.split()[1]) for line in (logs / "pids").read_text().splitlines()]
     out = subprocess.run(["ps", "-o", "pid=,args=", "--ppid", str(parent)], capture_output=True, text=True).stdout
     return [int(line.split()[0]) for line in out.splitlines() if "thor_twin_nodes." in line or "ros2 run" in line]
 
@@ -158,18 +166,19 @@ def test_first_run_from_a_fresh_clone_with_a_cold_kernel_cache(tmp_path):
     env = {**_env(tmp_path / "runs", DOMAIN + 3), "NUMBA_CACHE_DIR": str(cache), "THOR_TWIN_VENV": str(venv),
            "PYTHONPATH": f"{clone}:{nodes_pkg.parent}"}
     env.pop("THOR_TWIN_CONFIG_DIR", None)
+    # from outside both trees: the clone's code comes from PYTHONPATH, not from the working folder
     r = subprocess.run(["bash", str(clone / "launch_scripts" / "setup.sh")], env=env, capture_output=True,
-                       text=True, timeout=1500)
+                       text=True, timeout=1500, cwd=tmp_path)
     assert r.returncode == 0, r.stderr[-3000:]
     assert "[warmup] 1/" in r.stderr and "numba kernels ready in" in r.stderr, r.stderr[-3000:]
     compiled = {p.relative_to(cache) for p in cache.rglob("*.nb[ic]")}
     assert compiled
     r = subprocess.run([str(venv / "bin" / "python"), "-c", "import thor_twin, thor_twin_nodes; "
                         "print(thor_twin.__file__, thor_twin_nodes.__file__)"], env=env, capture_output=True,
-                       text=True, timeout=60)
+                       text=True, timeout=60, cwd=tmp_path)
     assert r.stdout.split() == [str(clone / "thor_twin" / "__init__.py"), str(nodes_pkg / "__init__.py")], r.stdout
     r = subprocess.run(["bash", str(clone / "launch_scripts" / "run_lab.sh")], env=env, capture_output=True,
-                       text=True, timeout=600)
+                       text=True, timeout=600, cwd=tmp_path)
     assert r.returncode == 0, r.stderr[-3000:]
     assert "[warmup]" not in r.stderr  # warm now: the marker matches
     lines = r.stdout.splitlines()

@@ -10,6 +10,7 @@ Topics (msg_configs/qos.yaml gives each its QoS profile)::
     /test/spec        std_msgs/String JSON  pulse_generator  the test before it starts (latched)
     /lab/ready        std_msgs/String JSON  every node       "ready for this test" + subscriptions
     /lab/progress     std_msgs/String JSON  rating, recorder samples received (flow control)
+    /lab/heartbeat    std_msgs/String JSON  a loading node  "alive, <what>" every second until ready
     /test/metadata    std_msgs/String JSON  pulse_generator  thor_twin.bag/1 document (latched)
     /test/status      std_msgs/String JSON  pulse_generator  running / end / aborted (latched)
     /sled/accel       AccelStamped          pulse_generator  the sled channels, one per sample
@@ -41,6 +42,7 @@ CLOCK = "/clock"
 SPEC = "/test/spec"
 READY = "/lab/ready"
 PROGRESS = "/lab/progress"
+HEARTBEAT = "/lab/heartbeat"  # 'alive, loading ...' of a node not ready yet (default stream QoS)
 METADATA = bagio.METADATA_TOPIC
 STATUS = "/test/status"
 TRUTH = "/twin/truth"

@@ -1,0 +1,79 @@
+"""Start several thor_twin nodes as separate processes from one interpreter that has imported
+what they all need (rclpy, numpy, the pipeline, the node modules) once, then forks one child per
+node: each child is a node process of its own (own pid, own rclpy context and DDS participant,
+own log file, own exit status), started without paying the ~0.55 s CPU of interpreter start-up
+and imports again — on 2 cores, with five nodes starting at once, that was most of the start-up
+of run_lab.sh. (The heavy per-node libraries — the solver and numba for dummy_solver, the rating
+kernels — are still loaded by the one child that needs them, in parallel.)
+
+    python -m thor_twin_nodes.lab --logs DIR --node NAME [ARGS...] --node NAME [ARGS...] ...
+
+ARGS are the node's command line (``--ros-args --params-file F -p k:=v``). The parent writes
+``DIR/pids`` (``NAME PID`` per line) once every child is forked, and ``DIR/NAME.rc`` (the exit
+status) when a child ends; it ignores SIGINT / SIGTERM (run_lab.sh signals the nodes themselves)
+and exits once every child has ended. ``launch_scripts/run_lab.sh`` uses it unless ros2 is on
+PATH (then ``ros2 run`` per node) or ``THOR_TWIN_FORK=0`` (one ``python -m`` per node).
+"""
+from __future__ import annotations
+
+import importlib
+import os
+import signal
+import sys
+
+from ._common import NODE_MODULES, run_child
+
+
+def parse(argv: list[str]) -> tuple[str, list[tuple[str, list[str]]]]:
+    if len(argv) < 2 or argv[0] != "--logs":
+        raise SystemExit("usage: python -m thor_twin_nodes.lab --logs DIR --node NAME [ARGS...] ...")
+    logs, rest = argv[1], argv[2:]
+    nodes: list[tuple[str, list[str]]] = []
+    for arg in rest:
+        if arg == "--node":
+            nodes.append(("", []))
+        elif not nodes:
+            raise SystemExit(f"thor_twin_nodes.lab: {arg!r} before the first --node")
+        elif not nodes[-1][0]:
+            if arg not in NODE_MODULES:
+                raise SystemExit(f"thor_twin_nodes.lab: unknown node {arg!r} (known: {', '.join(NODE_MODULES)})")
+            nodes[-1] = (arg, [])
+        else:
+            nodes[-1][1].append(arg)
+    if not nodes or any(not name for name, _ in nodes):
+        raise SystemExit("thor_twin_nodes.lab: --node needs a node name")
+    return logs, nodes
+
+
+def main(argv=None) -> int:
+    logs, nodes = parse(list(sys.argv[1:] if argv is None else argv))
+    classes = {name: getattr(importlib.import_module(f"thor_twin_nodes.{name}"), NODE_MODULES[name])
+               for name, _ in nodes}
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, signal.SIG_IGN)
+    pids: dict[int, str] = {}
+    for name, args in nodes:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:  # the node process
+            run_child(classes[name], [name] + args, os.path.join(logs, f"{name}.log"))  # never returns
+        pids[pid] = name
+    with open(os.path.join(logs, "pids.partial"), "w") as fh:
+        fh.write("".join(f"{name} {pid}\n" for pid, name in pids.items()))
+    os.replace(os.path.join(logs, "pids.partial"), os.path.join(logs, "pids"))
+    while pids:
+        pid, status = os.wait()
+        name = pids.pop(pid, None)
+        if name is None:
+            continue
+        code = os.waitstatus_to_exitcode(status)
+        code = 128 - code if code < 0 else code  # killed by a signal: as a shell reports it
+        with open(os.path.join(logs, f"{name}.rc.partial"), "w") as fh:
+            fh.write(f"{code}\n")
+        os.replace(os.path.join(logs, f"{name}.rc.partial"), os.path.join(logs, f"{name}.rc"))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
