@@ -99,6 +99,8 @@ def child(mode: str, n: int, threads: int) -> dict:
         out["new parameter set, cold seating solve (model copy, build, static solve, stable step)"] = _times(
             lambda: api.SolverSession(spec, params=next(var)), n)[1]
         return {"cpu": out}
+    if mode == "families":
+        return family_costs(4000, n)
     if mode in ("many", "batch_cold", "batch_warm"):
         variants = _variants(n)
         api._prepared.cache_clear()
@@ -119,6 +121,74 @@ def child(mode: str, n: int, threads: int) -> dict:
         digest = [float(r.channels["11HEAD0000THACZ0"].sum()) for r in res]
         return {"wall": wall, "cpu": cpu + kids.ru_utime + kids.ru_stime, "digest": digest}
     raise SystemExit(f"unknown mode {mode}")
+
+
+FAMILIES = ("body trig (cos/sin of 14 angles)", "axial", "rotational", "bushing", "beam", "foam",
+            "contact", "belt", "compute_forces (all + field)", "kinetic energy")
+
+
+def family_costs(n_calls: int, repeats: int) -> dict:
+    """CPU of each element family's kernel called n_calls times on the seated state (the
+    model of vdt_10g_40ms), in one jitted loop per family (compiled here, not cached)."""
+    from numba import njit
+
+    from thor_twin.solver import SolverSession
+    from thor_twin.solver.kernels.beams import beam_forces
+    from thor_twin.solver.kernels.belts import belt_forces
+    from thor_twin.solver.kernels.contact import contact_forces
+    from thor_twin.solver.kernels.foam import foam_forces
+    from thor_twin.solver.kernels.integrator import compute_forces, kinetic_energy
+    from thor_twin.solver.kernels.rigid import body_trig
+    from thor_twin.solver.kernels.springs import axial_forces, bushing_forces, rotational_forces
+
+    @njit(_nrt=False)
+    def loop(which, n, q, f, inv_mass, kind, tables, dt, energy, status):
+        (cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, ax_i, ax_f, ax_s, ax_o, ro_i, ro_f, ro_s,
+         ro_o, bu_i, bu_f, bu_s, bu_o, be_i, be_f, be_s, be_o, fo_i, fo_f, fo_s, fo_o, co_i, co_f,
+         co_s, co_o, bl_i, bl_f, bl_s, bl_o, bl_start, bl_body, bl_local, scratch, me_nodes,
+         me_quads, me_f, me_s, me_o) = tables
+        tc = scratch[2]
+        ts = scratch[3]
+        acc = 0
+        for it in range(n):
+            q[1, 0] += 1e-9 * ((it % 3) - 1)   # a changing state (no loop-invariant hoisting)
+            if which == 0:
+                body_trig(q, tc, ts)
+            elif which == 1:
+                acc += axial_forces(q, f, tc, ts, ax_i, ax_f, ax_s, ax_o, cx, cy, cs, dt, False, energy)
+            elif which == 2:
+                acc += rotational_forces(q, f, ro_i, ro_f, ro_s, ro_o, cx, cy, cs, dt, False, energy)
+            elif which == 3:
+                acc += bushing_forces(q, f, tc, ts, bu_i, bu_f, bu_s, bu_o, dt, False, energy)
+            elif which == 4:
+                acc += beam_forces(q, f, tc, ts, be_i, be_f, be_s, be_o, cx, cy, cs, dt, False, energy)
+            elif which == 5:
+                acc += foam_forces(q, f, tc, ts, fo_i, fo_f, fo_s, fo_o, cx, cy, cw, cs, rt_start,
+                                   rt_lograte, rt_cid, me_nodes, dt, False, energy)
+            elif which == 6:
+                acc += contact_forces(q, f, tc, ts, co_i, co_f, co_s, co_o, dt, False, energy)
+            elif which == 7:
+                acc += belt_forces(q, f, tc, ts, bl_i, bl_f, bl_s, bl_o, bl_start, bl_body, bl_local,
+                                   cx, cy, cs, dt, False, energy, scratch[0], scratch[1])
+            elif which == 8:
+                compute_forces(q, f, inv_mass, kind, tables, dt, False, energy, 0.0, -9.8, status)
+            else:
+                acc += kinetic_energy(q, f, inv_mass, kind, dt) > 0
+        return acc
+
+    s = SolverSession(TEST)
+    out = {}
+    for w, name in enumerate(FAMILIES):
+        loop(w, 10, s.q.copy(), s.f, s.asm.inv_mass, s.asm.kind, s.tables, s.dt, s.energy, s.status)
+        ts_ = []
+        for _ in range(repeats):
+            q = s.q.copy()
+            c0 = time.thread_time()
+            loop(w, n_calls, q, s.f, s.asm.inv_mass, s.asm.kind, s.tables, s.dt, s.energy, s.status)
+            ts_.append(time.thread_time() - c0)
+        out[name] = ts_
+    counts = {k: len(f.names) for k, f in s.asm.families.items()}
+    return {"cpu": out, "counts": counts, "steps": n_calls}
 
 
 # ------------------------------------------------------------------ parent side
@@ -143,6 +213,7 @@ def main():
     ap.add_argument("--runs", type=int, default=200, help="variants in the batch measurement")
     ap.add_argument("--rounds", type=int, default=3, help="alternating old/new rounds of 15 runs")
     ap.add_argument("--skip-batch", action="store_true")
+    ap.add_argument("--families", action="store_true", help="also the per-family kernel costs")
     ap.add_argument("--write", action="store_true")
     ap.add_argument("--child")
     ap.add_argument("--n", type=int, default=15)
@@ -191,6 +262,13 @@ def main():
     prof = ["| part of a run (CPU, median of 9) | old | new |", "|---|---|---|"]
     for key in bo:
         prof.append(f"| {key} | {med(bo[key]) * 1e3:.2f} ms | {med(bn[key]) * 1e3:.2f} ms |")
+    if args.families:
+        fam = run_child(ROOT, args.model, "families", 9)
+        counts = ", ".join(f"{k} {v}" for k, v in fam["counts"].items() if v)
+        prof += ["", f"| kernel family, {fam['steps']} calls on the seated state ({counts} elements; "
+                 f"CPU, median of 9) | new | per call |", "|---|---|---|"]
+        for key, ts_ in fam["cpu"].items():
+            prof.append(f"| {key} | {med(ts_) * 1e3:.2f} ms | {med(ts_) / fam['steps'] * 1e9:.0f} ns |")
     if not args.skip_batch:
         n = args.runs
         rows = {}
@@ -212,7 +290,7 @@ def main():
     niced = "nice " if os.nice(0) > 0 else ""
     head = (f"## Solver (issues 7, 16)\n\n`{niced}.venv/bin/python tests/benchmarks/bench_solver.py --baseline "
             f"/tmp/solver_base --model /tmp/thor50m_base.yaml --runs {args.runs} --rounds {args.rounds}"
-            f"{' --skip-batch' if args.skip_batch else ''} --write` — {time.strftime('%Y-%m-%d %H:%M')} on "
+            f"{' --skip-batch' if args.skip_batch else ''}{' --families' if args.families else ''} --write` — {time.strftime('%Y-%m-%d %H:%M')} on "
             f"{platform.node()} ({os.cpu_count()} cores, {platform.processor() or platform.machine()}); old = "
             f"{old_rev}{' with ' + old_dirty.splitlines()[-1] if old_dirty else ''} (worktree), new = {new_rev} and "
             f"the working tree; both on the same model file; load average (1 / 5 min) {load0[0]:.1f} / "
