@@ -65,7 +65,7 @@ def bench_recovery(noise: bool, budget: int = 300) -> dict:
             "calibration_tests": [r.name for r in cal], "validation_tests": [r.name for r in val]}
 
 
-def bench_intervals(truths: int, budget: int = 300) -> dict:
+def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True) -> dict:
     """Issue 11: the 95 % intervals and identifiable flags of calibrate on the recovery case with
     the whole lab nuisance (simulate(lab=True)), at ``truths`` hidden truths (seed 0 =
     RECOVERY_TRUE, others drawn). Coverage = share of parameters whose interval holds the truth;
@@ -78,7 +78,7 @@ def bench_intervals(truths: int, budget: int = 300) -> dict:
     with Campaign() as campaign:
         for k in range(truths):
             true = hidden_truth(k)
-            cal, val, space = recovery_case(true=true, nuisance=True, seed=k)
+            cal, val, space = recovery_case(true=true, nuisance=nuisance, noise=not nuisance, seed=k)
             t1 = time.perf_counter()
             res = calibrate(cal, space, val, metric="cora", optimizer="cmaes", budget=budget, seed=0,
                             campaign=campaign)
@@ -98,7 +98,7 @@ def bench_intervals(truths: int, budget: int = 300) -> dict:
     cov = sum(r["covered"] for r in rows) / len(rows)
     ok5 = all(r["off_5pct_flagged_or_covered"] for r in rows)
     return {"rows": rows, "coverage": cov, "off_by_5pct_rule": ok5, "wall_s": time.perf_counter() - t0,
-            "truths": truths, "budget": budget, "where": where}
+            "truths": truths, "budget": budget, "where": where, "nuisance": nuisance}
 
 
 def calibrate_score(cal, space, values, campaign) -> float:
@@ -116,8 +116,10 @@ def write_intervals(r: dict) -> None:
     niced = f"nice -n {os.nice(0)} " if os.nice(0) > 0 else ""
     lines = [INTERVAL_SECTION, "", f"Measured {stamp} on {machine()}, load average {os.getloadavg()[0]:.1f} at the end.",
              f"Command: `{niced}.venv/bin/python tests/benchmarks/bench_calibration.py {' '.join(sys.argv[1:])}`.",
-             "Synthetic lab data: the twin at hidden true values of the 4 recovery parameters with the whole lab "
-             "nuisance of `simulate(lab=True, seed)` on vdt_10g_70ms and hia_8g_70ms; CMA-ES on CORA, budget "
+             "Synthetic lab data: the twin at hidden true values of the 4 recovery parameters with "
+             + ("the whole lab nuisance of `simulate(lab=True, seed)`" if r["nuisance"] else
+                "the lab's sensor noise (the recovery benchmark's)")
+             + " on vdt_10g_70ms and hia_8g_70ms; CMA-ES on CORA, budget "
              f"{r['budget']}; truth seed 0 = the recovery benchmark's values, others drawn (10-90 % of each range). "
              f"{len(r['rows'])} parameter cases, {r['wall_s']:.0f} s.", "",
              f"Coverage of the 95 % intervals: **{r['coverage'] * 100:.0f} %** (target >= 90 %); every parameter "
@@ -204,9 +206,11 @@ def main() -> int:
     ap.add_argument("--write-docs", action="store_true")
     ap.add_argument("--intervals", type=int, default=0, metavar="TRUTHS",
                     help="issue 11: intervals and identifiable flags at TRUTHS hidden truths, lab nuisance")
+    ap.add_argument("--sensor-noise-only", action="store_true",
+                    help="--intervals: the recovery benchmark's sensor noise instead of the whole lab nuisance")
     args = ap.parse_args()
     if args.intervals:
-        r = bench_intervals(args.intervals)
+        r = bench_intervals(args.intervals, nuisance=not args.sensor_noise_only)
         print(json.dumps({k: v for k, v in r.items() if k != "rows"}, indent=1))
         if args.write_docs:
             write_intervals(r)
