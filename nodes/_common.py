@@ -111,6 +111,8 @@ class LabNode(Node):
     subscribes: tuple[str, ...] = ()
     #: this node's own parameters (COMMON_PARAMS are added)
     PARAMS: dict[str, Param] = {}
+    #: the node that owns the test status (running / end / closed); any node may abort it
+    owns_status = False
 
     def __init__(self, name: str, context: Context | None = None, **kwargs):
         super().__init__(name, context=context, **kwargs)
@@ -147,6 +149,8 @@ class LabNode(Node):
         self._status_pub = self.create_publisher(String, pipeline.STATUS, self.qos_for(pipeline.STATUS))
         self._progress_pub = self.create_publisher(String, pipeline.PROGRESS, self.qos_for(pipeline.PROGRESS))
         self.progress_docs: dict[str, dict] = {}
+        self._progress: int | None = None  # samples of every input topic last reported
+        self.wait_for: list[str] = []  # nodes that must be ready before the test (pulse generator)
         self._subs = [self.create_subscription(String, pipeline.READY, self.guard(self._on_ready),
                                                self.qos_for(pipeline.READY)),
                       self.create_subscription(String, pipeline.PROGRESS, self.guard(self._on_progress),
@@ -239,7 +243,7 @@ class LabNode(Node):
         """Tell the graph (latched /test/status): running / end from the pulse generator,
         aborted from any node that fails, so that every other node stops too."""
         doc = {"state": state, "node": self.get_name(), **extra}
-        if self.get_name() == "pulse_generator" or state == "aborted":
+        if self.owns_status or state == "aborted":
             self._status_pub.publish(String(data=pipeline.dumps(doc)))
 
     def on_spec(self, doc: dict) -> None:
@@ -305,7 +309,7 @@ class LabNode(Node):
     def report_progress(self, count: int) -> None:
         """Tell the pulse generator how many samples of every channel topic arrived (its flow
         control keeps the sled at most a few blocks ahead of the slowest consumer)."""
-        if count != getattr(self, "_progress", None):
+        if count != self._progress:
             self._progress = count
             self._progress_pub.publish(String(data=pipeline.dumps({"node": self.get_name(), "samples": count})))
 
@@ -353,7 +357,7 @@ class LabNode(Node):
         (heartbeats) is waited for up to ``compile_timeout_s``, and is taken for stuck as soon as
         its heartbeats stop for HEARTBEAT_LAPSE_S."""
         now = time.monotonic()
-        wanted = self.status.get("nodes") or getattr(self, "wait_for", [])
+        wanted = self.status.get("nodes") or self.wait_for
         missing = [n for n in wanted if not self.is_ready(n)]
         busy = {n: self.heartbeats[n] for n in missing if n in self.heartbeats}
         lapsed = [n for n, d in busy.items() if now - d["received"] > HEARTBEAT_LAPSE_S]
@@ -395,7 +399,7 @@ class LabNode(Node):
         if self._done_at is None:
             self._done_at = time.monotonic()
             self._progress_pub.publish(String(data=pipeline.dumps(
-                {"node": self.get_name(), "samples": getattr(self, "_progress", None), "done": True})))
+                {"node": self.get_name(), "samples": self._progress, "done": True})))
 
     def _closing(self):
         if self._done_at is None or self.finished:

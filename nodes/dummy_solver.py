@@ -48,6 +48,7 @@ class DummySolver(LabNode):
         self.seed = None if p["seed"] < 0 else int(p["seed"])
         self.marker_rate_hz = float(p["marker_rate_hz"])
         self.session = None
+        self.finished_session = False
         self.check = None
         self.pending: list[bytes] = []
         self.outbox: list = []
@@ -148,7 +149,7 @@ class DummySolver(LabNode):
                 self.advance()
             if self.outbox:
                 return
-            if self.session is not None and not getattr(self, "finished_session", False):
+            if self.session is not None and not self.finished_session:
                 result = self.session.finish()
                 self.finished_session = True
                 self.get_logger().info(f"energy balance error {result.energy_balance_error:.2e}")

@@ -25,6 +25,7 @@ TICK_S = 0.002  # start / flow-control check period (steady clock)
 class PulseGenerator(LabNode):
     node_name = "pulse_generator"
     subscribes = (pipeline.TRUTH,)
+    owns_status = True
     PARAMS = {
         "test": Param("", 'test of msg_configs/test_matrix.yaml; "" = its default_test'),
         "source": Param("", 'a recorded test bag whose sled channel to replay; "" = the nominal pulse'),

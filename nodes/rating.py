@@ -83,16 +83,17 @@ class Rating(LabNode):
                 level=bytes([entry["level"]]), name=entry["name"], message=entry["message"],
                 hardware_id=f"thor_twin/{record.name}",
                 values=[KeyValue(key=k, value=str(v)) for k, v in entry["values"].items()]))
-        # the reports are on disk before the results go out: the recorder closes and checks the
-        # bag on the results, and its summary reads the JSON report
+        # the JSON report is on disk before the results go out (the recorder closes and checks
+        # the bag on the results, and its summary reads that report); the HTML report with its
+        # plots (seconds of matplotlib) is written after them
         path = self.report_target()
         if path is not None:
             pipeline.write_report(self.evaluation, path)
             self.get_logger().info(f"report: {path}")
-            if rating is not None:  # against a reference: the HTML report with plots beside it
-                html = pipeline.write_html_report(self.evaluation, record, self.reference, rating, path)
-                self.get_logger().info(f"report: {html}")
         self.results_pub.publish(msg)
+        if path is not None and rating is not None:  # against a reference: the HTML report beside it
+            html = pipeline.write_html_report(self.evaluation, record, self.reference, rating, path)
+            self.get_logger().info(f"report: {html}")
         for line in pipeline.summary_lines(self.evaluation):
             self.get_logger().info(line)
         self.rated = True

@@ -60,6 +60,8 @@ class Recorder(LabNode):
         self.buffers = StreamBuffers(self.node_name, self.report_progress)
         self.stack = ExitStack()
         self.writer = None
+        self.path: Path | None = None  # the bag, once the test is known
+        self.inner: Path | None = None
         self.conns: dict[str, object] = {}
         self.backlog: list[tuple[str, bytes]] = []
         self.last_stamp = 0
@@ -171,7 +173,7 @@ class Recorder(LabNode):
         if self.writer is not None:
             self.writer.abort() if hasattr(self.writer, "abort") else None
             self.writer = None
-        exc = OutputError(f"recording of {getattr(self, 'path', '?')} abandoned: {reason}")
+        exc = OutputError(f"recording of {self.path or '?'} abandoned: {reason}")
         try:
             self.stack.__exit__(type(exc), exc, None)
         except OutputError:

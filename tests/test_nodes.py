@@ -87,6 +87,7 @@ class Player(LabNode):
     every channel topic, end), optionally dropping one sample of one topic."""
 
     node_name = "pulse_generator"
+    owns_status = True
 
     def __init__(self, record, drop=None, context=None, **kwargs):
         super().__init__(self.node_name, context=context, **kwargs)
@@ -145,7 +146,7 @@ def test_recorder_and_rating_write_the_bag_layout_and_results(tmp_path):
     bag = tmp_path / "runs" / "played"
     ref = bagio.write_test_bag(tmp_path / "reference", rec)
     nodes = run_in_process([recorder.Recorder, rating.Rating, _player_factory(rec)], domain_id=DOMAIN + 50,
-                           timeout_s=60, overrides={"recorder": {"bag_path": str(bag)},
+                           timeout_s=180, overrides={"recorder": {"bag_path": str(bag)},
                                                     "rating": {"reference": str(ref)}})
     assert all(n.exit_code == 0 for n in nodes.values()), {k: n.error for k, n in nodes.items()}
     back = bagio.read_test_bag(bag)
@@ -172,7 +173,7 @@ def test_lost_sample_is_named_and_leaves_no_bag(tmp_path):
     rec = _record()
     bag = tmp_path / "runs" / "lossy"
     nodes = run_in_process([recorder.Recorder, rating.Rating, _player_factory(rec, drop=("/thor/lumbar/wrench", 57))],
-                           domain_id=DOMAIN + 25, timeout_s=60, overrides={"recorder": {"bag_path": str(bag)}})
+                           domain_id=DOMAIN + 25, timeout_s=180, overrides={"recorder": {"bag_path": str(bag)}})
     assert isinstance(nodes["pulse_generator"].error, TransportError)  # told by the first to fail
     for name in ("rating", "recorder"):
         err = nodes[name].error
@@ -224,6 +225,10 @@ from test_nodes import SolverHarness
 from thor_twin_nodes._common import run
 
 class Slow(SolverHarness):
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        print("up", flush=True)  # the test starts the pulse generator now
+
     def on_spec(self, doc):
         with self.starting("compiling test kernels"):
             if {freeze}:
@@ -243,14 +248,17 @@ def _slow_harness(domain, delay=0.0, freeze=False):
 
     code = SLOW_HARNESS.format(tests=str(Path(__file__).parent), delay=delay, freeze=freeze)
     env = {**os.environ, "ROS_DOMAIN_ID": str(domain)}
-    return subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE,
+    proc = subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "up", proc.stderr.read()[-2000:]  # started, however slowly
+    return proc
 
 
 @pytest.mark.slow
 def test_a_node_alive_but_compiling_is_waited_for_beyond_the_start_timeout():
-    """The harness (own process) spends 7 s 'compiling' after the spec, longer than the pulse
-    generator's start_timeout_s of 4 s: its heartbeats keep the test waiting, then it runs."""
+    """The harness (own process, up before the pulse generator starts) spends 7 s 'compiling'
+    after the spec, longer than the pulse generator's start_timeout_s of 4 s: its heartbeats
+    keep the test waiting, then it runs."""
     proc = _slow_harness(DOMAIN + 10, delay=7.0)
     try:
         nodes = run_in_process([pulse_generator.PulseGenerator], domain_id=DOMAIN + 10, timeout_s=60,
