@@ -76,6 +76,21 @@ def write_section(text: str, section: str = SECTION) -> None:
 SECTION_OPEN = "## Gap diagnosis, open world (issue 11)"
 
 
+def _case_log(name):
+    """A function that appends each case, marked synthetic, to docs/figures/diagnosis/NAME (emptied
+    first), so that a long run can be read while it goes; a no-op for NAME None."""
+    if name is None:
+        return lambda case: None
+    log = REPO / "docs" / "figures" / "diagnosis" / name
+    log.parent.mkdir(parents=True, exist_ok=True)
+    log.write_text("")
+
+    def record(case):
+        with log.open("a") as fh:
+            fh.write(json.dumps({"synthetic": True, **case.to_json()}) + "\n")
+    return record
+
+
 def _run_line(argv, extra: str = "") -> str:
     """Date, machine, (extra,) the command line that ran."""
     date = subprocess.run(["date"], capture_output=True, text=True).stdout.strip()
@@ -105,15 +120,10 @@ def open_world(args, argv) -> int:
                   f"{', '.join(f'{k} {v:.1f}' for k, v in d.timing_s.items())}. Steps: "
                   f"{' + '.join(st.name for st in d.verdict.steps) or 'none'} (total shrink "
                   f"{d.verdict.shrink * 100:.1f} %).", ""]
-    log = None if args.no_write or args.from_log else REPO / "docs" / "figures" / "diagnosis" / "selfcheck_open.jsonl"
-    if log is not None:
-        log.parent.mkdir(parents=True, exist_ok=True)
-        log.write_text("")
+    record = _case_log(None if args.no_write or args.from_log else "selfcheck_open.jsonl")
 
     def show(case):
-        if log is not None:
-            with log.open("a") as fh:
-                fh.write(json.dumps({"synthetic": True, **case.to_json()}) + "\n")
+        record(case)
         steps = " + ".join(f"{n} ({k})" for n, k, _ in case.steps) or "unexplained"
         print(f"[{case.klass}] {case.truth:36s} seed {case.seed} (draws {case.draws}): {steps}; shrink "
               f"{case.shrink * 100:5.1f} %; hit {case.hit}; {case.seconds:.0f} s", flush=True)
@@ -203,16 +213,10 @@ def main(argv=None) -> int:
     effects = ["neck_damping", "belt_slack", "helmet_mass"] if args.quick else None
     t0 = time.perf_counter()
 
-    log = None
-    if not args.no_write:  # progressive record, so that a long run can be read while it goes
-        log = REPO / "docs" / "figures" / "diagnosis" / ("selfcheck_quick.jsonl" if args.quick else "selfcheck.jsonl")
-        log.parent.mkdir(parents=True, exist_ok=True)
-        log.write_text("")
+    record = _case_log(None if args.no_write else ("selfcheck_quick.jsonl" if args.quick else "selfcheck.jsonl"))
 
     def show(case):
-        if log is not None:
-            with log.open("a") as fh:
-                fh.write(json.dumps({"synthetic": True, **case.to_json()}) + "\n")
+        record(case)
         oracle = f"{case.oracle_shrink * 100:.1f} %" if case.oracle_shrink is not None else "-"
         print(f"{case.truth:24s} seed {case.seed} (draw {case.draws}): named {case.predicted:34s} shrink "
               f"{case.shrink * 100:6.1f} % (true parameters {oracle}) best {case.best} "
