@@ -101,6 +101,7 @@ def test_chin_chest_contact_on_the_head_neck_rig(tmp_path, monkeypatch):
     assert on.channels["11HEAD0000THANY0"].min() > off.channels["11HEAD0000THANY0"].min() + np.radians(3)
 
 
+@pytest.mark.slow
 def test_calibrated_head_neck_on_the_validation_runs():
     """The model file's head-neck (calibrated on NBDL runs 1635, 1637, 1639, 1644) on the runs the
     calibration never saw: ISO/TS 18571 0.482 when measured (0.399 before issue 13), and the head
