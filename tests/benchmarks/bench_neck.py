@@ -159,7 +159,7 @@ def cmd_calibrate(args):
     fam = family(args.volunteers, CALIBRATION_RUNS)
     objective = Objective(fam)
     specs = load_model().specs
-    names = list(CALIBRATED)
+    names = [n for n in CALIBRATED if n not in (args.hold or [])]
     model = load_model()
     start = json.loads(Path(args.start).read_text())["best"]["params"] if args.start else {}
     x0 = []
@@ -238,6 +238,36 @@ def cmd_pendulum(args):
     return out
 
 
+def cmd_head_frame(args):
+    """ISO/TS 18571 of the twin's head x / z acceleration against the family as the twin reports
+    them (head axes, as a THOR accelerometer) and rotated into the sled axes by the twin's own head
+    angle (J211 rotation about +y): which axes the volunteers' head accelerations are in."""
+    from thor_twin.biofidelity import simulate_twin
+    from thor_twin.rating import iso18571
+    from thor_twin.signals import cfc_filter
+
+    use_model(args.model)
+    params = json.loads(Path(args.params).read_text())["best"]["params"] if args.params else None
+    fam = family(args.volunteers, CALIBRATION_RUNS if args.runs == "calibration" else VALIDATION_RUNS)
+    cors = Objective(fam).corridors
+    scores = {}
+    for rec in fam.records:
+        sim = simulate_twin(rec, params=params)
+        dt = float(sim.t[1] - sim.t[0])
+        t = sim.t + float(sim.metadata.get("t0", 0.0))
+        bx, bz = sim.channels["11HEAD0000THACX0"], sim.channels["11HEAD0000THACZ0"]
+        th = sim.channels["11HEAD0000THANY0"]
+        c, s_ = np.cos(th), np.sin(th)
+        frames = {"head axes": (bx, bz), "sled axes": (c * bx + s_ * bz, -s_ * bx + c * bz)}
+        for frame, (ax, az) in frames.items():
+            for code, y in (("11HEAD0000HMACX0", ax), ("11HEAD0000HMACZ0", az)):
+                cor = cors[code]
+                yf = np.interp(cor.t, t, cfc_filter(y, dt, 180))
+                scores.setdefault((frame, code), []).append(iso18571(cor.t, cor.average, yf).total)
+    for (frame, code), v in scores.items():
+        print(f"{frame:9s} {code}: ISO/TS 18571 {np.mean(v):.3f}")
+
+
 MATRIX_CHANNELS = ("11HEAD0000THACX0", "11HEAD0000THACZ0", "11HEAD0000THANY0", "11NECKUP00THMOY0",
                    "11NECKUP00THFOZ0", "11NECKLO00THMOY0", "11LUSP0000THFOZ0")
 
@@ -294,18 +324,25 @@ def main(argv=None):
     ca.add_argument("--popsize", type=int, default=8)
     ca.add_argument("--sigma", type=float, default=0.25)
     ca.add_argument("--seed", type=int, default=1)
+    ca.add_argument("--hold", nargs="+", metavar="NAME",
+                    help="parameters of CALIBRATED held at their model-file values")
     ca.add_argument("--start", help="JSON of an earlier calibrate run: start from its best point")
     ca.add_argument("--json")
     pe = sub.add_parser("pendulum")
     pe.add_argument("--model")
     pe.add_argument("--json")
+    hf = sub.add_parser("head-frame")
+    hf.add_argument("--volunteers", required=True)
+    hf.add_argument("--model")
+    hf.add_argument("--params", help="JSON of a calibrate run: rate at its best point")
+    hf.add_argument("--runs", choices=("calibration", "validation"), default="calibration")
     ma = sub.add_parser("matrix")
     ma.add_argument("--model")
     ma.add_argument("--json")
     ma.add_argument("--compare", help="JSON of an earlier matrix run: print after/before ratios")
     args = ap.parse_args(argv)
     {"evaluate": cmd_evaluate, "calibrate": cmd_calibrate, "pendulum": cmd_pendulum,
-     "matrix": cmd_matrix}[args.cmd](args)
+     "matrix": cmd_matrix, "head-frame": cmd_head_frame}[args.cmd](args)
 
 
 if __name__ == "__main__":
