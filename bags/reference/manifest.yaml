@@ -14,8 +14,8 @@ lab_effects:
 - belt_slack
 - sensor_mount_resonance
 sensors: thor_twin.instrumentation.SensorConfig.lab(seed)
-model_hash: fc558d72f7ddac7a
-total_bytes: 29745870
+model_hash: b632bf0b17d02b82
+total_bytes: 29653942
 max_bytes: 32000000
 bags:
 - bag: hia_6g_40ms_lab
@@ -28,8 +28,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 8c734ea8a10898ad
-  model_hash: fc558d72f7ddac7a
+  config_hash: 2b7ff36c2da76a78
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -57,7 +57,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1175998
+  bytes: 1174186
 - bag: hia_6g_70ms_lab
   test: hia_6g_70ms
   rig: hia
@@ -68,8 +68,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 1248f675a990932b
-  model_hash: fc558d72f7ddac7a
+  config_hash: bc1bd8da6def4573
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -97,7 +97,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1432717
+  bytes: 1429460
 - bag: hia_6g_100ms_lab
   test: hia_6g_100ms
   rig: hia
@@ -108,8 +108,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 9c71b37024da1d70
-  model_hash: fc558d72f7ddac7a
+  config_hash: 7f4634d24f3044a2
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -137,7 +137,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1763457
+  bytes: 1763170
 - bag: hia_8g_40ms_lab
   test: hia_8g_40ms
   rig: hia
@@ -148,8 +148,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 547cbb4f40848f3c
-  model_hash: fc558d72f7ddac7a
+  config_hash: af1b773ca23d0965
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -177,7 +177,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1179736
+  bytes: 1179343
 - bag: hia_8g_70ms_lab
   test: hia_8g_70ms
   rig: hia
@@ -188,8 +188,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 07f7a30585151b56
-  model_hash: fc558d72f7ddac7a
+  config_hash: 72ef75a9daf20a29
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -217,7 +217,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1442892
+  bytes: 1441277
 - bag: hia_8g_100ms_lab
   test: hia_8g_100ms
   rig: hia
@@ -228,8 +228,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: a74b660b943c9b90
-  model_hash: fc558d72f7ddac7a
+  config_hash: 6b71e81c2b6f7b48
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -257,7 +257,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1775939
+  bytes: 1774599
 - bag: hia_10g_40ms_lab
   test: hia_10g_40ms
   rig: hia
@@ -268,8 +268,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: c66e4d50e5656e62
-  model_hash: fc558d72f7ddac7a
+  config_hash: b138332398b91155
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -297,7 +297,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1184152
+  bytes: 1185350
 - bag: hia_10g_70ms_lab
   test: hia_10g_70ms
   rig: hia
@@ -308,8 +308,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 478f389bf7a81e1e
-  model_hash: fc558d72f7ddac7a
+  config_hash: fa824d6f7455e470
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -337,7 +337,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1450356
+  bytes: 1442591
 - bag: hia_10g_100ms_lab
   test: hia_10g_100ms
   rig: hia
@@ -348,8 +348,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 6d47217be725999d
-  model_hash: fc558d72f7ddac7a
+  config_hash: 8f1e280b2c51c57a
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -377,7 +377,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1792331
+  bytes: 1786780
 - bag: vdt_6g_40ms_lab
   test: vdt_6g_40ms
   rig: vdt
@@ -388,8 +388,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: a6a4b7324dd17e06
-  model_hash: fc558d72f7ddac7a
+  config_hash: 52433399981c047c
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -417,7 +417,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1161749
+  bytes: 1153107
 - bag: vdt_6g_70ms_lab
   test: vdt_6g_70ms
   rig: vdt
@@ -428,8 +428,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: b1bece420b0b190b
-  model_hash: fc558d72f7ddac7a
+  config_hash: 30e03efe94209007
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -457,7 +457,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1409015
+  bytes: 1400850
 - bag: vdt_6g_100ms_lab
   test: vdt_6g_100ms
   rig: vdt
@@ -468,8 +468,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: a6652828f6039741
-  model_hash: fc558d72f7ddac7a
+  config_hash: b34e7802854898a5
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -497,7 +497,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1722443
+  bytes: 1716302
 - bag: vdt_8g_40ms_lab
   test: vdt_8g_40ms
   rig: vdt
@@ -508,8 +508,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 156111ab562b192d
-  model_hash: fc558d72f7ddac7a
+  config_hash: 1affe0ef810253cc
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -537,7 +537,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1175571
+  bytes: 1174203
 - bag: vdt_8g_70ms_lab
   test: vdt_8g_70ms
   rig: vdt
@@ -548,8 +548,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 61914aa6af0a6cea
-  model_hash: fc558d72f7ddac7a
+  config_hash: 49945385fac809d0
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -577,7 +577,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1422190
+  bytes: 1411621
 - bag: vdt_8g_100ms_lab
   test: vdt_8g_100ms
   rig: vdt
@@ -588,8 +588,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: f6f3dfb0c9fae7fe
-  model_hash: fc558d72f7ddac7a
+  config_hash: 33c7e2bc225e90e6
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -617,7 +617,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1732274
+  bytes: 1726817
 - bag: vdt_10g_40ms_lab
   test: vdt_10g_40ms
   rig: vdt
@@ -628,8 +628,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: f127083b79a31783
-  model_hash: fc558d72f7ddac7a
+  config_hash: 5444afba033798c1
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -657,7 +657,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1182580
+  bytes: 1179957
 - bag: vdt_10g_70ms_lab
   test: vdt_10g_70ms
   rig: vdt
@@ -668,8 +668,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: dfab8e2eac60378c
-  model_hash: fc558d72f7ddac7a
+  config_hash: 6fac5c76e5f90c98
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -697,7 +697,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1439108
+  bytes: 1429983
 - bag: vdt_10g_100ms_lab
   test: vdt_10g_100ms
   rig: vdt
@@ -708,8 +708,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: bc60d63777472efc
-  model_hash: fc558d72f7ddac7a
+  config_hash: 3f684dc3e31a3f8e
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -737,7 +737,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1742582
+  bytes: 1732744
 - bag: drop_trapezoid_a_lab
   test: drop_trapezoid_a
   rig: drop_tower
@@ -750,8 +750,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 97933268742e241e
-  model_hash: fc558d72f7ddac7a
+  config_hash: 03d73eea38b6690c
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -779,7 +779,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1177418
+  bytes: 1176115
 - bag: drop_trapezoid_b_lab
   test: drop_trapezoid_b
   rig: drop_tower
@@ -792,8 +792,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 8e9e1a5dd9773224
-  model_hash: fc558d72f7ddac7a
+  config_hash: 98860b4bfdcdbf15
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -821,7 +821,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1198540
+  bytes: 1193575
 - bag: drop_halfsine_orion_lab
   test: drop_halfsine_orion
   rig: drop_tower
@@ -832,8 +832,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: f13b6b6c9d1d17b9
-  model_hash: fc558d72f7ddac7a
+  config_hash: 511037d73741d0a8
+  model_hash: b632bf0b17d02b82
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -861,4 +861,4 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1184822
+  bytes: 1181912
