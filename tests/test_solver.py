@@ -311,9 +311,9 @@ def test_model_file_validation(tmp_path):
     with pytest.raises(UnknownNameError, match="neck_tip"):
         load_model(bad)
     bad2 = tmp_path / "range.yaml"
-    bad2.write_text(text.replace("stiffness_scale: {value: 1.0, unit: '1', range: [0.2, 5.0], calibration: true",
-                                 "stiffness_scale: {value: 9.0, unit: '1', range: [0.2, 5.0], calibration: true", 1))
-    with pytest.raises(ConfigError, match="oc_joint.stiffness_scale"):
+    bad2.write_text(text.replace("    puck_stiffness_scale: {value: 1.0, unit: '1', range: [0.2, 5.0]",
+                                 "    puck_stiffness_scale: {value: 9.0, unit: '1', range: [0.2, 5.0]", 1))
+    with pytest.raises(ConfigError, match="neck.puck_stiffness_scale"):
         load_model(bad2)
     bad3 = tmp_path / "param.yaml"
     bad3.write_text(text.replace("    pin_damping: {value: 200.0", "    pin_dumping: {value: 200.0", 1))
