@@ -292,8 +292,8 @@ def main():
             f"/tmp/solver_base --model /tmp/thor50m_base.yaml --runs {args.runs} --rounds {args.rounds}"
             f"{' --skip-batch' if args.skip_batch else ''}{' --families' if args.families else ''} --write` — {time.strftime('%Y-%m-%d %H:%M')} on "
             f"{platform.node()} ({os.cpu_count()} cores, {platform.processor() or platform.machine()}); old = "
-            f"{old_rev}{' with ' + old_dirty.splitlines()[-1] if old_dirty else ''} (worktree), new = {new_rev} and "
-            f"the working tree; both on the same model file; load average (1 / 5 min) {load0[0]:.1f} / "
+            f"worktree of {old_rev}{' with local edits (' + old_dirty.splitlines()[-1].strip() + ')' if old_dirty else ''}, "
+            f"new = this tree (HEAD {new_rev}); both on the same model file; load average (1 / 5 min) {load0[0]:.1f} / "
             f"{load0[1]:.1f} at the start, {load[0]:.1f} / {load[1]:.1f} at the end (shared machine: "
             f"the ratios were measured side by side, absolute times depend on the load).\n\n"
             f"| measure | result | ratio | target |\n|---|---|---|---|\n")

@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "cfbbe36bb338ff29"
+SOURCES_STAMP = "6eb3c39b340c1723"
 
 import numpy as np
 from numba import njit
@@ -42,6 +42,44 @@ def _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status, anc
     return ok
 
 
+@njit(cache=True, _nrt=False)
+def _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, anchor=None,
+                 k_anchor=0.0):
+    """Central-difference Jacobian of the residual of ``dofs`` (:func:`_residual`) into ``jac``."""
+    n = dofs.shape[0]
+    for j in range(n):
+        b, c = dofs[j, 0], dofs[j, 1]
+        h = 1e-7 if c < 2 else 1e-6
+        q0 = q[b, c]
+        q[b, c] = q0 + h
+        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r2, energy, status, anchor,
+                  k_anchor)
+        q[b, c] = q0 - h
+        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, jac[:, j], energy, status,
+                  anchor, k_anchor)
+        q[b, c] = q0
+        for i in range(n):
+            jac[i, j] = (r2[i] - jac[i, j]) / (2 * h)
+
+
+@njit(cache=True)
+def _newton_step(jac, r, dofs, damp):
+    """Newton (Levenberg-Marquardt damped by ``damp`` x the largest diagonal) step for the
+    residual r with Jacobian jac, and the factor that shortens it to at most 5 mm / 0.03 rad."""
+    n = dofs.shape[0]
+    a = -jac.copy()
+    lam = damp * np.max(np.abs(np.diag(a))) + 1e-12
+    for i in range(n):
+        a[i, i] += lam
+    dx = np.linalg.solve(a, r)
+    step = 1.0
+    for j in range(n):
+        lim = 0.005 if dofs[j, 1] < 2 else 0.03
+        if abs(dx[j]) * step > lim:
+            step = lim / abs(dx[j])
+    return dx, step
+
+
 @njit(cache=True)
 def _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out, anchor,
                     k_anchor):
@@ -58,31 +96,11 @@ def _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_
     it = 0
     while it < max_iter and res > tol:
         it += 1
-        for j in range(n):
-            b, c = dofs[j, 0], dofs[j, 1]
-            h = 1e-7 if c < 2 else 1e-6
-            q0 = q[b, c]
-            q[b, c] = q0 + h
-            _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r2, energy, status, anchor,
-                      k_anchor)
-            q[b, c] = q0 - h
-            _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, jac[:, j], energy, status,
-                      anchor, k_anchor)
-            q[b, c] = q0
-            for i in range(n):
-                jac[i, j] = (r2[i] - jac[i, j]) / (2 * h)
+        _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, anchor,
+                     k_anchor)
         # Newton step, uniformly shortened to at most 5 mm / 0.03 rad (contacts that are still
         # open give the linearisation no stiffness), then backtracking on the 2-norm
-        a = -jac.copy()
-        lam = 1e-9 * np.max(np.abs(np.diag(a))) + 1e-12
-        for i in range(n):
-            a[i, i] += lam
-        dx = np.linalg.solve(a, r)
-        step = 1.0
-        for j in range(n):
-            lim = 0.005 if dofs[j, 1] < 2 else 0.03
-            if abs(dx[j]) * step > lim:
-                step = lim / abs(dx[j])
+        dx, step = _newton_step(jac, r, dofs, 1e-9)
         q_save = q.copy()
         accepted = False
         res2 = res
@@ -136,23 +154,6 @@ def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out
     return total, res
 
 
-@njit(cache=True, _nrt=False)
-def _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status):
-    """Central-difference Jacobian of the net force of ``dofs`` (no anchor springs)."""
-    n = dofs.shape[0]
-    for j in range(n):
-        b, c = dofs[j, 0], dofs[j, 1]
-        h = 1e-7 if c < 2 else 1e-6
-        q0 = q[b, c]
-        q[b, c] = q0 + h
-        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r2, energy, status)
-        q[b, c] = q0 - h
-        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, jac[:, j], energy, status)
-        q[b, c] = q0
-        for i in range(n):
-            jac[i, j] = (r2[i] - jac[i, j]) / (2 * h)
-
-
 @njit(cache=True, nogil=True)
 def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac):
     """Solve the net force of the free DOFs ``dofs`` to zero from a start close to the solution
@@ -182,16 +183,7 @@ def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac):
     damp = 1e-9
     while it < max_iter and res > tol:
         it += 1
-        a = -jw
-        lam = damp * np.max(np.abs(np.diag(a))) + 1e-12
-        for i in range(n):
-            a[i, i] += lam
-        dx = np.linalg.solve(a, r)
-        step = 1.0
-        for j in range(n):
-            lim = 0.005 if dofs[j, 1] < 2 else 0.03
-            if abs(dx[j]) * step > lim:
-                step = lim / abs(dx[j])
+        dx, step = _newton_step(jw, r, dofs, damp)
         q_save[:, :] = q
         accepted = False
         for _ in range(12):
