@@ -290,7 +290,7 @@ def main():
     niced = "nice " if os.nice(0) > 0 else ""
     head = (f"## Solver (issues 7, 16)\n\n`{niced}.venv/bin/python tests/benchmarks/bench_solver.py --baseline "
             f"/tmp/solver_base --model /tmp/thor50m_base.yaml --runs {args.runs} --rounds {args.rounds}"
-            f"{' --skip-batch' if args.skip_batch else ''}{' --families' if args.families else ''} --write` — {time.strftime('%Y-%m-%d %H:%M')} on "
+            f"{' --skip-batch' if args.skip_batch else ''}{' --families' if args.families else ''}{' --write' if args.write else ''}` — {time.strftime('%Y-%m-%d %H:%M')} on "
             f"{platform.node()} ({os.cpu_count()} cores, {platform.processor() or platform.machine()}); old = "
             f"worktree of {old_rev}{' with local edits (' + old_dirty.splitlines()[-1].strip() + ')' if old_dirty else ''}, "
             f"new = this tree (HEAD {new_rev}); both on the same model file; load average (1 / 5 min) {load0[0]:.1f} / "
