@@ -92,10 +92,10 @@ node_rc() {  # exit status of a node that has ended (a forked one: as its launch
   return 1
 }
 
-stop_nodes() {  # signal every node still running; KILL what is left after 5 s
+stop_nodes() {  # signal every node still running; KILL what is left after 4 s (all gone within 5 s)
   local sig="$1" t=0
   for n in "${!PID[@]}"; do kill -"$sig" "${PID[$n]}" 2>/dev/null; done
-  while (( t < 50 )); do
+  while (( t < 40 )); do
     local alive=0
     for n in "${!PID[@]}"; do kill -0 "${PID[$n]}" 2>/dev/null && alive=1; done
     (( alive )) || break
@@ -104,7 +104,8 @@ stop_nodes() {  # signal every node still running; KILL what is left after 5 s
   for n in "${!PID[@]}"; do kill -KILL "${PID[$n]}" 2>/dev/null; done
   [[ -n "$LAUNCHER" ]] && kill -KILL "$LAUNCHER" 2>/dev/null
   wait 2>/dev/null
-  "$PY" -P -m thor_twin.pipeline_cli cleanup "$BAG" 2>/dev/null
+  # what a killed recorder left: its hidden partial folder (pipeline_cli cleanup does the same)
+  rm -rf -- "${BAG%/*}/.${BAG##*/}.partial-"* 2>/dev/null
 }
 
 interrupted() {

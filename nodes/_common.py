@@ -42,6 +42,7 @@ CHECK_PERIOD_S = 0.01
 # up to its compile_timeout_s, and takes it for stuck once no heartbeat came for HEARTBEAT_LAPSE_S.
 HEARTBEAT_S = 1.0
 HEARTBEAT_LAPSE_S = 15.0
+BLOCKED_GAP_S = 1.0  # a gap between two start checks this long: the checker itself was blocked
 
 
 def message_class(msgtype: str):
@@ -134,6 +135,8 @@ class LabNode(Node):
         self.end_wall: float | None = None
         self.started_wall = time.monotonic()
         self.running_wall: float | None = None  # when the test started (status running)
+        self._last_start_check: float | None = None
+        self._blocked_s = 0.0
         self._announced = False
         self.busy = False  # inside starting(): long work in a callback
         self.stop_signal: int | None = None  # set by the signal handler of run()
@@ -357,6 +360,12 @@ class LabNode(Node):
         (heartbeats) is waited for up to ``compile_timeout_s``, and is taken for stuck as soon as
         its heartbeats stop for HEARTBEAT_LAPSE_S."""
         now = time.monotonic()
+        # time this node itself could not check (its executor blocked in a long callback, e.g.
+        # another node of the same process loading kernels) is not the others' delay
+        last, self._last_start_check = self._last_start_check, now
+        if last is not None and now - last > BLOCKED_GAP_S:
+            self._blocked_s += now - last
+            return  # let what queued up meanwhile (ready docs, heartbeats) be read first
         wanted = self.status.get("nodes") or self.wait_for
         missing = [n for n in wanted if not self.is_ready(n)]
         busy = {n: self.heartbeats[n] for n in missing if n in self.heartbeats}
@@ -365,7 +374,7 @@ class LabNode(Node):
             raise TransportError(f"{self.get_name()}: {what} not reached: "
                                  + ", ".join(f"{n} stopped answering {now - busy[n]['received']:.0f} s ago while "
                                              f"{busy[n].get('what', 'starting')}" for n in lapsed))
-        waited = now - max(self.started_wall, self.running_wall or 0.0)
+        waited = now - max(self.started_wall, self.running_wall or 0.0) - self._blocked_s
         silent = [n for n in missing if n not in busy]
         limit = self.start_timeout_s if silent or not busy else max(self.start_timeout_s, self.compile_timeout_s)
         if waited > limit:
