@@ -1,5 +1,8 @@
 """Issue 16: simulate_batch (variants in lockstep) equals single runs, simulate_many uses it for
-variants of one test, channels= selections, warm-started seating solves, lazy geometry."""
+variants of one test, channels= selections, warm-started seating solves, lazy geometry.
+
+The tests that run the batch kernel are marked slow: on a cold numba cache its compile took 78 s
+and the chord solve's 16 s (2026-12-17, load 6-9); from the cache the file takes about 30 s."""
 import pickle
 
 import numpy as np
@@ -23,6 +26,7 @@ def assert_same(a, b):
     assert a.energy_balance_error == b.energy_balance_error
 
 
+@pytest.mark.slow
 def test_batch_equals_single_runs_across_params_effects_and_structures():
     # the 1-D cushion changes the curve tables' shapes: that variant runs in its own group
     params = [{"pelvis_flesh.qs_scale": 0.8}, None, {"neck.puck_stiffness_scale": 1.3,
@@ -38,6 +42,7 @@ def test_batch_equals_single_runs_across_params_effects_and_structures():
         assert_same(r, simulate("vdt_10g_40ms", params=p, duration=DUR))
 
 
+@pytest.mark.slow
 def test_batch_lab_runs_equal_single_lab_runs():
     batch = simulate_batch("hia_8g_40ms", seeds=[3, 4], lab=True, duration=DUR)
     for seed, r in zip((3, 4), batch):
@@ -47,6 +52,7 @@ def test_batch_lab_runs_equal_single_lab_runs():
             assert np.array_equal(r.truth[k], single.truth[k])
 
 
+@pytest.mark.slow
 def test_simulate_many_of_one_test_goes_through_the_batch_and_equals_serial(monkeypatch):
     from thor_twin.solver import batch as batch_mod
 
@@ -98,6 +104,7 @@ def test_channels_selection_equals_the_full_run():
         simulate("vdt_10g_40ms", duration=DUR, channels=[])
 
 
+@pytest.mark.slow
 def test_warm_started_seating_is_an_equilibrium_near_the_cold_one():
     p = {"pelvis_flesh.qs_scale": 1.15, "oc_joint.stiffness_scale": 0.9}
     cold = SolverSession("vdt_10g_40ms", params=p)
