@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import ConfigError, SimulationError
 from ..progress import progress
 from .candidates import EFFECT_NAMES, EFFECT_PARTS, catalog
 
@@ -119,7 +119,11 @@ def draw_visible(effect: str, seed: int, pulses, metric: str = "iso18571",
     sig = 0.0
     for k in range(MAX_DRAWS):
         params = draw_params(effect, int(seed) + k * REDRAW_STRIDE)
-        sig = signature_gap(effect, params, pulses, metric) if min_gap > 0 else math.nan
+        try:
+            sig = signature_gap(effect, params, pulses, metric) if min_gap > 0 else math.nan
+        except SimulationError:  # a draw at which the twin diverges makes no lab series: redraw
+            sig = -math.inf
+            continue
         if not min_gap > 0 or sig >= min_gap:
             return params, k + 1, sig
     raise ConfigError(f"self-check: {MAX_DRAWS} draws of {effect} from seed {seed} all have a signature "
@@ -207,7 +211,11 @@ def make_perturbation_case(seed: int, cal_pulses=CALIBRATION_PULSES, val_pulses=
     sig = 0.0
     for k in range(MAX_DRAWS):
         name, value = draw_perturbation(seed, k)
-        sig = change_signature_gap({"params": {name: value}}, pulses, metric) if min_signature_gap > 0 else math.nan
+        try:
+            sig = change_signature_gap({"params": {name: value}}, pulses, metric) if min_signature_gap > 0 else math.nan
+        except SimulationError:  # the twin diverges at this draw: redraw
+            sig = -math.inf
+            continue
         if not min_signature_gap > 0 or sig >= min_signature_gap:
             cal, val = lab_series({"params": {name: value}}, seed, cal_pulses, val_pulses)
             return cal, val, f"model:{name}", {name: value}, k + 1, sig
