@@ -125,6 +125,20 @@ def _steps():
     steps.append((f"solver, lab configuration ({first})", simulate(first, "lab", lab=True, seed=1)))
     steps.append((f"solver, cushioned seat ({first})", simulate(first, "cushion", effects=["seat_cushion"])))
 
+    def variants():
+        # the command line's campaigns (calibrate, sensitivity, diagnose) run parameter variants
+        # of one test through simulate_many -> simulate_batch (the lockstep batch kernel), and
+        # warm-started seating solves through the chord iteration
+        from .solver import simulate_batch
+        from .solver.effects import calibration_parameters
+
+        name, spec = next(iter(calibration_parameters().items()))
+        values = [spec.nominal, spec.nominal + 0.25 * (spec.hi - spec.nominal)]
+        simulate_batch(first, params=[{name: v} for v in values], duration=SHORT_S,
+                       warm_start=True, threads=1)
+
+    steps.append((f"solver, batch of parameter variants ({first})", variants))
+
     def ratings():
         from .rating import rate_tests
 
