@@ -30,7 +30,7 @@ if [[ -z "$PY" ]]; then
 fi
 
 # Everything that decides the environment's content goes into the stamp.
-want="$(cat "$ROOT/requirements.txt" "$ROOT/requirements-ros.txt" "$ROOT/requirements-test.txt" "$ROOT/constraints.txt" "$ROOT/setup.py" "$ROOT/setup.cfg" | sha256sum | cut -d' ' -f1)"
+want="$(cat "$ROOT/requirements.txt" "$ROOT/requirements-ros.txt" "$ROOT/requirements-test.txt" "$ROOT/requirements-nodeps.txt" "$ROOT/constraints.txt" "$ROOT/setup.py" "$ROOT/setup.cfg" | sha256sum | cut -d' ' -f1)"
 
 # numba keys each cached kernel on its source file's path, size and modification time: so does
 # the "kernels warm" marker (next to the cache it describes), with the environment's stamp.
@@ -74,6 +74,9 @@ log "installing pinned dependencies (first time: a few minutes)"
 "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check pip==26.3
 "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check \
   -r "$ROOT/requirements.txt" -r "$ROOT/requirements-test.txt" -c "$ROOT/constraints.txt"
+# Test-only packages whose metadata pins conflict with constraints.txt (pyisomme: numpy~=1.26) but
+# whose imports work with ours (tested): without their pins (requirements-nodeps.txt says why).
+"$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps -r "$ROOT/requirements-nodeps.txt"
 log "installing thor_twin (editable)"
 "$VENV/bin/python" -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e "$ROOT"
 "$VENV/bin/python" -c 'import rclpy, numba, rosbags, thor_twin' || { log "error: the environment does not import"; exit 3; }

@@ -298,10 +298,10 @@ def test_us_units_imported_from_isomme(tmp_path, capsys):
 # ------------------------------------------------------------------------------- pyisomme interop
 def _pyisomme():
     """pyisomme (MIT), the open ISO-MME library: test-only. Its 1.1.0 metadata pins numpy~=1.26,
-    so it is installed without its pins (.ci/run: requirements-nodeps.txt; its imports need only
+    so it is installed without its pins (launch_scripts/setup.sh: requirements-nodeps.txt; its imports need only
     the packages of requirements-test.txt)."""
     return pytest.importorskip("pyisomme", reason="pyisomme not installed: pip install --no-deps -r "
-                                                  "requirements-nodeps.txt (as .ci/run does)")
+                                                  "requirements-nodeps.txt (as launch_scripts/setup.sh does)")
 
 
 def _pyisomme_si(channel, si_unit):
