@@ -118,6 +118,9 @@ trap 'interrupted SIGINT 130' INT
 trap 'interrupted SIGTERM 143' TERM
 
 mark resolved
+# the shared-memory files of DDS processes that died (killed runs) would block this graph's
+# participants: removed first (the forking launcher does it itself, saving an interpreter)
+[[ -z "$FORK" ]] && "$PY" -P -m thor_twin_nodes.fastdds_shm
 start_node recorder -p "bag_path:=$BAG" -p "summary_path:=$LOGS/summary.txt"
 start_node rating
 start_node instrumentation

@@ -8,4 +8,16 @@ cd "$ROOT"
 export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( (RANDOM % 90) + 10 ))}"
 export AMENT_PREFIX_PATH="${THOR_TWIN_VENV:-$ROOT/.venv}${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
-exec "${THOR_TWIN_VENV:-$ROOT/.venv}/bin/python" -m pytest -q -p no:cacheprovider "$@"
+PY="${THOR_TWIN_VENV:-$ROOT/.venv}/bin/python"
+# Fast DDS shared memory of the run's own: DDS processes that earlier runs killed leave locked
+# ports in /dev/shm, and a graph that opens one hangs inside DDS, out of every Python timeout's
+# reach (a CI run waited 75 min in one). As root with mount namespaces (CI, the dev VM) the
+# suite gets an empty /dev/shm of its own; elsewhere the dead participants' files are removed.
+if [[ -z "${THOR_TWIN_PRIVATE_SHM:-}" && "$(id -u)" == 0 ]] && unshare -m --propagation private true 2>/dev/null; then
+  export THOR_TWIN_PRIVATE_SHM=1
+  exec unshare -m --propagation private bash -c \
+    'mount -t tmpfs -o mode=1777 thor_twin_shm /dev/shm || echo "[test] no private /dev/shm; using the shared one" >&2
+     exec "$@"' bash "$PY" -m pytest -q -p no:cacheprovider "$@"
+fi
+"$PY" -P -m thor_twin_nodes.fastdds_shm || true
+exec "$PY" -m pytest -q -p no:cacheprovider "$@"

@@ -21,6 +21,7 @@ import os
 import signal
 import sys
 
+from . import fastdds_shm
 from ._common import NODE_MODULES, run_child
 
 
@@ -51,6 +52,7 @@ def main(argv=None) -> int:
                for name, _ in nodes}
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, signal.SIG_IGN)
+    fastdds_shm.main([])  # dead participants' shared-memory ports would block the new graph
     pids: dict[int, str] = {}
     for name, args in nodes:
         sys.stdout.flush()

@@ -13,6 +13,7 @@ import pytest
 pytestmark = pytest.mark.ros  # rclpy / DDS
 pytest.importorskip("rclpy")
 
+from conftest import dds_domain  # noqa: E402
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension, String  # noqa: E402
 
 from thor_twin import pipeline  # noqa: E402
@@ -24,7 +25,7 @@ from thor_twin_nodes import pulse_generator, rating, recorder  # noqa: E402
 from thor_twin_nodes._common import LabNode, message_class, run_in_process  # noqa: E402
 
 os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
-DOMAIN = 100 + os.getpid() % 50  # 100-149: this file's runs
+DOMAIN = dds_domain(0)  # this file's graphs: slots 0-4 (conftest.dds_domain)
 
 
 class SolverHarness(LabNode):
@@ -145,7 +146,7 @@ def test_recorder_and_rating_write_the_bag_layout_and_results(tmp_path):
     rec = _record()
     bag = tmp_path / "runs" / "played"
     ref = bagio.write_test_bag(tmp_path / "reference", rec)
-    nodes = run_in_process([recorder.Recorder, rating.Rating, _player_factory(rec)], domain_id=DOMAIN + 50,
+    nodes = run_in_process([recorder.Recorder, rating.Rating, _player_factory(rec)], domain_id=dds_domain(1),
                            timeout_s=180, overrides={"recorder": {"bag_path": str(bag)},
                                                     "rating": {"reference": str(ref)}})
     assert all(n.exit_code == 0 for n in nodes.values()), {k: n.error for k, n in nodes.items()}
@@ -173,7 +174,7 @@ def test_lost_sample_is_named_and_leaves_no_bag(tmp_path):
     rec = _record()
     bag = tmp_path / "runs" / "lossy"
     nodes = run_in_process([recorder.Recorder, rating.Rating, _player_factory(rec, drop=("/thor/lumbar/wrench", 57))],
-                           domain_id=DOMAIN + 25, timeout_s=180, overrides={"recorder": {"bag_path": str(bag)}})
+                           domain_id=dds_domain(2), timeout_s=180, overrides={"recorder": {"bag_path": str(bag)}})
     assert isinstance(nodes["pulse_generator"].error, TransportError)  # told by the first to fail
     for name in ("rating", "recorder"):
         err = nodes[name].error
@@ -242,6 +243,7 @@ sys.exit(run(Slow, ["harness"]))
 
 
 def _slow_harness(domain, delay=0.0, freeze=False):
+    import selectors
     import subprocess
     import sys
     from pathlib import Path
@@ -250,7 +252,14 @@ def _slow_harness(domain, delay=0.0, freeze=False):
     env = {**os.environ, "ROS_DOMAIN_ID": str(domain)}
     proc = subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
-    assert proc.stdout.readline().strip() == "up", proc.stderr.read()[-2000:]  # started, however slowly
+    # started, however slowly, but bounded: a harness that never says "up" is killed, then read
+    ready = selectors.DefaultSelector()
+    ready.register(proc.stdout, selectors.EVENT_READ)
+    line = proc.stdout.readline().strip() if ready.select(timeout=120.0) else "(nothing within 120 s)"
+    if line != "up":
+        proc.kill()
+        proc.wait()
+        raise AssertionError(f"slow harness did not start: {line!r}; stderr: {proc.stderr.read()[-2000:]}")
     return proc
 
 
@@ -259,13 +268,14 @@ def test_a_node_alive_but_compiling_is_waited_for_beyond_the_start_timeout():
     """The harness (own process, up before the pulse generator starts) spends 7 s 'compiling'
     after the spec, longer than the pulse generator's start_timeout_s of 4 s: its heartbeats
     keep the test waiting, then it runs."""
-    proc = _slow_harness(DOMAIN + 10, delay=7.0)
+    proc = _slow_harness(dds_domain(3), delay=7.0)
     try:
-        nodes = run_in_process([pulse_generator.PulseGenerator], domain_id=DOMAIN + 10, timeout_s=60,
+        nodes = run_in_process([pulse_generator.PulseGenerator], domain_id=dds_domain(3), timeout_s=60,
                                overrides={"pulse_generator": {"test": "vdt_8g_40ms", "wait_for_nodes": ["harness"],
                                                               "start_timeout_s": 4.0}})
         assert nodes["pulse_generator"].exit_code == 0, nodes["pulse_generator"].error
-        assert proc.wait(timeout=30) == 0, proc.stderr.read()[-2000:]
+        rc = proc.wait(timeout=30)
+        assert rc == 0, proc.stderr.read()[-2000:]
     finally:
         proc.kill()
         proc.wait()
@@ -275,10 +285,10 @@ def test_a_node_that_stops_answering_while_compiling_is_named(monkeypatch):
     from thor_twin_nodes import _common
 
     monkeypatch.setattr(_common, "HEARTBEAT_LAPSE_S", 2.0)
-    proc = _slow_harness(DOMAIN + 11, freeze=True)
+    proc = _slow_harness(dds_domain(4), freeze=True)
     try:
         t0 = time.monotonic()
-        nodes = run_in_process([pulse_generator.PulseGenerator], domain_id=DOMAIN + 11, timeout_s=60,
+        nodes = run_in_process([pulse_generator.PulseGenerator], domain_id=dds_domain(4), timeout_s=60,
                                overrides={"pulse_generator": {"test": "vdt_8g_40ms", "wait_for_nodes": ["harness"],
                                                               "start_timeout_s": 30.0}})
         err = nodes["pulse_generator"].error

@@ -16,11 +16,12 @@ import pytest
 pytestmark = pytest.mark.ros  # rclpy / DDS
 pytest.importorskip("rclpy")
 
+from conftest import dds_domain  # noqa: E402
 from thor_twin import pipeline  # noqa: E402
 from thor_twin.io import bag as bagio  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-DOMAIN = 150 + os.getpid() % 40  # 150-189: this file's runs
+DOMAIN = dds_domain(5)  # this file's graphs: slots 5-8 (conftest.dds_domain)
 
 
 def _env(runs, domain):
