@@ -65,18 +65,21 @@ def bench_recovery(noise: bool, budget: int = 300) -> dict:
             "calibration_tests": [r.name for r in cal], "validation_tests": [r.name for r in val]}
 
 
-def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True) -> dict:
+def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True, truth_base: int | None = None) -> dict:
     """Issue 11: the 95 % intervals and identifiable flags of calibrate on the recovery case with
-    the whole lab nuisance (simulate(lab=True)), at ``truths`` hidden truths (seed 0 =
-    RECOVERY_TRUE, others drawn). Coverage = share of parameters whose interval holds the truth;
-    a parameter off by more than 5 % of its range must be flagged or covered."""
+    the whole lab nuisance (simulate(lab=True)) or the sensor noise only, at ``truths`` hidden
+    truths: seeds 0 .. truths-1 (seed 0 = RECOVERY_TRUE, others drawn), or with ``truth_base``
+    seeds truth_base+1 .. truth_base+truths, all drawn (truths no development run saw; the lab
+    noise seeds follow the truth seed). Coverage = share of parameters whose interval holds the
+    truth; a parameter off by more than 5 % of its range must be flagged or covered."""
     from thor_twin.calibration.campaign import Campaign
     from thor_twin.calibration.protocol import calibrate
     from thor_twin.calibration.recovery import hidden_truth
 
     rows, t0 = [], time.perf_counter()
     with Campaign() as campaign:
-        for k in range(truths):
+        seeds = range(truths) if truth_base is None else range(truth_base + 1, truth_base + truths + 1)
+        for k in seeds:
             true = hidden_truth(k)
             cal, val, space = recovery_case(true=true, nuisance=nuisance, noise=not nuisance, seed=k)
             t1 = time.perf_counter()
@@ -98,7 +101,8 @@ def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True) -> di
     cov = sum(r["covered"] for r in rows) / len(rows)
     ok5 = all(r["off_5pct_flagged_or_covered"] for r in rows)
     return {"rows": rows, "coverage": cov, "off_by_5pct_rule": ok5, "wall_s": time.perf_counter() - t0,
-            "truths": truths, "budget": budget, "where": where, "nuisance": nuisance}
+            "truths": truths, "truth_seeds": list(seeds), "budget": budget, "where": where, "nuisance": nuisance,
+            "synthetic": True}
 
 
 def calibrate_score(cal, space, values, campaign) -> float:
@@ -120,7 +124,8 @@ def write_intervals(r: dict) -> None:
              + ("the whole lab nuisance of `simulate(lab=True, seed)`" if r["nuisance"] else
                 "the lab's sensor noise (the recovery benchmark's)")
              + " on vdt_10g_70ms and hia_8g_70ms; CMA-ES on CORA, budget "
-             f"{r['budget']}; truth seed 0 = the recovery benchmark's values, others drawn (10-90 % of each range). "
+             f"{r['budget']}; truth seeds {', '.join(map(str, r['truth_seeds']))} (seed 0 = the recovery benchmark's "
+             "values, others drawn uniformly in 10-90 % of each range). "
              f"{len(r['rows'])} parameter cases, {r['wall_s']:.0f} s.", "",
              f"Coverage of the 95 % intervals: **{r['coverage'] * 100:.0f} %** (target >= 90 %); every parameter "
              f"off by more than 5 % of its range flagged or covered: **{'yes' if r['off_by_5pct_rule'] else 'no'}**.",
@@ -208,11 +213,22 @@ def main() -> int:
                     help="issue 11: intervals and identifiable flags at TRUTHS hidden truths, lab nuisance")
     ap.add_argument("--sensor-noise-only", action="store_true",
                     help="--intervals: the recovery benchmark's sensor noise instead of the whole lab nuisance")
+    ap.add_argument("--truth-base", type=int, default=None, metavar="B",
+                    help="--intervals: truth seeds B+1 .. B+TRUTHS (fixed before the run) instead of 0 .. TRUTHS-1")
     args = ap.parse_args()
+    if args.truth_base is not None and not args.intervals:
+        ap.error("--truth-base needs --intervals")
     if args.intervals:
-        r = bench_intervals(args.intervals, nuisance=not args.sensor_noise_only)
+        r = bench_intervals(args.intervals, nuisance=not args.sensor_noise_only, truth_base=args.truth_base)
         print(json.dumps({k: v for k, v in r.items() if k != "rows"}, indent=1))
         if args.write_docs:
+            from thor_twin.io.atomic import atomic_file
+
+            out = REPO / "docs" / "figures" / "calibration" / (
+                "intervals_sensor_noise.json" if args.sensor_noise_only else "intervals_lab_nuisance.json")
+            out.parent.mkdir(parents=True, exist_ok=True)
+            with atomic_file(out, overwrite=True) as fh:
+                fh.write(json.dumps(r, indent=1))
             write_intervals(r)
         return 0
     if not (args.recovery or args.sobol or args.posture):
