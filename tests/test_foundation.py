@@ -35,6 +35,23 @@ def test_channel_map_is_consistent():
         assert spec.parsed.filter_class == "0"  # topics carry raw values
 
 
+def test_channel_map_find_by_exact_code_then_match_key():
+    cm = load_channel_map()
+    lap = "11SEBE0000B6FO00"
+    assert cm.find(lap).code == lap  # exact code first, although B3 / B6 / B7 share a match key
+    assert cm.find("11HEAD0000HMACXA").code == "11HEAD0000THACX0"  # volunteer code, filtered
+    assert cm.find("11FEMRRI00THMOZ0") is None
+    with pytest.raises(ChannelError):
+        cm.find("bad")
+    # entries sharing a match key agree on what a lookup by key is used for (group, unit, CFC)
+    by_key = {}
+    for spec in cm:
+        by_key.setdefault(spec.parsed.match_key, []).append(spec)
+    for key, specs in by_key.items():
+        assert len({(s.group, s.unit, s.cfc) for s in specs}) == 1, key
+        assert cm.find(key[:10] + "XX" + key[12:15] + "0") is specs[0]
+
+
 def test_units_roundtrip():
     v, si = to_si([1.0, 2.0], "g")
     assert si == "m/s^2" and v[1] == pytest.approx(2 * G0)
@@ -48,6 +65,8 @@ def test_record_validation():
     rec = TestRecord("x", t)
     rec.add("11HEAD0000THACX0", np.zeros(100), "m/s^2")
     assert rec.rate_hz == pytest.approx(10_000)
+    assert rec.duration_s == pytest.approx(0.01)  # 100 samples of 0.1 ms
+    assert TestRecord("late", t + 0.25).duration_s == pytest.approx(0.01)
     with pytest.raises(InputDataError):
         rec.add("11HEAD0000THACZ0", np.zeros(99), "m/s^2")
     t2 = t.copy()

@@ -136,14 +136,19 @@ class ChannelMap:
     channels: tuple[ChannelSpec, ...]
     source: str = ""
     by_code: dict = field(default_factory=dict, compare=False, hash=False, repr=False)
+    by_match_key: dict = field(default_factory=dict, compare=False, hash=False, repr=False)
 
     def __post_init__(self):
         seen = {}
+        by_key: dict[str, ChannelSpec] = {}
         for spec in self.channels:
             if spec.code in seen:
                 raise ConfigError(f"channel map {self.source}: code {spec.code} listed twice")
             seen[spec.code] = spec
+            by_key.setdefault(spec.parsed.match_key, spec)  # the first in map order
+        # frozen dataclass: the derived indexes are set once, here
         object.__setattr__(self, "by_code", seen)
+        object.__setattr__(self, "by_match_key", by_key)
 
     def __iter__(self):
         return iter(self.channels)
@@ -159,6 +164,16 @@ class ChannelMap:
             return self.by_code[code]
         except KeyError:
             raise UnknownNameError(f"channel {code} is not in the channel map {self.source}") from None
+
+    def find(self, code: str) -> ChannelSpec | None:
+        """The entry for ``code``: the entry of that exact code, else the first in map order with
+        its ``match_key`` (a reference's HM / filtered code finds the twin's TH raw entry), or None.
+        Entries sharing a match key (the belt load cells B3 / B6 / B7) share group, unit and CFC
+        (tests/test_foundation.py checks it), so which one answers a foreign code does not matter."""
+        spec = self.by_code.get(code)
+        if spec is not None:
+            return spec
+        return self.by_match_key.get(ChannelCode.parse(code).match_key)
 
     def topics(self) -> dict[str, tuple[str, list[ChannelSpec]]]:
         """topic -> (message type, channels carried on it), in map order."""

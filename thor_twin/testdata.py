@@ -75,6 +75,11 @@ class TestRecord:
         return float((self.t[-1] - self.t[0]) / (self.t.size - 1))
 
     @property
+    def duration_s(self) -> float:
+        """The record's length in time, ``n`` samples of ``dt`` (the duration a replay runs)."""
+        return float(self.t[-1] - self.t[0]) + self.dt
+
+    @property
     def rate_hz(self) -> float:
         return 1.0 / self.dt
 
