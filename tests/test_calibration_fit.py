@@ -67,6 +67,44 @@ def test_one_parameter_cmaes():
     assert abs(r.values["k"] - 1.7) < 0.01
 
 
+def test_objective_contract():
+    """fit takes an Objective (evaluate) or a plain function, and nothing else; a CachedObjective
+    (point_key, remember) gets its parallel results back, a plain Objective needs neither."""
+    from thor_twin.calibration.objective import (CachedObjective, FunctionObjective, Objective, ObjectiveResult,
+                                                 ReplayObjective, as_objective, evaluate_points)
+
+    space = ParameterSpace([Parameter("k", 0.5, 2.0)])
+
+    class Plain:
+        def evaluate(self, values):
+            return -(values["k"] - 1.2) ** 2
+
+    class Cached(Plain):
+        def __init__(self):
+            self.remembered = []
+
+        def evaluate(self, values):
+            return ObjectiveResult(values=dict(values), total=super().evaluate(values))
+
+        def point_key(self, values):
+            return f"k={values['k']!r}"
+
+        def remember(self, result):
+            self.remembered.append(result)
+
+    assert isinstance(Plain(), Objective) and not isinstance(Plain(), CachedObjective)
+    assert isinstance(Cached(), CachedObjective)
+    assert issubclass(ReplayObjective, CachedObjective)
+    wrapped = as_objective(oscillator_fit)
+    assert isinstance(wrapped, FunctionObjective) and wrapped.evaluate(TARGET) == pytest.approx(1.0)
+    assert abs(fit(Plain(), space, budget=60, seed=1).values["k"] - 1.2) < 0.02
+    cached = Cached()
+    out = evaluate_points(cached, [{"k": 1.0}, {"k": 1.5}])
+    assert [r.total for r in out] == pytest.approx([-0.04, -0.09]) and cached.remembered == out
+    with pytest.raises(ConfigError, match="cannot maximise a int"):
+        fit(3, space, budget=60)
+
+
 CATALOG = {"neck.puck_stiffness_scale": CatalogEntry("neck.puck_stiffness_scale", "model", 1.0, 0.5, 2.0),
            "posture.head_pitch_deg": CatalogEntry("posture.head_pitch_deg", "effect", 0.0, -10, 10, "deg")}
 

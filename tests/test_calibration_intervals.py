@@ -73,7 +73,8 @@ def test_fit_intervals_reads_the_fit_history_and_flags_a_flat_parameter():
                 ch = {f"c{i}": {"score": float(1 - (x - p) ** 2 - 1e-3 * (values["a.y"] - q) ** 2),
                                 "components": {}} for i, (p, q) in enumerate(zip(pulls, loose))}
                 total = float(np.mean([c["score"] for c in ch.values()]))
-                self.memo[key] = ObjectiveResult(dict(values), total, {"t": TestScore("t", total, 1.0, ch)})
+                score = TestScore(name="t", total=total, weight=1.0, channels=ch)
+                self.memo[key] = ObjectiveResult(values=dict(values), total=total, tests={"t": score})
             return self.memo[key]
 
     obj = Obj()

@@ -178,9 +178,10 @@ def test_verdict_of_steps_totals_and_marks_a_compensation():
     before = np.array([[0.2, 0.1], [0.3, 0.2]])
     final = {"helmet_mass.mass": 1.2, "helmet_mass.cg_dx": 0.0, "helmet_mass.cg_dz": 0.0,
              "helmet_mass.inertia": 0.01, "neck.puck_stiffness_scale": 0.2}
-    s1 = _Accepted(0, {k: v for k, v in final.items() if k.startswith("helmet")}, 0.12, before * 0.6,
-                   {"mean": 0.08, "lo": 0.07, "p_improve": 1.0}, floor=0.01)
-    s2 = _Accepted(1, final, 0.10, before * 0.5, {"mean": 0.02, "lo": 0.015, "p_improve": 1.0}, floor=0.005)
+    s1 = _Accepted(ci=0, values={k: v for k, v in final.items() if k.startswith("helmet")}, gap=0.12,
+                   units=before * 0.6, improvement={"mean": 0.08, "lo": 0.07, "p_improve": 1.0}, floor=0.01)
+    s2 = _Accepted(ci=1, values=final, gap=0.10, units=before * 0.5,
+                   improvement={"mean": 0.02, "lo": 0.015, "p_improve": 1.0}, floor=0.005)
     flags = {0: ([], []), 1: (["neck.puck_stiffness_scale"], ["neck.puck_stiffness_scale"])}
     v = _verdict(cands, [s1, s2], flags, 0.2, 0.01, before, codes, 0.04, "", "helmet_mass", {}, [])
     assert v.name == "helmet_mass" and v.explained and v.kind == "effect"
@@ -190,7 +191,8 @@ def test_verdict_of_steps_totals_and_marks_a_compensation():
     assert sum(st.shrink for st in v.steps) == pytest.approx(v.shrink) == pytest.approx(0.5)
     assert v.explained_fraction == pytest.approx((0.2 - 0.10) / (0.2 - 0.04))
     # a first step that rests on a bound: the verdict names it but claims no explanation
-    v = _verdict(cands[1:], [_Accepted(0, {"neck.puck_stiffness_scale": 0.2}, 0.15, before, {}, floor=0.01)],
+    v = _verdict(cands[1:], [_Accepted(ci=0, values={"neck.puck_stiffness_scale": 0.2}, gap=0.15, units=before,
+                                       improvement={}, floor=0.01)],
                  {0: (["neck.puck_stiffness_scale"], ["neck.puck_stiffness_scale"])}, 0.2, 0.01, before, codes,
                  None, "", "x", {}, [])
     assert v.name == "calibration:neck.puck_stiffness_scale" and not v.explained and v.kind == "compensation"
@@ -201,8 +203,9 @@ def test_a_model_parameter_must_beat_the_best_effect_by_the_noise_floor():
     from thor_twin.diagnosis.result import CandidateResult
 
     def res(name, kind, gap):
-        return CandidateResult(name, kind, {}, 0.1, gap, (0.1 - gap) / 0.1, True, 0.0, 1,
-                               {"mean": 0.1 - gap, "lo": 0.1 - gap - 0.004, "p_improve": 1.0})
+        return CandidateResult(name=name, kind=kind, params={}, gap_calibration=0.1, gap_validation=gap,
+                               shrink=(0.1 - gap) / 0.1, fitted=True, screen_gap=0.0, evaluations=1,
+                               improvement={"mean": 0.1 - gap, "lo": 0.1 - gap - 0.004, "p_improve": 1.0})
 
     results = {0: res("model:oc_joint.damping", "model", 0.050), 1: res("neck_damping", "effect", 0.052)}
     assert _choose([0, 1], results, None) == 1          # within the floor (0.004): the effect

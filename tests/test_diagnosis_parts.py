@@ -79,6 +79,29 @@ def test_component_gaps_sum_to_channel_gap():
         where.component_gaps({"corridor": 1.0}, w)
 
 
+def test_metric_weights_are_the_results_own_and_rebuild_the_total():
+    """Both metrics' results state their component weights; the diagnosis takes them from
+    there (they rebuild each total, so the component gaps add up to the channel gap) and refuses
+    any other result instead of falling back to equal weights."""
+    from thor_twin.diagnosis.core import metric_weights
+    from thor_twin.rating import CORAParams, cora, iso18571
+
+    t = np.arange(1500) / 10_000.0
+    ref = np.sin(2 * np.pi * 8 * t) * np.exp(-20 * t)
+    cmp_ = 0.8 * np.sin(2 * np.pi * 8 * (t - 0.002)) * np.exp(-18 * t)
+    for res in (iso18571(t, ref, cmp_), cora(t, ref, cmp_, CORAParams(g_1=0.4, g_2=0.6, g_v=0.2))):
+        w = metric_weights(res)
+        assert list(w) == list(res.components)
+        assert np.isclose(sum(w.values()), 1.0)
+        assert np.isclose(sum(w[k] * res.components[k] for k in w), res.total, atol=1e-9)
+        gaps = where.component_gaps(res.components, w)
+        assert np.isclose(sum(gaps.values()), 1.0 - res.total, atol=1e-9)
+    with pytest.raises(ConfigError, match="no component weights for a SimpleNamespace"):
+        from types import SimpleNamespace
+
+        metric_weights(SimpleNamespace(components={"corridor": 1.0}, params=None))
+
+
 # ---------------------------------------------------------------------------- noise floor
 
 def test_pooled_std_and_floor():

@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
+import naive as R  # tests/naive.py: the plain versions of the kernels
+from thor_twin import criteria_kernels as K
 from thor_twin.errors import InputDataError, UnknownNameError
 from thor_twin.injury import (BC_FZC, BC_MYC, bric, brinkley, dri, hic, injury_summary, lower_neck_bc,
                               lumbar_load, nij)
-from thor_twin.rating import _kernels as K
-from thor_twin.rating import _reference as R
 from thor_twin.testdata import TestRecord
 from thor_twin.units import G0
 

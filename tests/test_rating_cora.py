@@ -4,10 +4,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import naive as R  # tests/naive.py: the plain versions of the kernels
 from thor_twin.errors import InputDataError, UnknownNameError
 from thor_twin.rating import CORAParams, cora
 from thor_twin.rating import _kernels as K
-from thor_twin.rating import _reference as R
 from thor_twin.rating.cora import evaluation_interval
 
 DT = 1e-4

@@ -7,9 +7,9 @@ import warnings
 import numpy as np
 import pytest
 
+import naive as R  # tests/naive.py: the plain versions of the kernels
 from thor_twin.errors import InputDataError, SampleRateError
 from thor_twin.rating import _kernels as K
-from thor_twin.rating import _reference as R
 from thor_twin.rating import iso18571
 
 DT = 1e-4

@@ -4,12 +4,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import naive as R  # tests/naive.py: the plain versions of the kernels
 from thor_twin.channels import load_channel_map
 from thor_twin.errors import ChannelError, InputDataError, SampleRateError, UnitError, UnknownNameError
 from thor_twin.rating import (biofidelity, characteristic_corridor, iso18571, rate_tests, study_weights,
                               weighted_total)
 from thor_twin.rating import _kernels as K
-from thor_twin.rating import _reference as R
 from thor_twin.signals import cfc_filter
 from thor_twin.testdata import TestRecord
 
@@ -148,7 +148,8 @@ def test_biofidelity_five_points_inside_double_width():
     t = np.linspace(0, 1, 101)
     cor_lo, cor_hi = -np.ones_like(t), np.ones_like(t)
     from thor_twin.rating.corridors import Corridor
-    cor = Corridor(t, cor_lo, cor_hi, np.zeros_like(t), t, np.zeros_like(t), t * 0, t * 0)
+    cor = Corridor(t=t, lower=cor_lo, upper=cor_hi, average=np.zeros_like(t), t_mean=t, y_mean=np.zeros_like(t),
+                   sd_t=t * 0, sd_y=t * 0)
     ten = biofidelity({"a": cor}, {"a": (t, 0.9 * np.ones_like(t))})
     five = biofidelity({"a": cor}, {"a": (t, 1.5 * np.ones_like(t))})
     zero = biofidelity({"a": cor}, {"a": (t, 2.5 * np.ones_like(t))})

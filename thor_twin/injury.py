@@ -13,8 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from . import criteria_kernels as K
 from .errors import ChannelError, InputDataError, UnknownNameError
-from .rating import _kernels as K
 from .signals.checks import finite_1d
 from .testdata import check_uniform
 from .units import from_si
@@ -117,7 +117,7 @@ def _dummy(dummy: str) -> str:
 
 # --------------------------------------------------------------------------- HIC
 
-@dataclass
+@dataclass(kw_only=True)
 class HICResult:
     value: float
     t1: float
@@ -145,7 +145,7 @@ def hic(t, a_resultant_g, window: float = 0.015) -> HICResult:
     value, i1, i2 = K.hic_search(t, a, float(window))
     if value < 0:
         value, i1, i2 = 0.0, 0, 1
-    return HICResult(float(value), float(t[i1]), float(t[i2]), float(window))
+    return HICResult(value=float(value), t1=float(t[i1]), t2=float(t[i2]), window=float(window))
 
 
 # --------------------------------------------------------------------------- SDOF models
@@ -179,7 +179,7 @@ def dynamic_response(t, a_g, omega: float, zeta: float, name: str = "dynamic res
     return omega * omega * K.sdof_response(a, phi, g0, g1)
 
 
-@dataclass
+@dataclass(kw_only=True)
 class DRIResult:
     value: float         # max DR (compression), g
     t_peak: float
@@ -193,10 +193,11 @@ def dri(t, a_g, omega: float = DRI_OMEGA, zeta: float = DRI_ZETA) -> DRIResult:
     """Dynamic response index of the spinal SDOF model (omega_n 52.9 rad/s, zeta 0.224)."""
     dr = dynamic_response(t, a_g, omega, zeta, "DRI")
     i = int(np.argmax(dr))
-    return DRIResult(float(dr[i]), float(np.asarray(t)[i]), float(dr.min()), dr, omega, zeta)
+    return DRIResult(value=float(dr[i]), t_peak=float(np.asarray(t)[i]), min_value=float(dr.min()), response=dr,
+                     omega=omega, zeta=zeta)
 
 
-@dataclass
+@dataclass(kw_only=True)
 class BrinkleyResult:
     beta: float
     t_peak: float
@@ -239,12 +240,13 @@ def brinkley(t, ax, ay, az, axes: dict | None = None, limits: dict | str = "low"
         raise InputDataError("Brinkley: no axis given")
     beta = np.sqrt(beta2)
     i = int(np.argmax(beta))
-    return BrinkleyResult(float(beta[i]), float(t[i]), beta, responses, peaks, dict(lim), level)
+    return BrinkleyResult(beta=float(beta[i]), t_peak=float(t[i]), beta_series=beta, responses=responses,
+                          peaks=peaks, limits=dict(lim), level=level)
 
 
 # --------------------------------------------------------------------------- neck / lumbar
 
-@dataclass
+@dataclass(kw_only=True)
 class PeakResult:
     """A criterion that is the peak of a time series."""
 
@@ -266,7 +268,7 @@ class PeakResult:
 def _peak(series, t, limit, detail=None):
     i = int(np.argmax(series))
     tp = float(np.asarray(t)[i]) if t is not None else None
-    return PeakResult(float(series[i]), tp, float(limit), series, detail or {})
+    return PeakResult(value=float(series[i]), t_peak=tp, limit=float(limit), series=series, detail=detail or {})
 
 
 def lower_neck_bc(fz, my, t=None, fzc: float = BC_FZC, myc: float = BC_MYC) -> PeakResult:
@@ -291,7 +293,7 @@ def lumbar_load(fz, t=None, limit: float = LUMBAR_LIMIT) -> PeakResult:
     return _peak(np.maximum(-fz, 0.0), t, limit, {"source": "14 CFR 25.562(c)(7): 1500 lbf"})
 
 
-@dataclass
+@dataclass(kw_only=True)
 class NijResult:
     value: float
     mode: str            # NTE, NTF, NCE or NCF
@@ -339,11 +341,12 @@ def nij(fz, my, dummy: str = "THOR", t=None, fx=None, intercepts: str | tuple | 
     i = int(np.argmax(n))
     mode = ("NT" if tension[i] else "NC") + ("F" if flexion[i] else "E")
     tp = float(np.asarray(t)[i]) if t is not None else None
-    return NijResult(float(n[i]), mode, tp, modes, n, values, d, key,
-                     f"{source}; lever arm: {spec['lever_arm_source'] if lever_arm is None else 'user-supplied'}")
+    return NijResult(value=float(n[i]), mode=mode, t_peak=tp, modes=modes, series=n, intercepts=values,
+                     lever_arm=d, dummy=key,
+                     source=f"{source}; lever arm: {spec['lever_arm_source'] if lever_arm is None else 'user-supplied'}")
 
 
-@dataclass
+@dataclass(kw_only=True)
 class BrICResult:
     value: float
     peaks: dict          # axis -> max |omega| (rad/s)
@@ -368,7 +371,7 @@ def bric(wx=None, wy=None, wz=None, dummy: str = "THOR", critical: str | tuple |
         total += (peak / wc) ** 2
     if not peaks:
         raise InputDataError("BrIC: no angular velocity given")
-    return BrICResult(math.sqrt(total), peaks, values, source)
+    return BrICResult(value=math.sqrt(total), peaks=peaks, critical=values, source=source)
 
 
 # --------------------------------------------------------------------------- summary

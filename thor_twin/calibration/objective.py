@@ -15,15 +15,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
 from ..errors import ConfigError, InputDataError, UnknownNameError
+from ..metrics import check_metric
 from .campaign import Campaign, canonical_json, config_hash, record_digest
 from .space import (ParameterSpace, apply_test_changes, merge_effects, solver_catalog,
                     split_values)
 
-METRICS = ("iso18571", "cora")
 OPTIMIZERS = ("cmaes", "de")
 # Codes that carry the rig input rather than the dummy's response (never rated).
 _INPUT_REGIONS = ("SLED",)  # main locations
@@ -34,7 +35,7 @@ _MEASURED_GROUPS = ("daq", "kinematics")
 # Results
 
 
-@dataclass
+@dataclass(kw_only=True)
 class TestScore:
     """The rating of one replayed test: total, weight, and per channel score and components."""
 
@@ -49,7 +50,7 @@ class TestScore:
         return {"name": self.name, "total": self.total, "weight": self.weight, "channels": self.channels}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class ObjectiveResult:
     """One evaluation: the values, the weighted total over the tests, and the per-test scores."""
 
@@ -70,13 +71,59 @@ class ObjectiveResult:
                 "tests": {n: ts.to_json() for n, ts in self.tests.items()}}
 
 
+# ---------------------------------------------------------------------------------------------
+# The contract of what fit maximises
+
+@runtime_checkable
+class Objective(Protocol):
+    """What :func:`fit` and :func:`evaluate_points` maximise: ``evaluate(values)`` gives an
+    :class:`ObjectiveResult` (its ``total`` is maximised) or a float. It must pickle when a
+    campaign runs it in worker processes. A plain function of a values dict is wrapped in
+    :class:`FunctionObjective`."""
+
+    def evaluate(self, values: dict[str, float]) -> ObjectiveResult | float: ...
+
+
+@runtime_checkable
+class CachedObjective(Objective, Protocol):
+    """An :class:`Objective` whose evaluations can be cached: ``point_key(values)`` is the
+    on-disk cache key of one evaluation (a campaign with a cache looks it up before running
+    it), and ``remember(result)`` takes back the results that worker processes computed (the
+    in-process memo). :class:`ReplayObjective` is one."""
+
+    def point_key(self, values: dict[str, float]) -> str: ...
+
+    def remember(self, result: ObjectiveResult) -> None: ...
+
+
+class FunctionObjective:
+    """A plain function of a ``{name: value}`` dict as an :class:`Objective` (no cache key)."""
+
+    def __init__(self, function):
+        self.function = function
+
+    def evaluate(self, values: dict[str, float]) -> float:
+        return float(self.function(values))
+
+
+def as_objective(objective) -> Objective:
+    """``objective`` as an :class:`Objective`: itself when it is one, a plain function wrapped;
+    anything else is a ConfigError."""
+    if isinstance(objective, Objective):
+        return objective
+    if callable(objective):
+        return FunctionObjective(objective)
+    raise ConfigError(f"cannot maximise a {type(objective).__name__}: give an Objective (with "
+                      "evaluate(values)) or a function of a values dict")
+
+
 def _summarise(name: str, rating, weight: float) -> TestScore:
     channels = {}
     for code, cr in rating.channels.items():
         comps = getattr(cr, "components", None) or {}
         channels[code] = {"score": float(cr.score),
                           "components": {k: float(v) for k, v in dict(comps).items()}}
-    return TestScore(name, float(rating.total), float(weight), channels)
+    return TestScore(name=name, total=float(rating.total), weight=float(weight), channels=channels)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -158,8 +205,7 @@ class ReplayObjective:
         records = list(records)
         if not records:
             raise ConfigError("no tests to replay: give at least one recorded test")
-        if metric not in METRICS:
-            raise UnknownNameError(f"unknown metric {metric!r} (known: {', '.join(METRICS)})")
+        check_metric(metric)
         names = [r.name for r in records]
         dup = sorted({n for n in names if names.count(n) > 1})
         if dup:
@@ -276,7 +322,7 @@ class ReplayObjective:
             tests[record.name] = _summarise(record.name, rating, self.test_weights[record.name])
         wsum = sum(ts.weight for ts in tests.values())
         total = sum(ts.weight * ts.total for ts in tests.values()) / wsum
-        result = ObjectiveResult(values, float(total), tests)
+        result = ObjectiveResult(values=values, total=float(total), tests=tests)
         self._memo[key] = result
         return result
 
@@ -301,12 +347,9 @@ def _clean(values: dict) -> dict:
 # Evaluation through a campaign
 
 
-def _evaluate_job(objective, values: dict):
-    """Campaign job: one objective evaluation (an ObjectiveResult, or a float for a plain
-    function)."""
-    if hasattr(objective, "evaluate"):
-        return objective.evaluate(values)
-    return float(objective(values))
+def _evaluate_job(objective: Objective, values: dict):
+    """Campaign job: one objective evaluation (an ObjectiveResult or a float)."""
+    return objective.evaluate(values)
 
 
 def _score(result) -> float:
@@ -316,15 +359,18 @@ def _score(result) -> float:
 
 def evaluate_points(objective, points: list[dict], campaign: Campaign | None = None,
                     desc: str = "evaluate") -> list:
-    """Evaluate many points (in parallel through ``campaign``; cached by ``point_key`` when the
-    objective has one and the campaign a cache). Returns ObjectiveResults or floats."""
+    """Evaluate many points of an :class:`Objective` (or a plain function) in parallel through
+    ``campaign``; a :class:`CachedObjective` is cached by its ``point_key`` when the campaign has
+    a cache, and remembers the results. Returns ObjectiveResults or floats."""
+    objective = as_objective(objective)
     points = [_clean(p) for p in points]
+    cached = isinstance(objective, CachedObjective)
     if campaign is None:
         results = [_evaluate_job(objective, p) for p in points]
     else:
-        keys = [objective.point_key(p) for p in points] if hasattr(objective, "point_key") else None
+        keys = [objective.point_key(p) for p in points] if cached else None
         results = campaign.map(_evaluate_job, points, context=objective, keys=keys, desc=desc)
-    if hasattr(objective, "remember"):
+    if cached:
         for r in results:
             if isinstance(r, ObjectiveResult):
                 objective.remember(r)
@@ -335,7 +381,7 @@ def evaluate_points(objective, points: list[dict], campaign: Campaign | None = N
 # fit
 
 
-@dataclass
+@dataclass(kw_only=True)
 class FitResult:
     """Best point found, its score, and every evaluation in order (for convergence plots)."""
 
@@ -378,7 +424,8 @@ def population_size(optimizer: str, n: int, popsize: int | None = None) -> int:
 def fit(objective, space: ParameterSpace, optimizer: str = "cmaes", budget: int = 100,
         seed: int = 0, x0: dict | None = None, campaign: Campaign | None = None,
         sigma0: float = 0.25, popsize: int | None = None, desc: str = "fit") -> FitResult:
-    """Maximise ``objective`` (ReplayObjective or function of a values dict) over ``space``.
+    """Maximise ``objective`` (an :class:`Objective`, e.g. a ReplayObjective, or a function of a
+    values dict) over ``space``.
 
     ``budget`` counts objective evaluations, the start point ``x0`` (default: nominal values)
     included; the optimizer never exceeds it. CMA-ES (``cma``) runs in the unit cube with
@@ -403,6 +450,7 @@ def fit(objective, space: ParameterSpace, optimizer: str = "cmaes", budget: int 
         raise ConfigError(f"seed {seed!r} must be a whole number >= 0")
     start = space.nominal() if x0 is None else {**space.nominal(), **_clean(x0)}
     space.check(start)
+    objective = as_objective(objective)
 
     history: list[dict] = []
     results: list = []
@@ -425,9 +473,9 @@ def fit(objective, space: ParameterSpace, optimizer: str = "cmaes", budget: int 
         stop = _fit_de(run, space, budget, seed, popsize, history)
     best_i = int(np.argmax([h["score"] for h in history]))
     best = results[best_i]
-    return FitResult(optimizer, dict(history[best_i]["values"]), history[best_i]["score"],
-                     start, history[0]["score"], len(history), history, seed, stop,
-                     best if isinstance(best, ObjectiveResult) else None)
+    return FitResult(optimizer=optimizer, values=dict(history[best_i]["values"]), score=history[best_i]["score"],
+                     x0=start, score_x0=history[0]["score"], evaluations=len(history), history=history,
+                     seed=seed, stop=stop, best=best if isinstance(best, ObjectiveResult) else None)
 
 
 def _fit_cmaes(run, space, budget, seed, start, sigma0, popsize, history) -> str:

@@ -43,7 +43,7 @@ class Stage:
     popsize: int | None = None
 
 
-@dataclass
+@dataclass(kw_only=True)
 class StageResult:
     stage: Stage
     fit: FitResult
@@ -56,7 +56,7 @@ class StageResult:
                 "history": [{"eval": h["eval"], "score": h["score"]} for h in f.history]}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class CalibrationResult:
     metric: str
     space: ParameterSpace                # every parameter of every stage
@@ -194,7 +194,7 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
             f = fit(obj, st.space, optimizer=st.optimizer, budget=st.budget, seed=seed, x0=x0,
                     campaign=campaign, sigma0=st.sigma0, popsize=st.popsize, desc=f"calibrate {st.name}")
             current.update(f.values)
-            results.append(StageResult(st, f))
+            results.append(StageResult(stage=st, fit=f))
             try:  # a later stage's interval of a recurring parameter wins
                 uncertainty.update(fit_intervals(obj, st.space, f, seed=seed))
             except ConfigError as exc:
@@ -210,7 +210,8 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
             cache = {"dir": str(campaign.cache.root), "hits": campaign.cache.hits,
                      "corrupt_recomputed": campaign.cache.corrupt}
         notes.insert(0, INTERVAL_METHOD)
-        return CalibrationResult(metric, full, original, current, results, before, after, vb, va,
+        return CalibrationResult(metric=metric, space=full, original=original, params=current, stages=results,
+                                 before=before, after=after, validation_before=vb, validation_after=va,
                                  where=campaign.where, cache=cache, uncertainty=uncertainty,
                                  uncertainty_note="; ".join(notes))
     finally:

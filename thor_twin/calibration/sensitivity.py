@@ -219,7 +219,7 @@ def quadratic_features(u: np.ndarray) -> tuple[np.ndarray, list[str]]:
     return np.column_stack(cols), labels
 
 
-@dataclass
+@dataclass(kw_only=True)
 class ResponseSurface:
     """A full quadratic in the factors normalised to [-1, 1] over their ranges."""
 
@@ -242,7 +242,7 @@ class ResponseSurface:
             for i in range(len(names) - 1, -1, -1):
                 lab = lab.replace(f"x{i}", names[i])
             pretty.append(lab)
-        return cls(space, coef, pretty, r2)
+        return cls(space=space, coef=coef, labels=pretty, r2=r2)
 
     def predict(self, x) -> np.ndarray:
         u = 2 * (np.atleast_2d(x) - self.space.lo) / (self.space.hi - self.space.lo) - 1
@@ -254,7 +254,7 @@ class ResponseSurface:
                 "normalisation": "each factor mapped to [-1, 1] over its range"}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class SensitivityResult:
     test: str
     method: str
@@ -341,8 +341,8 @@ def run_design(model, space: ParameterSpace, method: str, n: int, seed: int = 0,
             campaign.close()
     outputs = list(model.outputs)
     y = {o: np.array([r[o] for r in rows[1:]], dtype=float) for o in outputs}
-    result = SensitivityResult(name, method, n, seed, space, outputs, x, y, nominal, rows[0],
-                               where=campaign.where)
+    result = SensitivityResult(test=name, method=method, n=n, seed=seed, space=space, outputs=outputs, x=x, y=y,
+                               baseline_values=nominal, baseline=rows[0], where=campaign.where)
     if method == "sobol":
         from SALib.analyze import sobol
 

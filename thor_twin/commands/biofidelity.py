@@ -26,8 +26,9 @@ def register(sub) -> None:
 def run(args) -> int:
     from pathlib import Path
 
-    from ..biofidelity import load_volunteers, rate_biofidelity, write_json, write_report
+    from ..biofidelity import load_volunteers, rate_biofidelity, write_json
     from ..io.atomic import check_target
+    from ..report.biofidelity_report import write_biofidelity_report
 
     # refuse existing outputs before minutes of work
     for target in (args.json, args.report):
@@ -54,5 +55,5 @@ def run(args) -> int:
     if args.json:
         print(f"json: {write_json(result, args.json, overwrite=args.overwrite)}")
     if args.report:
-        print(f"report: {write_report(result, args.report, overwrite=args.overwrite)}/index.html")
+        print(f"report: {write_biofidelity_report(result, args.report, overwrite=args.overwrite)}/index.html")
     return 0

@@ -6,6 +6,8 @@ import json
 import sys
 from pathlib import Path
 
+from ..metrics import METRICS
+
 
 def register(sub) -> None:
     _register_calibrate(sub)
@@ -38,7 +40,7 @@ def _register_calibrate(sub) -> None:
     p.add_argument("--validation", nargs="+", metavar="BAG", default=[], help="held-out tests (bags)")
     p.add_argument("--params", nargs="+", metavar="NAME[:lo:hi]",
                    help="parameters to calibrate (calibration parameters, EFFECT.PARAM, test.FIELD:lo:hi)")
-    p.add_argument("--metric", choices=("cora", "iso18571"), default="cora",
+    p.add_argument("--metric", choices=METRICS, default="cora",
                    help="rating to maximise (default cora, as the study)")
     p.add_argument("--optimizer", choices=("cmaes", "de"), default="cmaes")
     p.add_argument("--budget", type=int, default=200,

@@ -8,6 +8,8 @@ from __future__ import annotations
 import json
 import sys
 
+from ..metrics import METRICS
+
 
 def register(sub) -> None:
     _register_diagnose(sub)
@@ -31,7 +33,7 @@ def _register_diagnose(sub) -> None:
     p.add_argument("--max-steps", type=int, default=None, metavar="N",
                    help="stepwise search: add up to N candidates, each refitted jointly with those "
                         "before it, while it beats the noise floor (default 3)")
-    p.add_argument("--metric", choices=("iso18571", "cora"), default="iso18571")
+    p.add_argument("--metric", choices=METRICS, default=METRICS[0])
     p.add_argument("--channels", nargs="+", metavar="CODE", help="rate only these channels")
     p.add_argument("--json", metavar="PATH", help="write the diagnosis (or self-check) JSON here")
     p.add_argument("--report", metavar="DIR", help="write an HTML report with figures into DIR")

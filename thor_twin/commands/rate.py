@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import json
 
+from ..metrics import METRICS
+
 
 def register(sub) -> None:
     p = sub.add_parser("rate", help="rate a twin test against a reference test (ISO/TS 18571 or CORA)",
@@ -12,7 +14,7 @@ def register(sub) -> None:
                                    "of both. REFERENCE / CANDIDATE: rosbag2 bag folders or ISO-MME folders.")
     p.add_argument("reference", metavar="REFERENCE", help="reference test: bag or ISO-MME folder")
     p.add_argument("candidate", metavar="CANDIDATE", help="twin test: bag or ISO-MME folder")
-    p.add_argument("--metric", choices=("iso18571", "cora"), default="iso18571")
+    p.add_argument("--metric", choices=METRICS, default=METRICS[0])
     p.add_argument("--channels", nargs="+", metavar="CODE", help="rate only these channels")
     p.add_argument("--weights", choices=("study", "equal"), default="study",
                    help="channel weights (study: kinematic and kinetic 0.5/N each)")

@@ -4,6 +4,8 @@ from __future__ import annotations
 import json
 import sys
 
+from ..metrics import METRICS
+
 
 def register(sub) -> None:
     p = sub.add_parser("replay", help="replay the sled channel of a recorded test bag through the twin "
@@ -11,7 +13,7 @@ def register(sub) -> None:
     p.add_argument("bag", help="recorded test bag (rosbag2 directory with MCAP storage)")
     p.add_argument("--against", metavar="REFERENCE", default=None,
                    help="rate against this test bag instead of BAG's own channels")
-    p.add_argument("--metric", default="iso18571", help="iso18571 (default) or cora")
+    p.add_argument("--metric", choices=METRICS, default=METRICS[0], help="rating metric (default %(default)s)")
     p.add_argument("--json", action="store_true", help="print the evaluation as JSON")
     p.add_argument("--report", metavar="PATH", default=None, help="also write the evaluation as JSON to PATH")
     p.add_argument("--html", metavar="DIR", default=None,

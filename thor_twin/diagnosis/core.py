@@ -36,6 +36,7 @@ import numpy as np
 
 from ..channels import ChannelCode, load_channel_map
 from ..errors import ConfigError, SimulationError, UnknownNameError
+from ..metrics import check_metric
 from ..progress import progress
 from . import inputs as _inputs
 from . import noise as _noise
@@ -43,7 +44,6 @@ from . import where as _where
 from .candidates import Candidate, resolve_candidates
 from .result import Baseline, CandidateResult, ChannelGap, Diagnosis, Step, Verdict, shrink_of
 
-METRICS = ("iso18571", "cora")
 FIT_OBJECTIVES = ("proxy", "rating")
 # Screening levels along each parameter axis, in the unit cube of its declared range.
 SCREEN_LEVELS = (0.0, 0.25, 0.5, 0.75, 1.0)
@@ -106,9 +106,10 @@ class _Work:
         self.ref_dec = [np.vstack([ref[c][::DECIMATE] for c in codes]).astype(np.float64) for ref in ref_cal]
         self.den_dec = [np.maximum((r * r).sum(axis=1), 1e-300) for r in self.ref_dec]
 
-    def __call__(self, values) -> float:
-        """The signal-space fit objective on the calibration tests: minus the screening proxy
-        (what ``fit`` maximises when ``fit_on="proxy"``); -inf where the twin diverges."""
+    def evaluate(self, values) -> float:
+        """The signal-space fit objective on the calibration tests (an
+        :class:`~thor_twin.calibration.objective.Objective`): minus the screening proxy (what
+        ``fit`` maximises when ``fit_on="proxy"``); -inf where the twin diverges."""
         try:
             return -_screen_cost(work=self, values=values)
         except SimulationError:
@@ -116,8 +117,9 @@ class _Work:
 
 
 class _RatingObjective:
-    """The rating objective on the calibration tests (``fit_on="rating"``), as ``fit`` sees it;
-    a point where the twin diverges scores -inf."""
+    """The rating objective on the calibration tests (``fit_on="rating"``), as ``fit`` sees it
+    (a :class:`~thor_twin.calibration.objective.CachedObjective`); a point where the twin
+    diverges scores -inf."""
 
     def __init__(self, work: _Work):
         self.cal = work.cal
@@ -294,8 +296,7 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
     t_start = time.perf_counter()
     timing: dict[str, float] = {}
     calibration, validation = list(calibration), list(validation)
-    if metric not in METRICS:
-        raise UnknownNameError(f"unknown metric {metric!r} (known: {', '.join(METRICS)})")
+    check_metric(metric)
     if fit_on not in FIT_OBJECTIVES:
         raise UnknownNameError(f"unknown fit objective {fit_on!r} (known: {', '.join(FIT_OBJECTIVES)})")
     if not isinstance(refine_top, int) or refine_top < 1:
@@ -425,8 +426,8 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
         floor = _floor([results[chosen]], repeat_floor)
         steps: list[_Accepted] = []
         stop_reason = ""
-        candidate = _Accepted(chosen, results[chosen].raw_values, results[chosen].gap_validation,
-                              val_units[chosen], dict(results[chosen].improvement))
+        candidate = _Accepted(ci=chosen, values=results[chosen].raw_values, gap=results[chosen].gap_validation,
+                              units=val_units[chosen], improvement=dict(results[chosen].improvement))
         prev_gap, prev_units = baseline.gap_validation, before_units
         for k in range(max_steps):
             if k > 0:
@@ -476,9 +477,12 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
         if own_campaign:
             campaign.close()
     timing["total"] = time.perf_counter() - t_start
-    return Diagnosis(metric, [r.name for r in calibration], [r.name for r in validation], floor,
-                     method, baseline, [results[ci] for ci in ranked], verdict, codes, timing, sims, overlays,
-                     nuisance_gap, any(bool(r.metadata.get("synthetic")) for r in calibration + validation))
+    return Diagnosis(metric=metric, calibration_tests=[r.name for r in calibration],
+                     validation_tests=[r.name for r in validation], noise_floor=floor, noise_method=method,
+                     baseline=baseline, candidates=[results[ci] for ci in ranked], verdict=verdict,
+                     channels=codes, timing_s=timing, simulations=sims, overlays=overlays,
+                     nuisance_gap=nuisance_gap,
+                     synthetic=any(bool(r.metadata.get("synthetic")) for r in calibration + validation))
 
 
 # ---------------------------------------------------------------------------------------------
@@ -575,18 +579,15 @@ def _objective_units(result, codes) -> np.ndarray:
 
 
 def metric_weights(result) -> dict[str, float]:
-    """The component weights of a channel's rating result (ISO/TS 18571 or CORA)."""
-    params = getattr(result, "params", None)
-    comps = dict(getattr(result, "components", {}) or {})
-    weights = {}
-    for k in comps:
-        for attr in (f"w_{k}", f"weight_{k}"):
-            if params is not None and hasattr(params, attr):
-                weights[k] = float(getattr(params, attr))
-                break
-    if len(weights) != len(comps) or not weights:
-        weights = {k: 1.0 for k in comps}
-    return weights
+    """The component weights of a channel's rating result: its documented
+    ``component_weights`` (:class:`~thor_twin.rating.ISO18571Result`,
+    :class:`~thor_twin.rating.CORAResult`). Any other result is an error, not equal weights."""
+    from ..rating import CORAResult, ISO18571Result
+
+    if not isinstance(result, (ISO18571Result, CORAResult)):
+        raise ConfigError(f"no component weights for a {type(result).__name__}: the gap diagnosis splits "
+                          "ISO/TS 18571 and CORA results only")
+    return result.component_weights
 
 
 def _channel_where(rating, code, window_edges, band_edges):
@@ -618,9 +619,11 @@ def _baseline(codes, calibration, validation, cal_ratings, val_ratings) -> Basel
             for k, v in comps.items():
                 comp_sum[k] = comp_sum.get(k, 0.0) + v / len(ratings)
         gap = float(np.mean(np.concatenate([cal_units[:, j], val_units[:, j]])))
-        channels.append(ChannelGap(code, ChannelCode.parse(code).region, gap, comp_sum, loc.window_s,
-                                   loc.band_hz, float(cal_units[:, j].mean()), float(val_units[:, j].mean()),
-                                   loc.gap_by_window(gap), loc.band_energy))
+        channels.append(ChannelGap(channel=code, region=ChannelCode.parse(code).region, gap=gap,
+                                   components=comp_sum, window_s=loc.window_s, band_hz=loc.band_hz,
+                                   gap_calibration=float(cal_units[:, j].mean()),
+                                   gap_validation=float(val_units[:, j].mean()),
+                                   gap_by_window=loc.gap_by_window(gap), band_energy=loc.band_energy))
     regions: dict[str, list[float]] = {}
     for c in channels:
         regions.setdefault(c.region, []).append(c.gap)
@@ -630,8 +633,9 @@ def _baseline(codes, calibration, validation, cal_ratings, val_ratings) -> Basel
             components[k] = components.get(k, 0.0) + v / len(channels)
     gap_cal = 1.0 - float(np.mean([r.total for r in cal_ratings]))
     gap_val = 1.0 - float(np.mean([r.total for r in val_ratings]))
-    return Baseline(gap_cal, gap_val, channels, window_edges, band_edges,
-                    {k: float(np.mean(v)) for k, v in regions.items()}, components)
+    return Baseline(gap_calibration=gap_cal, gap_validation=gap_val, channels=channels,
+                    window_edges=window_edges, band_edges=band_edges,
+                    regions={k: float(np.mean(v)) for k, v in regions.items()}, components=components)
 
 
 def _noise_floor(work, campaign, records, validation, ratings, replicas, seed):
@@ -687,10 +691,12 @@ def _candidate_result(c: Candidate, values, cal_gap, val_result, gap_before, bef
     """(CandidateResult, validation (test, channel) gaps) of a candidate rated on validation."""
     after_units = _after_units(val_result, before_units, codes)
     boot = _noise.bootstrap_improvement(before_units, after_units, seed=seed)
-    res = CandidateResult(c.name, c.kind, c.display_params(values), float(cal_gap), float(val_result.gap),
-                          shrink_of(gap_before, float(val_result.gap)), fitted, screen_cost, n_eval, boot,
-                          {code: float(after_units[:, j].mean()) for j, code in enumerate(codes)},
-                          dict(values), list(c.parts), _at_bound(c, values))
+    res = CandidateResult(name=c.name, kind=c.kind, params=c.display_params(values),
+                          gap_calibration=float(cal_gap), gap_validation=float(val_result.gap),
+                          shrink=shrink_of(gap_before, float(val_result.gap)), fitted=fitted,
+                          screen_gap=screen_cost, evaluations=n_eval, improvement=boot,
+                          channels_validation={code: float(after_units[:, j].mean()) for j, code in enumerate(codes)},
+                          raw_values=dict(values), parts=list(c.parts), at_bound=_at_bound(c, values))
     return res, after_units
 
 
@@ -702,8 +708,10 @@ def _after_units(val_result, before_units, codes) -> np.ndarray:
 
 def _screened_only(c: Candidate, screened) -> CandidateResult:
     values, cost = screened
-    return CandidateResult(c.name, c.kind, c.display_params(values), math.nan, math.nan, math.nan, False,
-                           cost, 0, {}, {}, dict(values), list(c.parts), _at_bound(c, values), validated=False)
+    return CandidateResult(name=c.name, kind=c.kind, params=c.display_params(values), gap_calibration=math.nan,
+                           gap_validation=math.nan, shrink=math.nan, fitted=False, screen_gap=cost,
+                           evaluations=0, improvement={}, channels_validation={}, raw_values=dict(values),
+                           parts=list(c.parts), at_bound=_at_bound(c, values), validated=False)
 
 
 def _rank(results: dict) -> list[int]:
@@ -732,7 +740,7 @@ def _choose(ranked: list[int], results: dict, repeat_floor) -> int:
     return top
 
 
-@dataclass
+@dataclass(kw_only=True)
 class _Accepted:
     """A step of the search: the candidate added and the joint point with those before it."""
 
@@ -781,8 +789,9 @@ def _next_step(work: _Work, campaign, cands, sigs, steps, base_sig, codes, prev_
     for (ci, values, n_eval), v in zip(fits, rated):
         units = _after_units(v, prev_units, codes)
         if best is None or float(v.gap) < best.gap:
-            best = _Accepted(ci, dict(values), float(v.gap), units,
-                             _noise.bootstrap_improvement(prev_units, units, seed=seed), n_eval)
+            best = _Accepted(ci=ci, values=dict(values), gap=float(v.gap), units=units,
+                             improvement=_noise.bootstrap_improvement(prev_units, units, seed=seed),
+                             evaluations=n_eval)
     return best, sims
 
 
@@ -861,8 +870,9 @@ def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisan
     if not steps:
         per_channel = [{"channel": code, "gap_before": float(before[j]),
                         "gap_after": float(best_channels.get(code, before[j]))} for j, code in enumerate(codes)]
-        return Verdict(None, False, gap_before, gap_before, 0.0, best_name, stop_reason, per_channel,
-                       [], "unexplained", 0.0, residual)
+        return Verdict(name=None, explained=False, gap_before=gap_before, gap_after=gap_before, shrink=0.0,
+                       best=best_name, reason=stop_reason, channels=per_channel, steps=[], kind="unexplained",
+                       explained_fraction=0.0, residual=residual)
     final = steps[-1].values
     out_steps, prev = [], gap_before
     for k, s in enumerate(steps):
@@ -882,9 +892,12 @@ def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisan
             rel = "" if ch["relative"] is None else f" ({ch['relative'] * 100:+.0f} %)"
             why += (f"; the gap lies in part {c.parts[0]}: {ch['parameter']} should {ch['direction']} from "
                     f"{ch['nominal']:.4g} to {ch['fitted']:.4g} {ch['unit']}{rel}")
-        out_steps.append(Step(c.name, "compensation" if compensation else c.kind, c.kind, list(c.parts),
-                              c.display_params(own), flagged, s.gap, (prev - s.gap) / gap_before if gap_before > 0 else 0.0,
-                              not compensation, s.improvement, s.floor, change, why))
+        out_steps.append(Step(name=c.name, kind="compensation" if compensation else c.kind,
+                              candidate_kind=c.kind, parts=list(c.parts), params=c.display_params(own),
+                              at_bound=flagged, gap_after=s.gap,
+                              shrink=(prev - s.gap) / gap_before if gap_before > 0 else 0.0,
+                              explained=not compensation, improvement=s.improvement, noise_floor=s.floor,
+                              change=change, reason=why))
         prev = s.gap
     gap_after = steps[-1].gap
     after = steps[-1].units.mean(axis=0)
@@ -896,5 +909,6 @@ def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisan
     reason = "; then ".join(f"{st.name}: {st.reason}" for st in out_steps)
     if stop_reason:
         reason += f" (search ended: {stop_reason})"
-    return Verdict(first.name, first.explained, gap_before, gap_after, shrink_of(gap_before, gap_after),
-                   best_name, reason, per_channel, out_steps, first.kind, fraction, residual)
+    return Verdict(name=first.name, explained=first.explained, gap_before=gap_before, gap_after=gap_after,
+                   shrink=shrink_of(gap_before, gap_after), best=best_name, reason=reason, channels=per_channel,
+                   steps=out_steps, kind=first.kind, explained_fraction=fraction, residual=residual)

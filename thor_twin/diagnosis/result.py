@@ -33,7 +33,7 @@ def shrink_of(before: float, after: float) -> float:
     return (before - after) / before
 
 
-@dataclass
+@dataclass(kw_only=True)
 class ChannelGap:
     """Where one channel's baseline gap lies (over all tests given, calibration and validation)."""
 
@@ -61,7 +61,7 @@ class ChannelGap:
                 "gap_calibration": _f(self.gap_calibration), "gap_validation": _f(self.gap_validation)}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Baseline:
     gap_calibration: float
     gap_validation: float
@@ -78,7 +78,7 @@ class Baseline:
                 "components": {k: _f(v) for k, v in self.components.items()}}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class CandidateResult:
     """One candidate, fitted on the calibration tests and scored on the validation tests."""
 
@@ -107,7 +107,7 @@ class CandidateResult:
                 "parts": list(self.parts), "at_bound": list(self.at_bound), "validated": self.validated}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Step:
     """One accepted step of the stepwise search: the candidate added, refitted jointly with those
     accepted before it, and the validation gap after it."""
@@ -136,7 +136,7 @@ class Step:
                 "reason": self.reason}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Verdict:
     name: str | None
     explained: bool
@@ -163,7 +163,7 @@ class Verdict:
                              for c in self.channels]}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Diagnosis:
     """Everything a diagnosis found; :meth:`to_json` gives the issue's schema."""
 

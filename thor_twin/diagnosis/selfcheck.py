@@ -136,8 +136,6 @@ def make_case(effect: str | None, seed: int, cal_pulses=CALIBRATION_PULSES, val_
     """(calibration records, validation records, drawn params, draws, signature gap) of one
     case: the same effect parameters on every test (one lab), a different lab-nuisance seed per
     test."""
-    from ..solver import simulate
-
     pulses = list(cal_pulses) + list(val_pulses)
     params, draws, sig = (draw_visible(effect, seed, pulses, metric, min_signature_gap) if effect
                           else ({}, 0, 0.0))
@@ -223,7 +221,7 @@ def make_perturbation_case(seed: int, cal_pulses=CALIBRATION_PULSES, val_pulses=
                       f"below {min_signature_gap:g} (last {sig:.4f})")
 
 
-@dataclass
+@dataclass(kw_only=True)
 class CaseResult:
     truth: str                 # effect name or "none"
     seed: int
@@ -259,13 +257,15 @@ class CaseResult:
     @classmethod
     def from_json(cls, d: dict) -> "CaseResult":
         """The case back from :meth:`to_json` (a self-check log line)."""
-        return cls(d["truth"], d["seed"], d["params"], d["predicted"], d["best_candidate"], d["gap_before"],
-                   d["gap_after"], d["shrink"], d["best_shrink"], d["noise_floor"], d["seconds"],
-                   d.get("rank_of_truth"), d.get("oracle_gap_after"), d.get("nuisance_gap"), d.get("draws", 0),
-                   d.get("signature_gap"), d.get("class", "a"), bool(d.get("explained")),
-                   d.get("kind", "unexplained"),
-                   [(st["name"], st["kind"], tuple(st["parts"])) for st in d.get("steps", [])],
-                   list(d.get("truth_parts", [])), d.get("explained_fraction"))
+        return cls(truth=d["truth"], seed=d["seed"], params=d["params"], predicted=d["predicted"],
+                   best=d["best_candidate"], gap_before=d["gap_before"], gap_after=d["gap_after"],
+                   shrink=d["shrink"], best_shrink=d["best_shrink"], noise_floor=d["noise_floor"],
+                   seconds=d["seconds"], rank_of_truth=d.get("rank_of_truth"),
+                   oracle_gap_after=d.get("oracle_gap_after"), nuisance_gap=d.get("nuisance_gap"),
+                   draws=d.get("draws", 0), signature_gap=d.get("signature_gap"), klass=d.get("class", "a"),
+                   explained=bool(d.get("explained")), kind=d.get("kind", "unexplained"),
+                   steps=[(st["name"], st["kind"], tuple(st["parts"])) for st in d.get("steps", [])],
+                   truth_parts=list(d.get("truth_parts", [])), explained_fraction=d.get("explained_fraction"))
 
     @property
     def first_parts(self) -> list:
@@ -302,7 +302,7 @@ class CaseResult:
                 "other_effect_explained": self.other_effect_explained if self.klass == "c" else None}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class SelfCheck:
     cases: list[CaseResult] = field(default_factory=list)
     calibration_pulses: tuple = CALIBRATION_PULSES
@@ -522,12 +522,17 @@ def self_check(effects=None, seeds: int = 3, null_cases: int = 5, candidates="al
             ranks = [i + 1 for i, c in enumerate(d.candidates) if c.name == truth]
             oracle = _oracle_gap(effect, params, val, d) if klass == "a" and effect else None
             v = d.verdict
-            case = CaseResult(truth, seed, params, v.name or UNEXPLAINED, v.best, v.gap_before, v.gap_after,
-                              v.shrink, d.candidates[0].shrink if d.candidates else 0.0, d.noise_floor,
-                              time.perf_counter() - t0, ranks[0] if ranks else None, oracle, d.nuisance_gap,
-                              draws, sig if truth != NULL else None, klass, bool(v.explained), v.kind,
-                              [(st.name, st.candidate_kind if st.explained else st.kind, tuple(st.parts))
-                               for st in v.steps], parts, v.explained_fraction)
+            case = CaseResult(truth=truth, seed=seed, params=params, predicted=v.name or UNEXPLAINED,
+                              best=v.best, gap_before=v.gap_before, gap_after=v.gap_after, shrink=v.shrink,
+                              best_shrink=d.candidates[0].shrink if d.candidates else 0.0,
+                              noise_floor=d.noise_floor, seconds=time.perf_counter() - t0,
+                              rank_of_truth=ranks[0] if ranks else None, oracle_gap_after=oracle,
+                              nuisance_gap=d.nuisance_gap, draws=draws,
+                              signature_gap=sig if truth != NULL else None, klass=klass,
+                              explained=bool(v.explained), kind=v.kind,
+                              steps=[(st.name, st.candidate_kind if st.explained else st.kind, tuple(st.parts))
+                               for st in v.steps],
+                              truth_parts=parts, explained_fraction=v.explained_fraction)
             out.cases.append(case)
             if on_case is not None:
                 on_case(case)

@@ -31,7 +31,7 @@ WINDOW_S = 0.010
 OCTAVE_LOW_HZ = 1.0
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Localisation:
     """Where one channel's residual sits on one test (or aggregated over tests)."""
 
@@ -61,8 +61,9 @@ class Localisation:
         if not (np.array_equal(self.window_edges, other.window_edges)
                 and np.array_equal(self.band_edges, other.band_edges)):
             raise InputDataError("cannot add localisations on different window / band grids")
-        return Localisation(self.window_edges, self.window_energy + other.window_energy,
-                            self.band_edges, self.band_energy + other.band_energy)
+        return Localisation(window_edges=self.window_edges,
+                            window_energy=self.window_energy + other.window_energy, band_edges=self.band_edges,
+                            band_energy=self.band_energy + other.band_energy)
 
 
 def shortest_span(energy: np.ndarray, fraction: float = CARRY_FRACTION) -> tuple[int, int]:
@@ -151,8 +152,8 @@ def localise(t: np.ndarray, reference: np.ndarray, comparison: np.ndarray,
     power *= dt / r.size
     bidx = np.clip(np.searchsorted(band_edges, f, side="right") - 1, 0, band_edges.size - 2)
     b_energy = np.bincount(bidx, weights=power, minlength=band_edges.size - 1)
-    return Localisation(np.asarray(window_edges, dtype=np.float64), w_energy,
-                        np.asarray(band_edges, dtype=np.float64), b_energy)
+    return Localisation(window_edges=np.asarray(window_edges, dtype=np.float64), window_energy=w_energy,
+                        band_edges=np.asarray(band_edges, dtype=np.float64), band_energy=b_energy)
 
 
 def component_gaps(components: dict[str, float], weights: dict[str, float]) -> dict[str, float]:

@@ -4,7 +4,8 @@ test (:func:`rate_tests`). Methods, parameters and sources: docs/RATING.md."""
 from .cora import CORA_RELEASES, CORAParams, CORAResult, cora
 from .corridors import BiofidelityResult, Corridor, biofidelity, characteristic_corridor
 from .iso18571 import ISO18571Params, ISO18571Result, iso18571
-from .rate import METRICS, ChannelRating, TestRating, rate_tests
+from ..metrics import METRICS
+from .rate import ChannelRating, TestRating, rate_tests
 from .totals import resolve_weights, signal_kind, study_weights, weighted_total
 
 __all__ = ["CORA_RELEASES", "METRICS", "BiofidelityResult", "CORAParams", "CORAResult", "ChannelRating",

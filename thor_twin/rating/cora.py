@@ -72,7 +72,7 @@ class CORAParams:
                 or self.g_v + self.g_g + self.g_p <= 0:
             raise InputDataError("CORA: weights must be non-negative with positive sums")
 
-    # Effective weight of each component in the total (used by gap diagnosis).
+    # Effective weight of each component in the total (CORAResult.component_weights).
     @property
     def w_corridor(self) -> float:
         return self.g_1 / (self.g_1 + self.g_2)
@@ -125,7 +125,7 @@ CORA_RELEASES = {
 }
 
 
-@dataclass
+@dataclass(kw_only=True)
 class CORAResult:
     total: float
     corridor: float
@@ -156,6 +156,15 @@ class CORAResult:
     def components(self) -> dict:
         return {"corridor": self.corridor, "phase": self.phase, "size": self.size,
                 "progression": self.progression}
+
+    @property
+    def component_weights(self) -> dict[str, float]:
+        """The effective weight of each of :attr:`components` in :attr:`total` (same keys, same
+        order): the corridor's ``g_1 / (g_1 + g_2)``, and the cross-correlation's share
+        ``g_2 / (g_1 + g_2)`` split over phase, size and progression by ``g_p``, ``g_g``, ``g_v``."""
+        p = self.params
+        return {"corridor": float(p.w_corridor), "phase": float(p.w_phase), "size": float(p.w_size),
+                "progression": float(p.w_progression)}
 
     def summary(self) -> dict:
         return {"total": self.total, **self.components, "cross_correlation": self.cross_correlation,

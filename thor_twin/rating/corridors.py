@@ -69,7 +69,7 @@ WARP_BOUNDS = (0.05, 0.95)
 WARP_MIN_GAP = 0.05
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Corridor:
     """A characteristic average with its corridor."""
 
@@ -102,8 +102,9 @@ class Corridor:
     def widened(self, factor: float) -> "Corridor":
         """The corridor with its width scaled by ``factor`` about the same centre line."""
         c, h = self.centre, self.half_width * factor
-        return Corridor(self.t, c - h, c + h, self.average, self.t_mean, self.y_mean, self.sd_t,
-                        self.sd_y, self.k * factor, self.n_curves, self.method, self.registration)
+        return Corridor(t=self.t, lower=c - h, upper=c + h, average=self.average, t_mean=self.t_mean,
+                        y_mean=self.y_mean, sd_t=self.sd_t, sd_y=self.sd_y, k=self.k * factor,
+                        n_curves=self.n_curves, method=self.method, registration=self.registration)
 
 
 def _curve(c, i):
@@ -167,8 +168,9 @@ def pointwise_corridor(curves, k: float = 1.0, dt: float | None = None) -> Corri
         yy = np.array([np.interp(grid, t, y) for t, y in curves])
     mean = yy.mean(axis=0)
     sd = yy.std(axis=0, ddof=1)
-    return Corridor(grid.copy(), mean - k * sd, mean + k * sd, mean, grid.copy(), mean, np.zeros_like(sd), sd,
-                    float(k), len(curves), "point-wise", {})
+    return Corridor(t=grid.copy(), lower=mean - k * sd, upper=mean + k * sd, average=mean, t_mean=grid.copy(),
+                    y_mean=mean, sd_t=np.zeros_like(sd), sd_y=sd, k=float(k), n_curves=len(curves),
+                    method="point-wise", registration={})
 
 
 # ---------------------------------------------------------------------------- arc-length (ARCGen)
@@ -346,11 +348,11 @@ def arclength_corridor(curves, k: float = 1.0, n_points: int = 400, dt: float | 
     ok = np.isfinite(upper)
     upper = np.where(ok, np.maximum(upper, average), average)
     lower = np.where(ok, np.minimum(lower, average), average)
-    return Corridor(grid, lower, upper, average, t_mean, y_mean, sd_t, sd_y, float(k), len(curves),
-                    "arc-length", registration)
+    return Corridor(t=grid, lower=lower, upper=upper, average=average, t_mean=t_mean, y_mean=y_mean, sd_t=sd_t,
+                    sd_y=sd_y, k=float(k), n_curves=len(curves), method="arc-length", registration=registration)
 
 
-@dataclass
+@dataclass(kw_only=True)
 class ChannelBiofidelity:
     rating: float            # 10, 5 or 0
     inside_fraction: float   # of the corridor points in the response's span
@@ -358,7 +360,7 @@ class ChannelBiofidelity:
     n_points: int
 
 
-@dataclass
+@dataclass(kw_only=True)
 class BiofidelityResult:
     rating: float
     channels: dict
@@ -403,6 +405,6 @@ def biofidelity(corridors: dict, responses: dict, weights: dict | None = None,
         f1, n = _inside_fraction(cor, t, y)
         f2, _ = _inside_fraction(cor.widened(2.0), t, y)
         rating = 10.0 if f1 >= coverage else 5.0 if f2 >= coverage else 0.0
-        out[name] = ChannelBiofidelity(rating, f1, f2, n)
+        out[name] = ChannelBiofidelity(rating=rating, inside_fraction=f1, inside_double_fraction=f2, n_points=n)
     total = sum(w[nm] * out[nm].rating for nm in out) / sum(w.values())
-    return BiofidelityResult(float(total), out, w, coverage)
+    return BiofidelityResult(rating=float(total), channels=out, weights=w, coverage=coverage)

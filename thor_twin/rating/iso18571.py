@@ -64,7 +64,7 @@ class ISO18571Params:
             raise InputDataError(f"ISO 18571: eps_p must lie in (0, 1), got {self.eps_p}")
 
 
-@dataclass
+@dataclass(kw_only=True)
 class ISO18571Result:
     """Scores and the per-sample internals a plot or a gap diagnosis needs."""
 
@@ -108,6 +108,14 @@ class ISO18571Result:
     def components(self) -> dict:
         return {"corridor": self.corridor, "phase": self.phase, "magnitude": self.magnitude,
                 "slope": self.slope}
+
+    @property
+    def component_weights(self) -> dict[str, float]:
+        """The weight of each of :attr:`components` in :attr:`total` (same keys, same order;
+        ``total = sum(component_weights[k] * components[k])``, TS 18571 eq. 12)."""
+        p = self.params
+        return {"corridor": float(p.w_corridor), "phase": float(p.w_phase),
+                "magnitude": float(p.w_magnitude), "slope": float(p.w_slope)}
 
     def summary(self) -> dict:
         return {"total": self.total, **self.components, "grade": self.grade,

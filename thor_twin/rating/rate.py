@@ -24,17 +24,17 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..channels import FILTER_LETTER_TO_CFC, ChannelCode, load_channel_map
-from ..errors import ChannelError, InputDataError, UnitError, UnknownNameError
+from ..errors import ChannelError, InputDataError, UnitError
+from ..metrics import check_metric
 from ..signals import cfc_filter, feasible_cfc
 from ..signals.resample import overlap_grid
 from .cora import CORAParams, cora
 from .iso18571 import ISO18571Params, iso18571
 from .totals import resolve_weights
 
-METRICS = ("iso18571", "cora")
 
 
-@dataclass
+@dataclass(kw_only=True)
 class ChannelRating:
     code: str                 # the reference's channel code
     score: float
@@ -53,7 +53,7 @@ class ChannelRating:
                 "detail": self.result.summary()}
 
 
-@dataclass
+@dataclass(kw_only=True)
 class TestRating:
     __test__ = False  # not a pytest test class
 
@@ -129,13 +129,12 @@ def rate_tests(reference, candidate, metric: str = "iso18571", channels=None, we
                channel_map=None, params=None, min_overlap: float = 0.9) -> TestRating:
     """Rate ``candidate`` (the twin) against ``reference`` (the test), channel by channel.
 
-    ``metric``: "iso18571" or "cora"; ``channels``: codes to rate (matched by match key; all
+    ``metric``: one of ``METRICS`` ("iso18571", "cora"); ``channels``: codes to rate (matched by match key; all
     common channels but the rig input when None); ``weights``: None / "study" (kinematic and
     kinetic 0.5 / N each), "equal" or {code: weight}; ``params``: ISO18571Params / CORAParams or
     a dict of CORA parameters.
     """
-    if metric not in METRICS:
-        raise UnknownNameError(f"unknown metric {metric!r}; known: {', '.join(METRICS)}")
+    check_metric(metric)
     cmap = channel_map if channel_map is not None else load_channel_map()
     reference.check_finite()
     candidate.check_finite()
@@ -171,11 +170,13 @@ def rate_tests(reference, candidate, metric: str = "iso18571", channels=None, we
             res = iso18571(t, ref, cand, iso_params, name=name)
         else:
             res = cora(t, ref, cand, cora_params, name=name)
-        results[ref_ch.code] = ChannelRating(ref_ch.code, float(res.total), res.components, res,
-                                             candidate_code=cand_ch.code, cfc=cfc, resampled=not same_time,
+        results[ref_ch.code] = ChannelRating(code=ref_ch.code, score=float(res.total), components=res.components,
+                                             result=res, candidate_code=cand_ch.code, cfc=cfc,
+                                             resampled=not same_time,
                                              cfc_requested=wanted if wanted != cfc else None)
     w = resolve_weights(list(results), weights)
     for code, cr in results.items():
         cr.weight = w[code]
     total = float(sum(w[c] * r.score for c, r in results.items()))
-    return TestRating(total, metric, results, reference.name, candidate.name, unmatched)
+    return TestRating(total=total, metric=metric, channels=results, reference=reference.name,
+                      candidate=candidate.name, unmatched=unmatched)

@@ -1,4 +1,6 @@
-"""Plain, obviously-correct Python versions of the kernels in :mod:`thor_twin.rating._kernels`.
+"""Plain, obviously-correct Python versions of the rating's kernels (:mod:`thor_twin.rating._kernels`)
+and of the injury criteria's (:mod:`thor_twin.criteria_kernels`), as stumpy keeps its
+``tests/naive.py``.
 
 Slow (full matrices, explicit loops); used only by the tests to check the numba kernels.
 """
