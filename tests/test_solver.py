@@ -116,6 +116,29 @@ def test_deterministic_and_streaming_is_bit_identical(vdt):
             assert np.array_equal(xzt, vdt.bodies[body][a:a + n]), body
 
 
+def test_session_names_its_channels_and_loads_its_kernels_without_advancing(vdt):
+    """The solver node reads the channel codes and loads the kernels from its own session (no
+    probe session): loading leaves the session at t0, and every step gives those codes."""
+    spec = get_test("vdt_10g_40ms")
+    _, ch = sled_input(spec, 10_000)
+    sess = SolverSession(spec)
+    sess.load_kernels()
+    assert sess.k == 0 and sess.input_codes == [SLED_X, SLED_Z]
+    out = sess.step({k: v[:40] for k, v in ch.items()})
+    assert list(out) == sess.channel_codes == list(vdt.channels)
+    for code, values in out.items():
+        assert np.array_equal(values, vdt.channels[code][:40]), code
+    with pytest.raises(SimulationError, match="before the first step"):
+        sess.load_kernels()
+    some = SolverSession(spec, channels=list(DAQ))
+    assert list(some.step({k: v[:2] for k, v in ch.items()})) == some.channel_codes
+    assert set(some.channel_codes) == set(DAQ)
+    nbdl = SolverSession("nbdl_15g_frontal")
+    nbdl.load_kernels()
+    rest = {c: np.zeros(3) for c in nbdl.input_codes}
+    assert list(nbdl.step(rest)) == nbdl.channel_codes
+
+
 def test_calibration_parameters_exposed():
     cal = calibration_parameters()
     assert CALIBRATED <= set(cal)

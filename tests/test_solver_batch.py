@@ -110,10 +110,11 @@ def test_warm_started_seating_is_an_equilibrium_near_the_cold_one():
     cold = SolverSession("vdt_10g_40ms", params=p)
     warm = SolverSession("vdt_10g_40ms", params=p, warm_start=True)
     assert warm.asm is not cold.asm
-    assert warm.asm.static_residual <= 1e-3 and cold.asm.static_residual <= 1e-3
-    assert warm.asm.static_iterations < cold.asm.static_iterations
+    ws, cs = warm.prepared.seated, cold.prepared.seated
+    assert ws.residual_n <= 1e-3 and cs.residual_n <= 1e-3
+    assert ws.iterations < cs.iterations
     free = cold.asm.static_dof_mask
-    assert np.max(np.abs(warm.asm.q_static - cold.asm.q_static)[free]) < 1e-3
+    assert np.max(np.abs(ws.q - cs.q)[free]) < 1e-3
     # the nominal configuration itself is never warm-started: identical to a cold run
     assert SolverSession("vdt_10g_40ms", warm_start=True).asm is SolverSession("vdt_10g_40ms").asm
     # and the batch with warm_start equals its single warm runs
@@ -127,5 +128,6 @@ def test_geometry_is_described_on_first_use_and_pickles():
     r = simulate("vdt_10g_40ms", duration=0.01)
     assert "geometry" not in r.__dict__
     back = pickle.loads(pickle.dumps(r))
-    assert back.geometry.keys() == describe(SolverSession("vdt_10g_40ms").asm).keys()
+    sess = SolverSession("vdt_10g_40ms")
+    assert back.geometry == describe(sess.asm, sess.prepared.model)
     assert r.geometry is simulate("vdt_10g_40ms", duration=0.01).geometry  # one per assembly

@@ -8,7 +8,8 @@ from thor_twin.solver.builder import Builder
 from thor_twin.solver.kernels import integrator as integ
 from thor_twin.solver.kernels.curves import (curve_eval, curve_eval_py, curve_integral, cumulative,
                                              hysteretic, pack_curves)
-from thor_twin.solver.kernels.rigid import FREE
+from thor_twin.solver.kernels import layout
+from thor_twin.solver.kernels.layout import FREE
 from thor_twin.solver.model import load_model
 from thor_twin.units import G0
 
@@ -189,17 +190,18 @@ def test_beam_forces_are_the_gradient_of_the_beam_energy():
     b.beam("beam", a, c, (0.01, 0.05), (0.03, 0.25), kt, kc, kb, ks, 0.0, 0.0, 0.0, scale=1.3)
     q0 = np.array(b.q0, dtype=float)
     fl = b.fam["beam"].flts[0]
-    la, lb = np.array(fl[0:2]), np.array(fl[2:4])
+    la = np.array(fl[layout.BEAM_LAX:layout.BEAM_LAZ + 1])
+    lb = np.array(fl[layout.BEAM_LBX:layout.BEAM_LBZ + 1])
 
     def energy(q):  # plain Python beam energy
         pa = q[a, :2] + _rot(la, q[a, 2])
         pb = q[c, :2] + _rot(lb, q[c, 2])
         d = pb - pa
         length = np.hypot(*d)
-        dbeta = math.atan2(d[1], d[0]) - fl[5]
-        ta = q[a, 2] - fl[6] - dbeta
-        tb = q[c, 2] - fl[7] - dbeta
-        dl = length - fl[4]
+        dbeta = math.atan2(d[1], d[0]) - fl[layout.BEAM_BETA0]
+        ta = q[a, 2] - fl[layout.BEAM_PHIA0] - dbeta
+        tb = q[c, 2] - fl[layout.BEAM_PHIB0] - dbeta
+        dl = length - fl[layout.BEAM_LENGTH0]
         kax = kt if dl > 0 else kc
         return 1.3 * (0.5 * kax * dl ** 2 + 0.5 * kb * (tb - ta) ** 2 + 0.5 * ks * (0.5 * (ta + tb)) ** 2)
 
@@ -221,14 +223,14 @@ def test_bushing_and_belt_forces_are_energy_gradients():
     b.belt("strap", [(0, (-0.2, 0.3)), (a, (0.0, 0.1)), (c, (0.2, -0.1))], 5e4, 0.0)
     q0 = np.array(b.q0, dtype=float)
     bf = b.fam["bushing"].flts[0]
-    length0 = b.fam["belt"].flts[0][0]
+    length0 = b.fam["belt"].flts[0][layout.BELT_LENGTH0]
     pts = b.belt_pts[0]
 
     def energy(q):
-        pa = q[a, :2] + _rot(bf[0:2], q[a, 2])
-        pb = q[c, :2] + _rot(bf[2:4], q[c, 2])
+        pa = q[a, :2] + _rot(bf[layout.BUSH_LAX:layout.BUSH_LAZ + 1], q[a, 2])
+        pb = q[c, :2] + _rot(bf[layout.BUSH_LBX:layout.BUSH_LBZ + 1], q[c, 2])
         dl = _rot(pb - pa, -q[a, 2])
-        dth = q[c, 2] - q[a, 2] - bf[10]
+        dth = q[c, 2] - q[a, 2] - bf[layout.BUSH_THETA0]
         e = 0.5 * kx * dl[0] ** 2 + 0.5 * kz * dl[1] ** 2 + 0.5 * kr * dth ** 2
         w = [q[bb, :2] + _rot((lx, lz), q[bb, 2]) for bb, lx, lz in pts]
         length = sum(np.hypot(*(w[i + 1] - w[i])) for i in range(len(w) - 1))
@@ -241,7 +243,7 @@ def test_bushing_and_belt_forces_are_energy_gradients():
         q[1:, :2] += RNG.normal(0, 0.003, (2, 2)) + np.array([[0.0, -0.004], [0.01, -0.01]])
         q[1:, 2] += RNG.normal(0, 0.05, 2)
         f, t = _forces(b, q)
-        assert t[34][0, 5] > 0.0   # the strap's tension (its output row), else it goes unchecked
+        assert t[layout.BELT_OUT][0, layout.OUT_SCALAR] > 0.0   # the strap's tension (its output row), else it goes unchecked
         g = _num_grad(energy, q, (a, c))
         assert np.allclose(f[1:], -g[1:], rtol=1e-5, atol=2e-3)
 
@@ -394,7 +396,7 @@ def test_flesh_on_the_mesh_surface_forces_are_the_foam_energy_gradient():
     fp = load_model().parts["pelvis_flesh"]
     xc = [x for x, _ in fp["curves"][0]]
     yc = [y for _, y in fp["curves"][0]]
-    la = b.fam["foam"].flts[0][0:2]
+    la = b.fam["foam"].flts[0][layout.FOAM_LAX:layout.FOAM_LAZ + 1]
     from thor_twin.solver.kernels.mesh import surface_gap_py
 
     def energy(q):  # plain Python: quasi-static loading curve over the gap along z
@@ -436,12 +438,12 @@ def test_mesh_forces_are_the_gradient_of_the_quad_energy():
         total = 0.0
         for ints, fl in zip(mesh.ints, mesh.flts):
             xn = q[ints[:4], :2]
-            grad = np.array(fl[8:16]).reshape(4, 2)
+            grad = np.array(fl[layout.MESH_BX0:layout.MESH_BZ3 + 1]).reshape(4, 2)
             F = xn.T @ grad
             s1, s2 = np.linalg.svd(F, compute_uv=False)
-            total += fl[16] * (w_dir(s1 - 1) + w_dir(s2 - 1))
-            hg = np.array(fl[25:29]) @ xn
-            total += 0.5 * fl[22] * float(hg @ hg)
+            total += fl[layout.MESH_VOLUME] * (w_dir(s1 - 1) + w_dir(s2 - 1))
+            hg = np.array(fl[layout.MESH_GX0:layout.MESH_GX3 + 1]) @ xn
+            total += 0.5 * fl[layout.MESH_HOURGLASS] * float(hg @ hg)
         return total
 
     q0 = np.array(b.q0, dtype=float)

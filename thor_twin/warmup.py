@@ -77,69 +77,57 @@ def rating_kernels() -> None:
     cora(t, a, 1.1 * a)
 
 
-def _steps():
-    """(description, callable) of every warm-up step, in order."""
-    import numpy as np
-
-    from .pulses import load_test_matrix
-
-    matrix = load_test_matrix()
-    by_rig: dict[str, str] = {}
-    for name, spec in matrix.items():
-        by_rig.setdefault(spec.rig, name)
-    state: dict = {}
-
-    def session(test):
+def _streamed(test):
+    """Warm-up step: the solver node's path, a session advanced in blocks."""
+    def run():
+        from .pulses import sled_input
         from .solver import SolverSession
 
-        def run():
-            # the solver node's path: a probe of two samples at rest, then blocks
-            from .pulses import sled_input
+        sess = SolverSession(test)
+        t, sled = sled_input(sess.spec, sess.output_rate)
+        n = int(SHORT_S * sess.output_rate)
+        for a in range(0, n, n // 3):
+            sess.step({c: v[a:a + n // 3] for c, v in sled.items()})
+        sess.finish()
+    return run
 
-            sess = SolverSession(test)
 
-            t, sled = sled_input(sess.spec, sess.output_rate)
-            n = int(SHORT_S * sess.output_rate)
-            for a in range(0, n, n // 3):
-                sess.step({c: v[a:a + n // 3] for c, v in sled.items()})
-            sess.finish()
-        return run
+def _simulated(matrix, state: dict, test: str, key=None, **kw):
+    """Warm-up step: one short ``simulate`` of ``test`` (its result kept in ``state``)."""
+    def run():
+        import numpy as np
 
-    def simulate(test, key=None, **kw):
-        def run():
-            from .solver import simulate as sim
+        from .solver import simulate as sim
 
-            if matrix[test].rig == "nbdl":  # driven by T1 motion: the head-neck at rest
-                from .io.nbdl import INPUT_CODES
+        if matrix[test].rig == "nbdl":  # driven by T1 motion: the head-neck at rest
+            from .io.nbdl import INPUT_CODES
 
-                t = np.arange(int(SHORT_S * 10_000) + 1) / 10_000
-                kw["input"] = {"t": t, **{c: np.zeros_like(t) for c in INPUT_CODES}}
-            state[key or test] = sim(test, duration=SHORT_S, **kw)
-        return run
+            t = np.arange(int(SHORT_S * 10_000) + 1) / 10_000
+            kw["input"] = {"t": t, **{c: np.zeros_like(t) for c in INPUT_CODES}}
+        state[key or test] = sim(test, duration=SHORT_S, **kw)
+    return run
 
-    steps = []
-    first = by_rig.get("vdt") or next(iter(by_rig.values()))
-    steps.append((f"solver, streamed blocks ({first})", session(first)))
-    for rig, test in by_rig.items():
-        steps.append((f"solver, {rig} rig ({test})", simulate(test)))
-    steps.append((f"solver, lab configuration ({first})", simulate(first, "lab", lab=True, seed=1)))
-    steps.append((f"solver, cushioned seat ({first})", simulate(first, "cushion", effects=["seat_cushion"])))
 
-    def variants():
-        # the command line's campaigns (calibrate, sensitivity, diagnose) run parameter variants
-        # of one test through simulate_many -> simulate_batch (the lockstep batch kernel), and
-        # warm-started seating solves through the chord iteration
+def _variants(test):
+    """Warm-up step: the command line's campaigns (calibrate, sensitivity, diagnose) run
+    parameter variants of one test through simulate_many -> simulate_batch (the lockstep batch
+    kernel), and warm-started seating solves through the chord iteration."""
+    def run():
         from .solver import simulate_batch
         from .solver.effects import calibration_parameters
 
         name, spec = next(iter(calibration_parameters().items()))
         values = [spec.nominal, spec.nominal + 0.25 * (spec.hi - spec.nominal)]
-        simulate_batch(first, params=[{name: v} for v in values], duration=SHORT_S,
+        simulate_batch(test, params=[{name: v} for v in values], duration=SHORT_S,
                        warm_start=True, threads=1)
+    return run
 
-    steps.append((f"solver, batch of parameter variants ({first})", variants))
 
-    def ratings():
+def _ratings(state: dict, first: str):
+    """Warm-up step: ISO/TS 18571 and CORA of the lab run against the nominal one."""
+    def run():
+        import numpy as np
+
         from .rating import rate_tests
 
         base, lab = state[first].to_record(), state["lab"].to_record()
@@ -147,31 +135,63 @@ def _steps():
         moving = [c for c in base.codes if np.ptp(base.values(c)) > 0 and c in lab.codes]
         for metric in ("iso18571", "cora"):
             rate_tests(base, lab, metric=metric, channels=moving)
+    return run
 
-    def injuries():
+
+def _injuries(state: dict):
+    """Warm-up step: the injury criteria of every warm-up result."""
+    def run():
         from .injury import injury_summary
 
         for res in state.values():
             injury_summary(res.to_record())
+    return run
 
-    def signals():
-        from .signals import cfc_filter
 
-        x = np.sin(np.linspace(0.0, 20.0, 400))
-        for cfc in (60, 180, 600, 1000):
-            for method in ("SAE-J211", "ISO-6487"):
-                cfc_filter(x, 1e-4, cfc, method=method)
+def _signals() -> None:
+    """Warm-up step: CFC filters, both methods."""
+    import numpy as np
 
-    def corridors():
-        from .rating.corridors import characteristic_corridor
+    from .signals import cfc_filter
 
-        t = np.linspace(0.0, 0.1, 200)
-        curves = [(t, np.sin(40.0 * t) * (1.0 + 0.1 * k)) for k in range(3)]
-        characteristic_corridor(curves)
+    x = np.sin(np.linspace(0.0, 20.0, 400))
+    for cfc in (60, 180, 600, 1000):
+        for method in ("SAE-J211", "ISO-6487"):
+            cfc_filter(x, 1e-4, cfc, method=method)
 
-    steps += [("ratings: ISO/TS 18571 and CORA", ratings), ("injury criteria", injuries),
-              ("CFC filters", signals), ("the rating node's kernels", rating_kernels),
-              ("biofidelity corridors", corridors)]
+
+def _corridors() -> None:
+    """Warm-up step: a characteristic corridor (biofidelity)."""
+    import numpy as np
+
+    from .rating.corridors import characteristic_corridor
+
+    t = np.linspace(0.0, 0.1, 200)
+    curves = [(t, np.sin(40.0 * t) * (1.0 + 0.1 * k)) for k in range(3)]
+    characteristic_corridor(curves)
+
+
+def _steps():
+    """(description, callable) of every warm-up step, in order."""
+    from .pulses import load_test_matrix
+
+    matrix = load_test_matrix()
+    by_rig: dict[str, str] = {}
+    for name, spec in matrix.items():
+        by_rig.setdefault(spec.rig, name)
+    state: dict = {}
+    first = by_rig.get("vdt") or next(iter(by_rig.values()))
+    steps = [(f"solver, streamed blocks ({first})", _streamed(first))]
+    for rig, test in by_rig.items():
+        steps.append((f"solver, {rig} rig ({test})", _simulated(matrix, state, test)))
+    steps.append((f"solver, lab configuration ({first})",
+                  _simulated(matrix, state, first, "lab", lab=True, seed=1)))
+    steps.append((f"solver, cushioned seat ({first})",
+                  _simulated(matrix, state, first, "cushion", effects=["seat_cushion"])))
+    steps.append((f"solver, batch of parameter variants ({first})", _variants(first)))
+    steps += [("ratings: ISO/TS 18571 and CORA", _ratings(state, first)),
+              ("injury criteria", _injuries(state)), ("CFC filters", _signals),
+              ("the rating node's kernels", rating_kernels), ("biofidelity corridors", _corridors)]
     return steps
 
 

@@ -88,10 +88,8 @@ def child(mode: str, n: int, threads: int) -> dict:
                           k.fprev, fx, fz, asm.presc_idx, presc, 1, k.first_step, k.status, *hist)
             return time.thread_time() - c0
         out["time loop (integrator.advance, 4000 steps, history buffers touched)"] = [kernel() for _ in range(n)]
-        from thor_twin.solver.outputs import channels_from_history, new_reference
-
         out["channel assembly (channels_from_history, all channels)"] = _times(
-            lambda: channels_from_history(asm, *hist[:4], (fx, fz), sled, 1e-4, new_reference(hist[0])), n)[1]
+            _channel_assembly(s, hist, (fx, fz), sled), n)[1]
         s = api.SolverSession(spec)
         s.step(ch)
         out["result assembly (finish)"] = _times(lambda: s.finish(), n)[1]
@@ -103,7 +101,7 @@ def child(mode: str, n: int, threads: int) -> dict:
         return family_costs(4000, n)
     if mode in ("many", "batch_cold", "batch_warm"):
         variants = _variants(n)
-        api._prepared.cache_clear()
+        _clear_prepared(api)
         simulate(TEST)
         t0, c0 = time.perf_counter(), time.process_time()
         if mode == "many":
@@ -125,6 +123,27 @@ def child(mode: str, n: int, threads: int) -> dict:
 
 FAMILIES = ("body trig (cos/sin of 14 angles)", "axial", "rotational", "bushing", "beam", "foam",
             "contact", "belt", "compute_forces (all + field)", "kinetic energy")
+
+
+def _channel_assembly(s, hist, field, sled):
+    """channels_from_history of the session's assembly on the histories, in either tree (since
+    issue 14 it takes the prepared model's sensor sites)."""
+    from thor_twin.solver.outputs import channels_from_history, new_reference
+
+    if hasattr(s, "prepared"):
+        return lambda: channels_from_history(s.asm, s.prepared.sites, *hist[:4], field, sled, 1e-4,
+                                             new_reference(hist[0]))
+    return lambda: channels_from_history(s.asm, *hist[:4], field, sled, 1e-4, new_reference(hist[0]))
+
+
+def _clear_prepared(api):
+    """Empty the cache of prepared configurations (api._prepared before issue 14)."""
+    if hasattr(api, "_prepared"):
+        api._prepared.cache_clear()
+    else:
+        from thor_twin.solver.prepared import prepare
+
+        prepare.cache_clear()
 
 
 def family_costs(n_calls: int, repeats: int) -> dict:

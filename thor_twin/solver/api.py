@@ -1,4 +1,6 @@
-"""simulate / SolverSession / simulate_many: the public face of the solver."""
+"""simulate / SolverSession / SimulationResult: one run of the solver, whole or streamed in
+blocks. Several independent runs: :mod:`parallel` (simulate_many); variants of one test in
+lockstep: :mod:`batch` (simulate_batch); what a run starts from: :mod:`prepared`."""
 from __future__ import annotations
 
 import copy
@@ -6,7 +8,6 @@ import hashlib
 import json
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 
@@ -15,14 +16,13 @@ from ..errors import (ConfigError, InputDataError, InstabilityError, SimulationE
                       UnknownNameError, did_you_mean)
 from ..pulses import MAX_PEAK_G, SLED_X, SLED_Z, TestSpec, get_test, sled_input
 from ..units import G0
-from . import assemble
 from .effects import EFFECTS, SENSOR_LAYER, resolve_effects
 from .kernels import integrator as integ
-from .kernels.static import chord_solve, static_solve
-from .model import load_model, shared_model
+from .kernels import layout as L
+from .model import shared_model
 from .outputs import (ROTATION_SIGN, body_tracks, channel_units, channels_from_history,
                       new_reference, produced_codes)
-from .timestep import stable_time_step
+from .prepared import PreparedModel, model_key, prepare
 
 # the nbdl rig's input, the T1 motion: match keys (any object type and filter class) and the
 # codes the twin reports them under
@@ -38,11 +38,9 @@ LAB_SCATTER = {"neck.puck_stiffness_scale": 0.03, "oc_joint.stiffness_scale": 0.
 LAB_POSTURE_SD_DEG = {"head_pitch_deg": 1.0, "thorax_pitch_deg": 0.5}
 LAB_TRIGGER_SD_S = 1.0e-4
 DT_SAFETY = 0.5          # default time step = DT_SAFETY x the stable limit, or smaller
-STATIC_TOL_N = 1e-3
-CHORD_MAX_ITER = 60   # chord iterations of a warm-started seating solve before a full solve
 
 
-@dataclass
+@dataclass(kw_only=True)
 class SimulationResult:
     """One simulated test: time base, channels (code -> values, raw, SI, J211), energy
     histories and the relative energy balance error, metadata, body tracks and geometry."""
@@ -108,26 +106,15 @@ def _freeze(d):
     return json.dumps(d, sort_keys=True, default=str)
 
 
-_MODEL_KEYS: dict = {}
-
-
-def _model_key(model) -> str:
-    """config_hash of the shared (never changed) model, kept per model object: hashing the whole
-    model file's parts was a millisecond of every session."""
-    hit = _MODEL_KEYS.get(id(model))
-    if hit is None or hit[0] is not model:
-        hit = _MODEL_KEYS[id(model)] = (model, model.config_hash())
-    return hit[1]
-
-
-def _wanted_channels(asm, channels):
+def _wanted_channels(prepared: PreparedModel, channels):
     """``channels=`` of simulate / SolverSession: None (all) or the set of codes asked for, each
     one that this rig produces (UnknownNameError otherwise)."""
     if channels is None:
         return None
     if isinstance(channels, str):
         channels = [channels]
-    produced = produced_codes(asm, (SLED_X, SLED_Z))
+    asm = prepared.assembly
+    produced = produced_codes(prepared.sites, (SLED_X, SLED_Z))
     known = set(produced)
     want = set()
     for code in channels:
@@ -138,87 +125,6 @@ def _wanted_channels(asm, channels):
     if not want:
         raise ConfigError("channels: an empty selection (None gives every channel)")
     return want
-
-
-@lru_cache(maxsize=32)
-def _prepared(model_key: str, rig: str, posture_s: str, seat_s: str, pretension: float,
-              effects_s: str, params_s: str, warm: bool = False):
-    """Assembly + static seating solve + stable step for one configuration (cached). ``warm``:
-    a configuration with parameters starts its seating solve from the nominal configuration's
-    seated state (see :func:`simulate`, ``warm_start``)."""
-    params = json.loads(params_s)
-    # the builder changes the model it is given: a private copy (with_params copies)
-    model = shared_model().with_params(params) if params else load_model()
-    effects = json.loads(effects_s)
-    asm = assemble.build(model, rig, json.loads(posture_s), json.loads(seat_s), pretension, effects)
-    t = asm.tables
-    belt_i, belt_f = t[31], t[32]
-    tighten = [i for i, m in enumerate(asm.families["belt"].meta) if "cable" not in m]
-    for i, m in enumerate(asm.families["belt"].meta):
-        if "cable" in m:   # neck cables: springs at their preload in the design posture
-            belt_f[i, 0] = belt_f[i, 0] - _curve_inverse(asm, belt_i[i, 0], belt_f[i, 7])
-    for i in tighten:
-        belt_i[i, 2] = 1   # static solve: straps pull with their pretension
-    q = asm.q0.copy()
-    gx, gz = asm.gravity
-    dofs = np.argwhere(asm.static_dof_mask).astype(np.int64)
-    jac = np.zeros((len(dofs), len(dofs)))
-    it = -1
-    if params and warm:
-        # warm start: the nominal configuration's seating displacement from its design posture
-        # (same rig, posture, seat and effects), solved with the nominal's last Jacobian (chord
-        # iterations, one force evaluation each); a full solve from there if that stalls
-        nominal = _prepared(model_key, rig, posture_s, seat_s, pretension, effects_s, "{}")
-        if nominal.q0.shape == q.shape and nominal.static_jacobian.shape == jac.shape:
-            q = q + (nominal.q_static - nominal.q0)
-            it, res = chord_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N,
-                                  CHORD_MAX_ITER, nominal.static_jacobian)
-            if res <= STATIC_TOL_N:
-                jac = nominal.static_jacobian
-            else:
-                it = -1
-    if it < 0:
-        it, res = static_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N, 400, jac)
-    if not (res <= max(STATIC_TOL_N * 100, 1e-2)):
-        raise SimulationError(f"static seating solve did not converge for rig {rig} "
-                              f"(max residual {res:.3g} N after {it} iterations)")
-    # straps: after seating they hold the pretension (or hang slack)
-    for i in tighten:
-        length = _belt_length(asm, q, i)
-        k = belt_f[i, 1]
-        pre = asm.belt_pretension[i]
-        slack = asm.belt_slack[i]
-        belt_f[i, 0] = length + slack if slack > 0 else length - pre / k
-        belt_i[i, 2] = 0
-    asm.q_static = q
-    asm.static_jacobian = jac
-    asm.static_iterations = it
-    asm.static_residual = res
-    dt_crit, limiting = stable_time_step(asm)
-    asm.dt_crit = dt_crit
-    asm.dt_limiting = limiting
-    asm.model = model
-    asm.model_hash = model.config_hash()
-    return asm
-
-
-def _curve_inverse(asm, cid, y):
-    if y <= 0 or cid < 0:
-        return 0.0
-    cx, cy, cs = asm.tables[0], asm.tables[1], asm.tables[3]
-    return float(np.interp(y, cy[cs[cid]:cs[cid + 1]], cx[cs[cid]:cs[cid + 1]]))
-
-
-def _belt_length(asm, q, i):
-    t = asm.tables
-    start, body, local = t[35], t[36], t[37]
-    pts = []
-    for j in range(start[i], start[i + 1]):
-        b = body[j]
-        c, s = math.cos(q[b, 2]), math.sin(q[b, 2])
-        lx, lz = local[j]
-        pts.append((q[b, 0] + c * lx - s * lz, q[b, 1] + s * lx + c * lz))
-    return sum(math.dist(pts[k], pts[k + 1]) for k in range(len(pts) - 1))
 
 
 def _fresh_tables(tables):
@@ -274,45 +180,80 @@ class SolverSession:
         self.params = all_params
         self.model_effects = model_effects
         self.warm_start = bool(warm_start)
-        self.asm = _prepared(_model_key(base), self.spec.rig, _freeze(posture),
-                             _freeze(dict(self.spec.seat or {})),
-                             float(self.spec.harness_pretension_n), _freeze(model_effects),
-                             _freeze(all_params), self.warm_start and bool(all_params))
-        asm = self.asm
-        self.want = _wanted_channels(asm, channels)
+        self.prepared = prepare(model_key(base), self.spec.rig, _freeze(posture),
+                                _freeze(dict(self.spec.seat or {})),
+                                float(self.spec.harness_pretension_n), _freeze(model_effects),
+                                _freeze(all_params), self.warm_start and bool(all_params))
+        self.asm = asm = self.prepared.assembly
+        self.want = _wanted_channels(self.prepared, channels)
         self.posture = posture
         rate = self.output_rate
         if dt is None:
-            n_sub = max(1, math.ceil(1.0 / (rate * DT_SAFETY * asm.dt_crit)))
+            n_sub = max(1, math.ceil(1.0 / (rate * DT_SAFETY * self.prepared.dt_stable)))
             self.dt = 1.0 / (rate * n_sub)
         else:
             dt = float(dt)
             if not (dt > 0):
                 raise SimulationError(f"time step {dt!r} s must be > 0")
-            if dt > asm.dt_crit:
+            if dt > self.prepared.dt_stable:
                 raise SimulationError(f"time step {dt:.3g} s is above the stability limit "
-                                      f"{asm.dt_crit:.3g} s set by {asm.dt_limiting}")
+                                      f"{self.prepared.dt_stable:.3g} s set by "
+                                      f"{self.prepared.dt_limiting}")
             n_sub = round(1.0 / (rate * dt))
             if n_sub < 1 or abs(n_sub * dt * rate - 1.0) > 1e-9:
                 raise SimulationError(f"time step {dt:.6g} s must divide the output interval "
                                       f"{1.0 / rate:.6g} s into whole steps")
             self.dt = dt
         self.n_sub = int(n_sub)
-        self.tables = _fresh_tables(asm.tables)
-        self.q = asm.q_static.copy()
+        self._start_state()
+
+    def _start_state(self) -> None:
+        """The state of the run at t0 (the seated state, element histories empty)."""
+        self.tables = _fresh_tables(self.asm.tables)
+        self.q = self.prepared.seated.q.copy()
         self.v = np.zeros_like(self.q)
         self.f = np.zeros_like(self.q)
         self.fprev = np.zeros_like(self.q)
-        self.energy = np.zeros(4)
-        self.status = np.zeros(5, dtype=np.int64)
+        self.energy = np.zeros(L.ENERGY_W)
+        self.status = np.zeros(L.STATUS_W, dtype=np.int64)
         self.first_step = np.array([True])
         self.k = 0
         self._blocks = []
         self._last_field = None
         self._last_presc = None
         self._ref = None
-        self._geometry = None
         self._nbdl_sled = []     # sled channels given to the nbdl rig (frame acceleration)
+
+    def _resume_from(self, *, q, v, f, fprev, energy, first_step, status, tables) -> None:
+        """Continue from a state integrated outside the session (simulate_batch's lockstep
+        kernel integrates many sessions' arrays at once)."""
+        self.q, self.v, self.f, self.fprev = q, v, f, fprev
+        self.energy, self.first_step, self.status, self.tables = energy, first_step, status, tables
+
+    @property
+    def input_codes(self) -> list:
+        """The rig input channels ``step`` needs: the sled channels, or for the nbdl rig the T1
+        motion (sled channels optional there)."""
+        return list(T1_CODES) if self.asm.rig == "nbdl" else [SLED_X, SLED_Z]
+
+    @property
+    def channel_codes(self) -> list:
+        """The codes of the channels every ``step`` returns, in the channel map's order (every
+        channel the rig produces, or those of ``channels=``)."""
+        produced = produced_codes(self.prepared.sites, (SLED_X, SLED_Z))
+        return [c for c in produced if self.want is None or c in self.want]
+
+    def load_kernels(self) -> None:
+        """Load (or compile) the kernels this session's steps call, without advancing it: two
+        samples at rest on a copy of its start state (the solver node does this while it
+        reports 'loading', so that numba does not delay the test's first block)."""
+        if self.k:
+            raise SimulationError("load_kernels: call it before the first step")
+        probe = copy.copy(self)
+        probe._start_state()
+        rest = {c: np.zeros(1) for c in self.input_codes}
+        probe.step(rest)
+        probe.step(rest)
 
     # -- rig input -> field and prescribed motion
     def _input_arrays(self, block: dict, n: int):
@@ -338,7 +279,7 @@ class SolverSession:
                 vals.append(np.asarray(block[keys[key]], dtype=np.float64))
             # the T1 point (photo target) follows the given x, z; the body turns about it
             tb = asm.presc_idx[0]
-            x0, z0, a0 = asm.q_static[tb]
+            x0, z0, a0 = self.prepared.seated.q[tb]
             lx, lz = asm.local(tb, asm.points["t1_accel"])
             phi = a0 + vals[2] / ROTATION_SIGN
             t1x = x0 + math.cos(a0) * lx - math.sin(a0) * lz
@@ -364,7 +305,7 @@ class SolverSession:
         peak = np.max(np.abs(np.concatenate([ax, az])))
         if peak > MAX_PEAK_G * G0:
             raise SimulationError(f"sled input peaks at {peak / G0:.0f} g: absurd (> {MAX_PEAK_G:.0f} g)")
-        if asm.rig == "nbdl" and np.max(np.abs(presc[:, 0, :2] - asm.q_static[asm.presc_idx[0], :2])) > 2.0:
+        if asm.rig == "nbdl" and np.max(np.abs(presc[:, 0, :2] - self.prepared.seated.q[asm.presc_idx[0], :2])) > 2.0:
             raise SimulationError("nbdl rig: prescribed T1 displacement above 2 m is absurd")
         return gx - ax, gz - az, presc, sled
 
@@ -425,26 +366,28 @@ class SolverSession:
         self._last_presc = presc[-1].copy()
         if self._ref is None:
             self._ref = new_reference(hq)
-        ch = channels_from_history(asm, hq, hv, ha, ho, (fx, fz), sled, 1.0 / self.output_rate,
+        ch = channels_from_history(asm, self.prepared.sites, hq, hv, ha, ho, (fx, fz), sled,
+                                   1.0 / self.output_rate,
                                    self._ref, self.want)
         self._blocks.append((ch, hq, he))
         self.k += n
         return ch
 
     def _raise(self, k):
-        fam_code, idx = int(self.status[1]), int(self.status[2])
-        t = (k - 1 + (self.status[4] + 1) / self.n_sub) / self.output_rate if k > 0 else 0.0
-        if fam_code == 8:
+        fam, idx = L.Family(int(self.status[L.STATUS_FAMILY])), int(self.status[L.STATUS_INDEX])
+        substep = self.status[L.STATUS_SUBSTEP]
+        t = (k - 1 + (substep + 1) / self.n_sub) / self.output_rate if k > 0 else 0.0
+        det = self.tables[L.MESH_OUT][idx, L.MESH_OUT_DET] if fam == L.Family.MESH else None
+        if fam == L.Family.BODY:
             what = f"body {self.asm.body_names[idx]} diverged"
-        elif integ.FAMILIES[fam_code] == "mesh" and not (self.tables[43][idx, 2] > 0.0):
-            what = (f"mesh element {self.asm.families['mesh'].names[idx]} inverted (det F = "
-                    f"{self.tables[43][idx, 2]:.3g})")
+        elif fam == L.Family.MESH and not (det > 0.0):
+            what = f"mesh element {self.asm.families['mesh'].names[idx]} inverted (det F = {det:.3g})"
         else:
-            fam = integ.FAMILIES[fam_code]
-            what = f"{fam} element {self.asm.families[fam].names[idx]} gave a non-finite force"
+            name = fam.name.lower()
+            what = f"{name} element {self.asm.families[name].names[idx]} gave a non-finite force"
         raise InstabilityError(f"test {self.spec.name}: {what} at t = {t:.6f} s "
-                               f"(time step {self.dt:.3g} s, stable limit {self.asm.dt_crit:.3g} s "
-                               f"set by {self.asm.dt_limiting})")
+                               f"(time step {self.dt:.3g} s, stable limit "
+                               f"{self.prepared.dt_stable:.3g} s set by {self.prepared.dt_limiting})")
 
     def finish(self) -> SimulationResult:
         if not self._blocks:
@@ -460,7 +403,7 @@ class SolverSession:
         scale = max(np.max(np.abs(w_ext)), np.max(ke), np.max(np.abs(e_int) + e_damp + np.abs(e_con)),
                     1e-12)
         err = float(np.max(np.abs(residual)) / scale)
-        units = channel_units(asm, channels)
+        units = channel_units(self.prepared.sites, channels)
         truth = None
         synthetic = self.lab or bool(self.effects)
         sensor_fx = {k: v for k, v in self.effects.items() if k in SENSOR_LAYER}
@@ -479,9 +422,10 @@ class SolverSession:
             "input_channels": [c for c in channels if c.startswith("10SLED")] if asm.rig != "nbdl"
             else list(T1_CODES) + self._nbdl_sled,
             "test_spec": spec_dict, "output_rate_hz": self.output_rate,
-            "dt_s": self.dt, "dt_stable_s": asm.dt_crit, "dt_limiting_element": asm.dt_limiting,
+            "dt_s": self.dt, "dt_stable_s": self.prepared.dt_stable,
+            "dt_limiting_element": self.prepared.dt_limiting,
             "posture": self.posture, "trigger_offset_s": self.trigger_s,
-            "static_residual_n": float(asm.static_residual),
+            "static_residual_n": float(self.prepared.seated.residual_n),
             "model": "thor50m", "energy_balance_error": err,
         }
         return SimulationResult(
@@ -492,7 +436,7 @@ class SolverSession:
             truth=truth, _describe=self.geometry)
 
     def config_hash(self, spec_dict: dict | None = None) -> str:
-        blob = _freeze({"model": self.asm.model_hash,
+        blob = _freeze({"model": self.prepared.model_hash,
                         "test": self.spec.to_dict() if spec_dict is None else spec_dict,
                         "effects": self.effects, "params": self.params, "lab": self.lab,
                         "seed": self.seed, "rate": self.output_rate, "dt": self.dt})
@@ -506,16 +450,8 @@ class SolverSession:
         return body_tracks(self.asm, self._blocks[-1][1])
 
     def geometry(self) -> dict:
-        from .geometry import describe
-
-        if self._geometry is None:
-            # the drawing depends on the assembly only: described once per assembly (a dict that
-            # every result of it shares, for reading)
-            geo = getattr(self.asm, "geometry_description", None)
-            if geo is None:
-                geo = self.asm.geometry_description = describe(self.asm)
-            self._geometry = geo
-        return self._geometry
+        """The drawing of the assembly (one dict per configuration, shared: for reading)."""
+        return self.prepared.geometry
 
 
 # ------------------------------------------------------------------ public functions
@@ -611,177 +547,3 @@ def simulate(test, effects=None, params=None, duration=None, output_rate=10_000,
     block = _input_block(spec, t, input, sess.output_rate, sess.trigger_s)
     sess.step(block)
     return sess.finish()
-
-
-def _run_one(kwargs):
-    return simulate(**kwargs)
-
-
-def simulate_many(runs: list[dict], workers: int | None = None) -> list[SimulationResult]:
-    """Run several simulate(**kwargs) in parallel processes; results equal the serial ones
-    (each run is deterministic and independent), in the order of ``runs``. ``workers`` None: one
-    per CPU; 1: serial. A run that fails raises its error (the one of the lowest run index)."""
-    runs = list(runs)
-    for i, r in enumerate(runs):
-        if not isinstance(r, dict):
-            raise ConfigError(f"simulate_many: run {i} must be a dict of simulate arguments")
-    import os
-
-    # no more processes than runs (a helper without a run would only be forked and joined)
-    workers = min(len(runs), (os.cpu_count() or 1) if workers is None else workers)
-    from .batch import batch_arguments, simulate_batch
-
-    common = batch_arguments(runs)
-    if common is not None:
-        # variants of one test: integrated in lockstep, one kernel call per 16 (simulate_batch)
-        import numba
-
-        return simulate_batch(**common, threads=max(1, min(workers, numba.config.NUMBA_NUM_THREADS)))
-    if workers <= 1:
-        return [simulate(**r) for r in runs]
-    if hasattr(os, "fork"):
-        return _forked_batch(runs, workers)
-    import multiprocessing as mp
-    from concurrent.futures import ProcessPoolExecutor
-
-    with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn")) as ex:
-        return list(ex.map(_run_one, runs))
-
-
-def _forked_batch(runs: list[dict], workers: int) -> list[SimulationResult]:
-    """The calling process and ``workers - 1`` forked helpers take the next run from one shared
-    counter; helpers leave each result as a file in a private temporary folder (in memory where
-    /dev/shm exists) which the caller loads between its own runs.
-
-    Why not a process pool: with the caller working too, its executor threads waited for the GIL
-    to hand out runs and read back results (1.3 MB each through a pipe), the helper stalled on
-    them and a 200-run batch on 2 cores was only 1.3-1.7x the serial one. Here nothing is passed
-    while the batch runs except one locked integer."""
-    import multiprocessing as mp
-    import os
-    import shutil
-    import tempfile
-
-    n = len(runs)
-    ctx = mp.get_context("fork")
-    counter = ctx.Value("q", 0)
-    shm = "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else None
-    folder = tempfile.mkdtemp(prefix="thor_twin_batch_", dir=shm)
-
-    def claim() -> int:
-        with counter.get_lock():
-            i = counter.value
-            counter.value = i + 1
-        return i
-
-    def stop_all():
-        with counter.get_lock():
-            counter.value = n
-
-    def helper():
-        while (i := claim()) < n:
-            try:
-                payload = (True, simulate(**runs[i]))
-            except BaseException as exc:  # handed to the caller, which raises it
-                stop_all()
-                payload = (False, exc)
-            part = os.path.join(folder, f"{i}.part")
-            try:
-                _write_result(part, payload)
-            except Exception as exc:  # a result or error that does not pickle or fit: say so
-                stop_all()
-                what = "its result" if payload[0] else f"its error {payload[1]!r}"
-                _write_result(part, (False, SimulationError(
-                    f"simulate_many: run {i}: {what} could not be handed back by the helper ({exc!r})")))
-            os.replace(part, os.path.join(folder, f"{i}.pkl"))
-
-    results: list = [None] * n
-    errors: dict[int, BaseException] = {}
-
-    def collect():
-        for name in os.listdir(folder):
-            if name.endswith(".pkl"):
-                ok, value = _read_result(os.path.join(folder, name))
-                i = int(name[:-4])
-                if ok:
-                    results[i] = value
-                else:
-                    errors[i] = value
-
-    procs = [ctx.Process(target=helper, name=f"thor_twin batch helper {k + 1}", daemon=True)
-             for k in range(workers - 1)]
-    try:
-        for proc in procs:
-            proc.start()
-        while (i := claim()) < n:
-            try:
-                results[i] = simulate(**runs[i])
-            except Exception as exc:
-                stop_all()
-                errors[i] = exc
-            collect()
-        for proc in procs:
-            proc.join()
-        collect()
-        if errors:
-            raise errors[min(errors)]
-        lost = [i for i, r in enumerate(results) if r is None]
-        if lost:
-            codes = ", ".join(str(p.exitcode) for p in procs)
-            raise SimulationError(f"simulate_many: a helper process ended without the results of "
-                                  f"run(s) {lost[:10]}{' ...' if len(lost) > 10 else ''} "
-                                  f"(helper exit codes {codes})")
-        return results
-    finally:
-        for proc in procs:
-            if proc.is_alive():
-                proc.terminate()
-                proc.join()
-        shutil.rmtree(folder, ignore_errors=True)
-
-
-_ALIGN = 64
-
-
-def _write_result(path: str, payload) -> None:
-    """One helper result as a file: pickle protocol 5 with the arrays out of band, each at a
-    64-byte aligned offset, so that :func:`_read_result` maps them instead of copying them."""
-    import pickle
-    import struct
-
-    buffers: list = []
-    head = pickle.dumps(payload, protocol=5, buffer_callback=buffers.append)
-    raws = [b.raw() for b in buffers]
-    with open(path, "wb") as fh:
-        fh.write(struct.pack("<QQ", len(head), len(raws)))
-        fh.write(struct.pack(f"<{len(raws)}Q", *(r.nbytes for r in raws)))
-        fh.write(head)
-        for r in raws:
-            fh.write(b"\0" * (-fh.tell() % _ALIGN))
-            fh.write(r)
-
-
-def _read_result(path: str):
-    """Inverse of :func:`_write_result`. The file is mapped copy-on-write and removed at once: the
-    result's arrays live in the mapping (writable, private), which goes when they do. Loading a
-    1.3 MB result this way costs no copy and no page zeroing (about 5 % of a 2-worker batch)."""
-    import mmap
-    import os
-    import pickle
-    import struct
-
-    with open(path, "rb") as fh:
-        mm = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_COPY)
-    os.unlink(path)
-    view = memoryview(mm)
-    n_head, n_buf = struct.unpack_from("<QQ", view, 0)
-    sizes = struct.unpack_from(f"<{n_buf}Q", view, 16)
-    pos = 16 + 8 * n_buf
-    head = view[pos:pos + n_head]
-    pos += n_head
-    buffers = []
-    for size in sizes:
-        pos += -pos % _ALIGN
-        buffers.append(view[pos:pos + size])
-        pos += size
-    return pickle.loads(head, buffers=buffers)

@@ -3,14 +3,15 @@ built from the model file with :class:`builder.Builder`. Model-layer effects ent
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..units import G0
-from .builder import (K_TANGENTIAL, SEATED_RIGS, Assembly, Builder, _rot, flexion_curve_to_internal,
-                      path_length, rotate_about)
+from .builder import (FAMILY_ORDER, K_TANGENTIAL, SEATED_RIGS, Assembly, Builder, _rot,
+                      flexion_curve_to_internal, path_length, rotate_about)
 from .effects import EFFECTS
-from .kernels.rigid import FIXED, FREE, PRESCRIBED
+from .kernels.layout import FIXED, FREE, PRESCRIBED, SURFACE_MESH, SURFACE_PLANE
 from .model import Model
 
 ABOVE_PITCH_POINTS = ("oc_joint", "upper_neck_load_cell", "lower_neck_load_cell", "t1_accel",
@@ -20,6 +21,7 @@ ABOVE_PITCH_POINTS = ("oc_joint", "upper_neck_load_cell", "lower_neck_load_cell"
 TORSO_POINTS = ("pitch_change_joint", "t12_accel", "ufj_top", "ufj_bottom", "lumbar_load_cell",
                 "lfj_top")
 NECK_HEAD_BODIES = ("neck_base", "neck_disc_1", "neck_disc_2", "neck_disc_3", "neck_top", "head")
+NECK_CHAIN = ("neck_base", "neck_disc_1", "neck_disc_2", "neck_disc_3", "neck_top")
 NECK_HEAD_POINTS = ("oc_joint", "upper_neck_load_cell", "chin", "head_spring_front",
                     "head_spring_rear")
 # model constants kept in the code, not in thor50m.yaml (docs/MODEL.md), all assumed - calibrate:
@@ -37,18 +39,57 @@ def _crit_damping(k, m1, m2, zeta):
     return 2.0 * zeta * math.sqrt(k * m)
 
 
+@dataclass(kw_only=True, frozen=True)
+class PostureAngles:
+    """Rotations of the design posture for a test (rad): seat-back recline, thorax and head
+    pitch (flexion positive), the effects' included."""
+
+    recline: float
+    thorax_pitch: float
+    head_pitch: float
+
+
+@dataclass(kw_only=True, frozen=True)
+class Bodies:
+    """The bodies a rig uses: name -> body index, and their masses (kg) from the model file."""
+
+    index: dict
+    mass: dict
+
+
+@dataclass(kw_only=True, frozen=True)
+class SeatSurfaces:
+    """What the seat stage built that the drawing needs: the back contact plane (point,
+    normal) and the meshed cushion's top surface nodes (empty without one)."""
+
+    back_plane: tuple
+    mesh_top: list
+
+
 def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
           effects: dict) -> Assembly:
     """Assemble the model for a rig. ``effects``: {name: {param: value}} of model-layer effects
-    (already validated)."""
-    p = model.parts
+    (already validated). The stages run in this order (it fixes curve ids and element rows)."""
     bld = Builder(model, rig, posture, seat)
+    seated = rig in SEATED_RIGS
+    angles = _pose(bld, model, posture, effects, seated)
+    bodies = _add_bodies(bld, model.parts, rig, seated, effects)
+    _neck(bld, model.parts, bodies, effects)
+    _oc_joint_and_cables(bld, model.parts, bodies, rig, effects)
+    if not seated:
+        return _finish(bld, model, rig, seated, None)
+    _torso(bld, model.parts, bodies, effects)
+    surfaces = _seat(bld, model, bodies, seat, angles.recline, pretension, effects)
+    return _finish(bld, model, rig, seated, surfaces)
+
+
+def _pose(bld: Builder, model: Model, posture: dict, effects: dict, seated: bool) -> PostureAngles:
+    """Turn the design posture into the test's: seat-back recline, thorax and head pitch."""
     head_pitch = math.radians(float(posture.get("head_pitch_deg", 0.0)))
     thorax_pitch = math.radians(float(posture.get("thorax_pitch_deg", 0.0)))
     if "posture" in effects:
         head_pitch += math.radians(effects["posture"]["head_pitch_deg"])
         thorax_pitch += math.radians(effects["posture"]["thorax_pitch_deg"])
-    seated = rig in SEATED_RIGS
     recline = 0.0
     if seated:
         # the crew seat's back is reclined and the dummy's torso rests on it (rotated backwards
@@ -63,37 +104,49 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
     if head_pitch:
         bld.rotate_group(bld.pt("lower_neck_load_cell"), -head_pitch, NECK_HEAD_POINTS,
                          NECK_HEAD_BODIES)
+    return PostureAngles(recline=recline, thorax_pitch=thorax_pitch, head_pitch=head_pitch)
+
+
+def _add_bodies(bld: Builder, p: dict, rig: str, seated: bool, effects: dict) -> Bodies:
+    """The rig's bodies (the head with a helmet's mass when the effect is on)."""
     ang = bld.body_angle
     thorax_kind = FREE if seated else (PRESCRIBED if rig == "nbdl" else FIXED)
-
-    # ---------------- bodies
     b = {}
     hm = effects.get("helmet_mass")
     for name in ("head", "neck_top", "neck_disc_1", "neck_disc_2", "neck_disc_3", "neck_base",
                  "thorax"):
         kind = thorax_kind if name == "thorax" else FREE
         if name == "head" and hm and hm["mass"] > 0:
-            # helmet: extra mass at an offset from the head CG (parallel axis)
-            m0, i0, cg0 = p["head"]["mass"], p["head"]["inertia"], p["head"]["cg"]
-            mh = hm["mass"]
-            # cg_dx / cg_dz are in the head's frame: turn them with the head (seat recline and
-            # posture pitches alike)
-            off = _rot(hm["cg_dx"], hm["cg_dz"], ang.get("head", 0.0))
-            hcg = (cg0[0] + off[0], cg0[1] + off[1])
-            mt = m0 + mh
-            cg = ((m0 * cg0[0] + mh * hcg[0]) / mt, (m0 * cg0[1] + mh * hcg[1]) / mt)
-            d0 = (cg0[0] - cg[0]) ** 2 + (cg0[1] - cg[1]) ** 2
-            dh = (hcg[0] - cg[0]) ** 2 + (hcg[1] - cg[1]) ** 2
-            it = i0 + m0 * d0 + hm["inertia"] + mh * dh
+            mt, it, cg = _helmeted_head(p["head"], hm, ang.get("head", 0.0))
             b[name] = bld.add_body(name, kind, mass=mt, inertia=it, cg=cg, angle=ang.get(name, 0.0))
         else:
             b[name] = bld.add_body(name, kind, angle=ang.get(name, 0.0))
     if seated:
         for name in ("sternum", "lumbar", "pelvis", "thighs", "legs", "arms"):
             b[name] = bld.add_body(name, FREE, angle=ang.get(name, 0.0))
-    mass = {n: p[n]["mass"] for n in b}
+    return Bodies(index=b, mass={n: p[n]["mass"] for n in b})
 
-    # ---------------- neck: base mount, puck beams, OC joint, cables
+
+def _helmeted_head(head: dict, hm: dict, head_angle: float):
+    """(mass, inertia, cg) of the head with a helmet: extra mass at an offset from the head CG
+    (parallel axis)."""
+    m0, i0, cg0 = head["mass"], head["inertia"], head["cg"]
+    mh = hm["mass"]
+    # cg_dx / cg_dz are in the head's frame: turn them with the head (seat recline and
+    # posture pitches alike)
+    off = _rot(hm["cg_dx"], hm["cg_dz"], head_angle)
+    hcg = (cg0[0] + off[0], cg0[1] + off[1])
+    mt = m0 + mh
+    cg = ((m0 * cg0[0] + mh * hcg[0]) / mt, (m0 * cg0[1] + mh * hcg[1]) / mt)
+    d0 = (cg0[0] - cg[0]) ** 2 + (cg0[1] - cg[1]) ** 2
+    dh = (hcg[0] - cg[0]) ** 2 + (hcg[1] - cg[1]) ** 2
+    it = i0 + m0 * d0 + hm["inertia"] + mh * dh
+    return mt, it, cg
+
+
+def _neck(bld: Builder, p: dict, bodies: Bodies, effects: dict) -> None:
+    """Neck: the lower load-cell mount and the four butyl puck beams."""
+    b, mass = bodies.index, bodies.mass
     nll = p["neck_lower_load_cell"]
     k = nll["stiffness"]
     c = _crit_damping(k, mass["neck_base"], mass["thorax"], nll["damping_ratio"])
@@ -102,7 +155,6 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
     bld.bushing("neck_lower_mount", b["thorax"], b["neck_base"], bld.pt("lower_neck_load_cell"),
                 k, k, c, c, kr, cr, meta={"load_cell": "neck_lower"})
     nk = p["neck"]
-    chain = ["neck_base", "neck_disc_1", "neck_disc_2", "neck_disc_3", "neck_top"]
     sc = nk["puck_stiffness_scale"]
     # butyl pucks: a (flexion angle, moment) loading curve with a separate unloading curve
     # (hysteresis, energy the rubber does not give back) when the model file gives them;
@@ -114,7 +166,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
             puck_unload = bld.curve(flexion_curve_to_internal(nk["puck_unloading_curve"]))
     extra_zeta = effects.get("neck_damping", {}).get("puck_damping_ratio", 0.0)
     for i in range(4):
-        na, nb_ = chain[i], chain[i + 1]
+        na, nb_ = NECK_CHAIN[i], NECK_CHAIN[i + 1]
         pa = tuple(p[na]["cg"])
         pb = tuple(p[nb_]["cg"])
         kax = nk["puck_axial_stiffness"]
@@ -127,6 +179,11 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
         bld.beam(f"neck_puck_{i + 1}", b[na], b[nb_], pa, pb, kax, kax, kb,
                  kb * nk["puck_shear_factor"], c_ax, c_b, c_sh, load=puck_load, unload=puck_unload,
                  unload_scale=nk["puck_unloading_scale"], scale=sc)
+
+
+def _oc_joint_and_cables(bld: Builder, p: dict, bodies: Bodies, rig: str, effects: dict) -> None:
+    """The OC pin and joint, the neck cables, and on the head-neck rig its chin contact."""
+    b = bodies.index
     oc = p["oc_joint"]
     ocp = bld.pt("oc_joint")
     kp = oc["pin_stiffness"]
@@ -140,6 +197,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
                    stop=(-oc["stop"][1], -oc["stop"][0]), stop_k=oc["stop_stiffness"],
                    meta={"load_cell": "neck_upper"})
     # cables: from the base plate through the discs to the spring towers on the skull
+    nk = p["neck"]
     axis = np.subtract(p["neck_top"]["cg"], p["neck_base"]["cg"])
     axis = axis / np.linalg.norm(axis)
     front = np.array([axis[1], -axis[0]])  # anterior normal of the neck axis
@@ -149,7 +207,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
     cable_unload = bld.curve(nk["cable_unloading_curve"]) if nk["cable_unloading_curve"] else -1
     stop_len = max(x for x, _ in nk["cable_curve"])
     for side, sgn, tower in (("front", 1.0, "head_spring_front"), ("rear", -1.0, "head_spring_rear")):
-        path = [(b[n], tuple(np.add(p[n]["cg"], sgn * off * front))) for n in chain[:-1]]
+        path = [(b[n], tuple(np.add(p[n]["cg"], sgn * off * front))) for n in NECK_CHAIN[:-1]]
         path.append((b["head"], bld.pt(tower)))
         bld.belt(f"neck_spring_{side}", path, 0.0, nk["cable_damping"], load=cable_curve,
                  unload=cable_unload, wrap_friction=nk["cable_friction"], pretension=nk["cable_preload"],
@@ -159,10 +217,11 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
         # flexion, as on the seated rigs; switched on in the model file (chin_contact.head_neck_rig)
         bld.contact("chin_chest", b["head"], b["thorax"], bld.pt("chin"), "chin_contact",
                     bld.pt("upper_chest"), (0.0, 1.0))
-    if not seated:
-        return _finish(bld, rig, seated)
 
-    # ---------------- torso
+
+def _torso(bld: Builder, p: dict, bodies: Bodies, effects: dict) -> None:
+    """Chest spring and sternum guide, the upper / lower flex joints, hip, knee, shoulder."""
+    b, mass = bodies.index, bodies.mass
     ch = p["chest"]
     bld.axial("chest_spring", b["thorax"], b["sternum"], bld.pt("sternum_spine"),
               bld.pt("sternum_accel"), bld.curve(ch["loading_curve"]), bld.curve(ch["unloading_curve"]),
@@ -197,9 +256,13 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
                        j["damping"], j["stiffness_scale"], j["stiffness_scale"],
                        stop=(-j["stop"][1], -j["stop"][0]), stop_k=j["stop_stiffness"])
 
-    # ---------------- seat, flesh, contacts, harness
+
+def _seat(bld: Builder, model: Model, bodies: Bodies, seat: dict, recline: float,
+          pretension: float, effects: dict) -> SeatSurfaces:
+    """The crew seat: cushion (1-D or meshed), flesh layers, back, foot, hand and chin
+    contacts, the harness."""
+    p = model.parts
     rs = model.rigs["crew_seat"]
-    pan_z = rs["seat_pan_z"]
     if recline:
         # the shoulder-strap anchor sits on the reclined back at shoulder height
         rs = dict(rs, shoulder_anchor=rotate_about(rs["shoulder_anchor"], bld.pt("lfj_bottom"), recline))
@@ -209,6 +272,31 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
         cushion = EFFECTS["seat_cushion"].nominal()   # the test's seat has a cushion: nominal one
     fr = effects.get("seat_friction", {})
     mu_seat = fr.get("mu", 0.0)
+    for part in ("pelvis_flesh", "thigh_flesh", "back_contact"):
+        if mu_seat > 0:
+            p[part]["friction"] = max(p[part]["friction"], mu_seat)
+    pan_z = rs["seat_pan_z"]
+    mesh_top = []
+    if cushion and cushion_model == "meshed":
+        pan_z, mesh_top = _build_cushion(bld, model, pan_z, cushion)
+        _flesh_on_mesh(bld, p, bodies.index, pan_z, cushion["thickness"], effects)
+    else:
+        if cushion:
+            _series_cushion(p, model, cushion)
+            pan_z = pan_z - cushion["thickness"]
+        extra = _flesh_effects(effects)
+        bld.foam("pelvis_flesh", bodies.index["pelvis"], 0, bld.pt("ischium"), (0.0, pan_z), (0.0, 1.0),
+                 "pelvis_flesh", surface_kind=SURFACE_PLANE, extra=extra["pelvis_flesh"])
+        bld.foam("thigh_flesh", bodies.index["thighs"], 0, bld.pt("thigh_flesh"), (0.0, pan_z),
+                 (0.0, 1.0), "thigh_flesh", surface_kind=SURFACE_PLANE, extra=extra["thigh_flesh"])
+    back_plane = _seat_contacts(bld, p, bodies.index, rs, recline)
+    _harness(bld, p, bodies.index, rs, pretension, effects)
+    return SeatSurfaces(back_plane=back_plane, mesh_top=mesh_top)
+
+
+def _flesh_effects(effects: dict) -> dict:
+    """The effect terms of the pelvis and thigh flesh layers (foam ``extra``)."""
+    fr = effects.get("seat_friction", {})
     rate_eff = effects.get("pelvis_foam_rate", {})
     hyst_eff = effects.get("pelvis_foam_hysteresis", {})
     pelvis_extra = {"visc_coeff": rate_eff.get("coefficient", 0.0),
@@ -217,42 +305,33 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
                     "hyst_rate_ref": hyst_eff.get("rate_ref", 1.0),
                     "k_tangential": fr.get("stick_stiffness", K_TANGENTIAL)}
     thigh_extra = {"k_tangential": fr.get("stick_stiffness", K_TANGENTIAL)}
-    for part in ("pelvis_flesh", "thigh_flesh", "back_contact"):
-        if mu_seat > 0:
-            p[part]["friction"] = max(p[part]["friction"], mu_seat)
-    surf_body = 0
-    surf_kind = 0
-    if cushion and cushion_model == "meshed":
-        pan_z = _build_cushion(bld, model, pan_z, cushion)
-        surf_kind = 1
-    elif cushion:
-        _series_cushion(p, model, cushion)
-        pan_z = pan_z - cushion["thickness"]
-    if surf_kind == 1:
-        # on the deformable cushion the flesh bears through three points (load spreading)
-        for part, body, pt in (("pelvis_flesh", "pelvis", "ischium"), ("thigh_flesh", "thighs", "thigh_flesh")):
-            p[part] = dict(p[part], area=p[part]["area"] / 3.0)
-            x0_, z0_ = bld.pt(pt)
-            for j, dxp in enumerate(CUSHION_FLESH_DX):
-                # against the whole top surface (the kernel finds the point under it each step)
-                bld.foam(f"{part}_{j}" if j else part, b[body], 0, (x0_ + dxp, z0_),
-                         (0.0, pan_z), (0.0, 1.0), part, surface_kind=1,
-                         extra=pelvis_extra if part == "pelvis_flesh" else thigh_extra)
-                # bottoming through a crushed cushion: the flesh meets the pan itself
-                bld.foam(f"{part}_{j}_pan", b[body], 0, (x0_ + dxp, z0_),
-                         (0.0, pan_z - cushion["thickness"]), (0.0, 1.0), part, surface_kind=0,
-                         extra=pelvis_extra if part == "pelvis_flesh" else thigh_extra)
-    else:
-        bld.foam("pelvis_flesh", b["pelvis"], surf_body, bld.pt("ischium"), (0.0, pan_z), (0.0, 1.0),
-                 "pelvis_flesh", surface_kind=surf_kind, extra=pelvis_extra)
-        bld.foam("thigh_flesh", b["thighs"], surf_body, bld.pt("thigh_flesh"), (0.0, pan_z),
-                 (0.0, 1.0), "thigh_flesh", surface_kind=surf_kind, extra=thigh_extra)
+    return {"pelvis_flesh": pelvis_extra, "thigh_flesh": thigh_extra}
+
+
+def _flesh_on_mesh(bld: Builder, p: dict, b: dict, pan_z: float, thickness: float,
+                   effects: dict) -> None:
+    """On the deformable cushion the flesh bears through three points (load spreading)."""
+    extra = _flesh_effects(effects)
+    for part, body, pt in (("pelvis_flesh", "pelvis", "ischium"), ("thigh_flesh", "thighs", "thigh_flesh")):
+        p[part] = dict(p[part], area=p[part]["area"] / 3.0)
+        x0_, z0_ = bld.pt(pt)
+        for j, dxp in enumerate(CUSHION_FLESH_DX):
+            # against the whole top surface (the kernel finds the point under it each step)
+            bld.foam(f"{part}_{j}" if j else part, b[body], 0, (x0_ + dxp, z0_),
+                     (0.0, pan_z), (0.0, 1.0), part, surface_kind=SURFACE_MESH, extra=extra[part])
+            # bottoming through a crushed cushion: the flesh meets the pan itself
+            bld.foam(f"{part}_{j}_pan", b[body], 0, (x0_ + dxp, z0_),
+                     (0.0, pan_z - thickness), (0.0, 1.0), part, surface_kind=SURFACE_PLANE,
+                     extra=extra[part])
+
+
+def _seat_contacts(bld: Builder, p: dict, b: dict, rs: dict, recline: float) -> tuple:
+    """Seat back, floor, hands on thighs, chin on chest; returns the back plane (point, normal)."""
     # seat back: reclined plane touching the thorax back in the seated posture
     nb_ = (math.cos(recline), math.sin(recline))
     r_c = p["back_contact"]["radius"]
     tb_ = bld.pt("thorax_back")
     back_pt = (tb_[0] - r_c * nb_[0], tb_[1] - r_c * nb_[1])
-    bld.back_plane = (back_pt, nb_)
     bld.contact("thorax_back", b["thorax"], 0, tb_, "back_contact", back_pt, nb_)
     bld.contact("pelvis_back", b["pelvis"], 0, bld.pt("pelvis_back"), "back_contact", back_pt, nb_)
     for n in ("heel", "toe"):
@@ -261,6 +340,11 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
                 bld.pt("thigh_top"), (0.0, 1.0))
     bld.contact("chin_chest", b["head"], b["thorax"], bld.pt("chin"), "chin_contact",
                 bld.pt("upper_chest"), (0.0, 1.0))
+    return (back_pt, nb_)
+
+
+def _harness(bld: Builder, p: dict, b: dict, rs: dict, pretension: float, effects: dict) -> None:
+    """The 5-point harness: shoulder, lap and crotch straps from their anchors."""
     hn = p["harness"]
     slack = effects.get("belt_slack", {}).get("slack", 0.0)
     for name, path, straps in (
@@ -275,7 +359,6 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
         k_belt = straps * hn["webbing_stiffness"] / path_length(path)
         bld.belt(name, path, k_belt, hn["damping"], pretension=straps * pretension, slack=slack,
                  meta={"straps": straps})
-    return _finish(bld, rig, seated)
 
 
 def _series_cushion(p, model, cushion):
@@ -303,11 +386,9 @@ def _series_cushion(p, model, cushion):
         fp["thickness"] = h_f + h_c
 
 
-def _build_cushion(bld, model, pan_z, cushion):
-    """Meshed cushion of quads on the seat pan; returns the z of its top surface."""
-    from .kernels.contact import CONTACT_F
-    from .kernels.mesh import MESH_F
-
+def _build_cushion(bld: Builder, model: Model, pan_z: float, cushion: dict) -> tuple[float, list]:
+    """Meshed cushion of quads on the seat pan; returns the z of its top surface and its top
+    surface nodes (left to right)."""
     cp = model.parts["seat_cushion"]
     h = cushion["thickness"]
     nx = int(cp["elements_x"])
@@ -352,20 +433,20 @@ def _build_cushion(bld, model, pan_z, cushion):
                     cp["hu"], cp["shape"], e0 * cushion["stiffness_scale"], khg,
                     CUSHION_HG_DAMPING_TIME, CUSHION_RATE_FILTER_TIME,
                     *gam]
-            bld._add("mesh", f"cushion_quad_{i}_{j}", [*ns, qs, hi], flts, MESH_F)
-    bld.mesh_top = [node[i, nz] for i in range(nx + 1)]
+            bld.mesh_quad(f"cushion_quad_{i}_{j}", ns, qs, hi, flts)
+    mesh_top = [node[i, nz] for i in range(nx + 1)]
+    bld.mesh_surface(mesh_top)
     # crushed foam cannot pass through the pan: node-on-pan penalty contacts
     r_n = 0.25 * h / nz
     for j in range(1, nz + 1):
         for i in range(nx + 1):
-            bld._add("contact", f"cushion_node_{i}_{j}_pan", [node[i, j], 0],
-                     [0.0, 0.0, r_n, 0.0, pan_z - h, 0.0, 1.0, CUSHION_PAN_STIFFNESS,
-                      CUSHION_PAN_DAMPING, 0.0, 0.0], CONTACT_F)
-    bld.cushion_info = {"nodes": node, "nx": nx, "nz": nz}
-    return pan_z
+            bld.node_contact(f"cushion_node_{i}_{j}_pan", node[i, j], 0, r_n, (0.0, pan_z - h),
+                             (0.0, 1.0), CUSHION_PAN_STIFFNESS, CUSHION_PAN_DAMPING)
+    return pan_z, mesh_top
 
 
-def _finish(bld, rig, seated):
+def _finish(bld: Builder, model: Model, rig: str, seated: bool,
+            surfaces: SeatSurfaces | None) -> Assembly:
     tables = bld.tables()
     nb = len(bld.names)
     mass = np.array(bld.masses, dtype=np.float64)
@@ -380,7 +461,7 @@ def _finish(bld, rig, seated):
             # top row inside out (docs/MODEL.md, meshed cushion)
             inv[i, 0] = 0.0
     rows, r = {}, 0
-    for fam in ("axial", "rotational", "bushing", "beam", "foam", "contact", "belt", "mesh"):
+    for fam in FAMILY_ORDER:
         for n in bld.fam[fam].names:
             rows[n] = r
             r += 1
@@ -407,9 +488,9 @@ def _finish(bld, rig, seated):
     asm = Assembly(rig=rig, body_names=list(bld.names), q0=q0, mass=mass, inv_mass=inv, kind=kind,
                    tables=tables, families=bld.fam, rows=rows,
                    presc_idx=np.array(presc, dtype=np.int64), gravity=gravity, input_axes=axes,
-                   static_dof_mask=mask, belt_pretension=belt_pre,
-                   belt_slack=belt_slack)
-    asm.points = dict(bld.points)
-    asm.builder = bld
-    asm.seated = seated
+                   static_dof_mask=mask, belt_pretension=belt_pre, belt_slack=belt_slack,
+                   points=dict(bld.points), seated=seated,
+                   crew_seat=model.rigs["crew_seat"] if seated else None,
+                   back_plane=surfaces.back_plane if surfaces else None,
+                   mesh_top=list(surfaces.mesh_top) if surfaces else [])
     return asm

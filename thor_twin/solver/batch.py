@@ -181,9 +181,8 @@ def _run_chunk(items, index, results, errors) -> None:
                  presc_idx, presc_q, first, status, hq, hv, ha, ho, he, done)
     for k, (i, sess, (fx, fz, presc, sled, _)) in enumerate(zip(index, sessions, inputs)):
         # the session continues from the variant's final state, as after its own step()
-        sess.q, sess.v, sess.f, sess.fprev = q[k], v[k], f[k], fprev[k]
-        sess.energy, sess.first_step, sess.status = energy[k], first[k], status[k]
-        sess.tables = tuple(t[k] for t in tabs)
+        sess._resume_from(q=q[k], v=v[k], f=f[k], fprev=fprev[k], energy=energy[k],
+                          first_step=first[k], status=status[k], tables=tuple(t[k] for t in tabs))
         try:
             if done[k] < n:
                 sess._raise(int(done[k]))

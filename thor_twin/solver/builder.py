@@ -13,18 +13,15 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import ConfigError
-from .kernels.beams import BEAM_F, BEAM_STATE_W
-from .kernels.belts import BELT_F
-from .kernels.contact import CONTACT_F
+from .kernels import layout as L
 from .kernels.curves import cumulative, pack_curves
-from .kernels.foam import FOAM_F, FOAM_STATE_W
-from .kernels.mesh import MESH_F, MESH_STATE_W
-from .kernels.rigid import FIXED, FREE
-from .kernels.springs import AXIAL_F, BUSH_F, OUT_W, ROT_F, STATE_W
+from .kernels.layout import (AXIAL_F, BEAM_F, BELT_F, BUSH_F, CONTACT_F, FIXED, FOAM_F, FREE,
+                             MESH_F, ROT_F, Family)
 from .model import Model
 
 SEATED_RIGS = ("hia", "vdt", "drop_tower", "landing")
-FAMILY_ORDER = ("axial", "rotational", "bushing", "beam", "foam", "contact", "belt", "mesh")
+# element families in the order of their tables and output history rows (layout.Family)
+FAMILY_ORDER = tuple(f.name.lower() for f in Family if f != Family.BODY)
 # N/m, stick stiffness of the Coulomb friction of flesh layers and penalty contacts (assumed -
 # calibrate; the seat_friction effect's nominal stick_stiffness is the same value)
 K_TANGENTIAL = 2.0e5
@@ -55,14 +52,17 @@ def flexion_curve_to_internal(points):
 
 
 @dataclass
-class Family:
+class FamilyRows:
+    """The elements of one family as the builder collects them: int and float columns, names,
+    and meta data (load cell, cable, straps...)."""
+
     ints: list = field(default_factory=list)
     flts: list = field(default_factory=list)
     names: list = field(default_factory=list)
     meta: list = field(default_factory=list)
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Assembly:
     """The assembled model of one test: bodies, element tables, sensors, geometry."""
 
@@ -73,7 +73,7 @@ class Assembly:
     inv_mass: np.ndarray
     kind: np.ndarray
     tables: tuple
-    families: dict             # family -> Family (names, meta)
+    families: dict             # family name -> FamilyRows (names, meta)
     rows: dict                 # element name -> row of the element output history
     presc_idx: np.ndarray
     gravity: tuple             # field of gravity in the sled frame (x, z up), m/s^2
@@ -81,6 +81,11 @@ class Assembly:
     static_dof_mask: np.ndarray
     belt_pretension: dict      # belt element index -> pretension (N) to reach after seating
     belt_slack: dict
+    points: dict               # named points (parts.points) where the posture put them
+    seated: bool               # a seated rig (crew seat, harness, lower body)
+    crew_seat: dict | None     # the crew seat of the model file (seated rigs)
+    back_plane: tuple | None   # the seat back contact plane (point, normal), seated rigs
+    mesh_top: list             # top surface node bodies of the meshed cushion (or empty)
 
     def body(self, name):
         return self.body_names.index(name)
@@ -107,10 +112,10 @@ class Builder:
         self.masses = [(0.0, 0.0, 0.0)]
         self.kinds = [FIXED]
         self.curves = []
-        self.fam = {f: Family() for f in FAMILY_ORDER}
+        self.fam = {f: FamilyRows() for f in FAMILY_ORDER}
         self.rate_tables = []   # list of [(rate, curve id)]
         self.belt_pts = []      # per belt: list of (body, lx, lz)
-        self.mesh_top = []
+        self.mesh_top = []      # node bodies of the foam mesh's top surface, left to right
         self.posture = posture
         self.seat = seat
         self.points = {k: tuple(v) for k, v in self.p["points"].items()}
@@ -210,13 +215,14 @@ class Builder:
                           k_t, k_c, k_bend, k_shear, c_ax, c_b, c_sh, load_scale, unload_scale,
                           scale], BEAM_F, meta)
 
-    def foam(self, name, a, s, bone, surf_point, normal, part, surface_kind=0, meta=None,
-             extra=None):
+    def foam(self, name, a, s, bone, surf_point, normal, part, surface_kind=L.SURFACE_PLANE,
+             meta=None, extra=None):
         fp = self.p[part]
         tab = self.rate_table(fp["curve_rates"], fp["curves"])
         la = self.local(a, bone)
-        ls = self.local(s if surface_kind == 0 else 0, surf_point)
-        ang = -self.q0[s if surface_kind == 0 else 0][2]
+        on_plane = surface_kind == L.SURFACE_PLANE
+        ls = self.local(s if on_plane else 0, surf_point)
+        ang = -self.q0[s if on_plane else 0][2]
         n = _rot(normal[0], normal[1], ang)
         nn = math.hypot(*n)
         ex = extra or {}
@@ -250,8 +256,27 @@ class Builder:
                          BELT_F, dict(meta or {}, slack=slack, pretension=pretension,
                                       length_design=length))
 
+    def node_contact(self, name, node, s, radius, surf_point, normal, stiffness, damping,
+                     mu=0.0, k_t=0.0, meta=None):
+        """A penalty contact of a node body's reference point (a circle of ``radius``) on the
+        plane through ``surf_point`` with ``normal``, both given in body ``s``'s frame."""
+        return self._add("contact", name, [node, s],
+                         [0.0, 0.0, radius, surf_point[0], surf_point[1], normal[0], normal[1],
+                          stiffness, damping, mu, k_t], CONTACT_F, meta)
+
+    def mesh_quad(self, name, nodes, load, load_high_rate, flts, meta=None):
+        """A foam quad of four node bodies (counter-clockwise) with its quasi-static and
+        high-rate curves; ``flts``: the MESH_F columns (assemble._build_cushion)."""
+        return self._add("mesh", name, [*nodes, load, load_high_rate], flts, MESH_F, meta)
+
+    def mesh_surface(self, top_nodes):
+        """The foam mesh's top surface: its node bodies, left to right (foam layers of surface
+        kind SURFACE_MESH bear on it)."""
+        self.mesh_top = list(top_nodes)
+
     # --------------------------------------------------------------- tables
     def tables(self):
+        """The kernels' tables, in the order and with the columns of :mod:`kernels.layout`."""
         cx, cy, cs = pack_curves(self.curves)
         cw = cumulative(cx, cy, cs)
         rt_start = np.zeros(len(self.rate_tables) + 1, dtype=np.int64)
@@ -261,17 +286,17 @@ class Builder:
                 lograte.append(math.log10(r))
                 cid.append(c)
             rt_start[i + 1] = len(cid)
-        widths = {"axial": (4, len(AXIAL_F), STATE_W), "rotational": (4, len(ROT_F), STATE_W),
-                  "bushing": (2, len(BUSH_F), STATE_W), "beam": (4, len(BEAM_F), BEAM_STATE_W),
-                  "foam": (4, len(FOAM_F), FOAM_STATE_W), "contact": (2, len(CONTACT_F), STATE_W),
-                  "belt": (3, len(BELT_F), STATE_W), "mesh": (6, len(MESH_F), MESH_STATE_W)}
-        fam_arrays = {}
-        for fam, (ni, nf, ns) in widths.items():
-            f = self.fam[fam]
+        arrays = {L.CURVE_X: cx, L.CURVE_Y: cy, L.CURVE_INTEGRAL: cw, L.CURVE_START: cs,
+                  L.RATE_START: rt_start, L.RATE_LOG10: np.array(lograte, dtype=np.float64),
+                  L.RATE_CURVE: np.array(cid, dtype=np.int64)}
+        for fam, (int_cols, flt_cols, state_w) in L.FAMILY_COLUMNS.items():
+            f = self.fam[fam.name.lower()]
             n = len(f.names)
-            ints = np.array(f.ints, dtype=np.int64).reshape(n, ni)
-            flts = np.array(f.flts, dtype=np.float64).reshape(n, nf)
-            fam_arrays[fam] = (ints, flts, np.zeros((n, ns)), np.zeros((n, OUT_W)))
+            ints_t, flts_t, state_t, out_t = L.FAMILY_TABLES[fam]
+            arrays[ints_t] = np.array(f.ints, dtype=np.int64).reshape(n, len(int_cols))
+            arrays[flts_t] = np.array(f.flts, dtype=np.float64).reshape(n, len(flt_cols))
+            arrays[state_t] = np.zeros((n, state_w))
+            arrays[out_t] = np.zeros((n, L.OUT_W))
         bl_start = np.zeros(len(self.belt_pts) + 1, dtype=np.int64)
         bl_body, bl_local = [], []
         for i, pts in enumerate(self.belt_pts):
@@ -280,15 +305,10 @@ class Builder:
                 bl_local.append((lx, lz))
             bl_start[i + 1] = len(bl_body)
         longest = max([len(p) for p in self.belt_pts] + [1])
-        # rows 0-1: belt path points; rows 2-3: cos / sin of every body angle (compute_forces)
-        scratch = np.zeros((4, max(longest, len(self.kinds))))
-        me_nodes = np.array(self.mesh_top, dtype=np.int64)
-        t = (cx, cy, cw, cs, rt_start, np.array(lograte, dtype=np.float64),
-             np.array(cid, dtype=np.int64))
-        for fam in ("axial", "rotational", "bushing", "beam", "foam", "contact", "belt"):
-            t = t + fam_arrays[fam]
-        t = t + (bl_start, np.array(bl_body, dtype=np.int64),
-                 np.array(bl_local, dtype=np.float64).reshape(-1, 2), scratch)
-        mi, mf, ms, mo = fam_arrays["mesh"]
-        t = t + (me_nodes, mi, mf, ms, mo)
-        return t
+        arrays[L.BELT_PATH_START] = bl_start
+        arrays[L.BELT_PATH_BODY] = np.array(bl_body, dtype=np.int64)
+        arrays[L.BELT_PATH_LOCAL] = np.array(bl_local, dtype=np.float64).reshape(-1, 2)
+        # rows: belt path points (x, z), cos / sin of every body angle (compute_forces)
+        arrays[L.SCRATCH] = np.zeros((4, max(longest, len(self.kinds))))
+        arrays[L.MESH_TOP_NODES] = np.array(self.mesh_top, dtype=np.int64)
+        return tuple(arrays[i] for i in range(L.N_TABLES))

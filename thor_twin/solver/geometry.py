@@ -20,6 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .kernels import layout as L
+
 FRAME = ("sled frame, x forward, z up (m); theta counter-clockwise seen from the dummy's right "
          "(extension positive, rad); a body point p_local is at R(theta) p_local + (x, z)")
 
@@ -275,9 +277,11 @@ def drawing(geo: dict, tracks: dict) -> dict:
             "rig": rig_shapes(geo.get("seat") or {})}
 
 
-def describe(asm) -> dict:
+def describe(asm, model) -> dict:
+    """The drawing of an assembly of ``model`` (the model it was built from): segment outlines
+    and shapes in body frames, joints, belts, neck line, seat, cushion, design positions."""
     pts = asm.points
-    design_points = asm.model.parts["points"]   # the design posture (the assembly's are posed)
+    design_points = model.parts["points"]   # the design posture (the assembly's are posed)
     segments = {}
     for body in asm.body_names[1:]:
         if body.startswith("cushion_node"):
@@ -299,25 +303,24 @@ def describe(asm) -> dict:
             joint_points[name] = list(pts[name])
     belts = {}
     t = asm.tables
-    start, body, local = t[35], t[36], t[37]
+    start, body, local = t[L.BELT_PATH_START], t[L.BELT_PATH_BODY], t[L.BELT_PATH_LOCAL]
     for i, name in enumerate(asm.families["belt"].names):
         belts[name] = [{"body": asm.body_names[int(body[j])], "local": [float(local[j, 0]), float(local[j, 1])]}
                        for j in range(start[i], start[i + 1])]
     seat = {}
     if asm.seated:
-        rs = asm.model.rigs["crew_seat"]
+        rs = asm.crew_seat
         seat = {"seat_pan_z": rs["seat_pan_z"], "seat_back_x": rs["seat_back_x"],
                 "floor_z": rs["floor_z"], "shoulder_anchor": list(rs["shoulder_anchor"]),
                 "lap_anchor": list(rs["lap_anchor"]), "crotch_anchor": list(rs["crotch_anchor"]),
                 "back_angle_deg": float(rs["back_angle_deg"])}
-        plane = getattr(asm.builder, "back_plane", None)
+        plane = asm.back_plane
         if plane is not None:   # the back contact plane the thorax and pelvis rest on
             seat["back_plane"] = [[float(v) for v in plane[0]], [float(v) for v in plane[1]]]
     cushion = None
-    info = getattr(asm.builder, "cushion_info", None)
-    if info:
-        cushion = {"top_nodes": [asm.body_names[i] for i in asm.builder.mesh_top],
-                   "quads": [[asm.body_names[n] for n in q[:4]] for q in t[40].tolist()]}
+    if asm.mesh_top:
+        cushion = {"top_nodes": [asm.body_names[i] for i in asm.mesh_top],
+                   "quads": [[asm.body_names[n] for n in q[:4]] for q in t[L.MESH_INTS].tolist()]}
     return {"frame": FRAME, "rig": asm.rig, "segments": segments, "joints": joints,
             "joint_points_design": joint_points, "belts": belts, "neck_line": _neck_line(asm), "seat": seat,
             "cushion": cushion, "design_positions": {n: asm.q0[i].tolist() for i, n in enumerate(asm.body_names)}}

@@ -11,9 +11,12 @@ is positive and flexion negative; NBDL volunteer data are converted to it on imp
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..channels import load_channel_map
+from .kernels import layout as L
 
 # channel rotation = ROTATION_SIGN * internal angle (internal angles are extension positive)
 ROTATION_SIGN = 1.0
@@ -64,14 +67,28 @@ def _body_kinematics(asm, hq, hv, ha, dt_out, ref):
     return qa, va, aa
 
 
-def _sites(asm) -> dict:
-    """The sensor sites of the assembly (body index and body-local point of each accelerometer,
-    load cell and chest deflection end, element rows of load cells and belt tensions) and the
-    channel map's order: fixed for an assembly, so found once and kept on it, not again for
-    every block of a stream (the channel map lookup alone was a third of a 1-sample step)."""
-    sites = getattr(asm, "channel_sites", None)
-    if sites is not None:
-        return sites
+@dataclass(kw_only=True, frozen=True)
+class ChannelSites:
+    """The sensor sites of an assembly: body index and body-local point of each accelerometer
+    (``acc``: stem -> (body, lx, lz)), load cell (``cells``: stem -> (element rows, (frame
+    body, lx, lz))) and chest deflection end, element rows of the belt tensions, and the
+    channel map's order and units. Fixed for an assembly (:attr:`prepared.PreparedModel.sites`
+    keeps them: the channel map lookup alone was a third of a 1-sample step)."""
+
+    acc: dict
+    cells: dict
+    head: int
+    neck_top: int
+    oc_theta0: float
+    t1: tuple
+    chest: tuple | None
+    tensions: dict
+    order: list
+    units: dict
+
+
+def channel_sites(asm) -> ChannelSites:
+    """The :class:`ChannelSites` of an assembly."""
     present = set(asm.body_names)
     cmap = load_channel_map()
     acc = {stem: _local_point(asm, body, point) for stem, (body, point) in ACCELEROMETERS.items()
@@ -83,21 +100,18 @@ def _sites(asm) -> dict:
         if rows:
             cells[stem] = (rows, _local_point(asm, frame_body, point))
     hb, ntb = asm.body("head"), asm.body("neck_top")
-    sites = {"acc": acc, "cells": cells, "head": hb, "neck_top": ntb,
-             "oc_theta0": asm.q0[hb, 2] - asm.q0[ntb, 2],
-             "t1": _local_point(asm, "thorax", "t1_accel"),
-             "chest": ((_local_point(asm, "sternum", "sternum_accel"),
-                        _local_point(asm, "thorax", "sternum_spine")) if asm.seated else None),
-             "tensions": {code: asm.rows[name] for code, name in TENSIONS.items() if name in asm.rows},
-             "order": [s.code for s in cmap], "units": {s.code: s.unit for s in cmap}}
-    asm.channel_sites = sites
-    return sites
+    return ChannelSites(
+        acc=acc, cells=cells, head=hb, neck_top=ntb, oc_theta0=asm.q0[hb, 2] - asm.q0[ntb, 2],
+        t1=_local_point(asm, "thorax", "t1_accel"),
+        chest=((_local_point(asm, "sternum", "sternum_accel"),
+                _local_point(asm, "thorax", "sternum_spine")) if asm.seated else None),
+        tensions={code: asm.rows[name] for code, name in TENSIONS.items() if name in asm.rows},
+        order=[s.code for s in cmap], units={s.code: s.unit for s in cmap})
 
 
-def channel_units(asm, codes) -> dict:
-    """{code: SI unit} of channel-map codes (from the assembly's sensor sites)."""
-    units = _sites(asm)["units"]
-    return {c: units[c] for c in codes}
+def channel_units(sites: ChannelSites, codes) -> dict:
+    """{code: SI unit} of channel-map codes."""
+    return {c: sites.units[c] for c in codes}
 
 
 def new_reference(hq):
@@ -117,51 +131,71 @@ def _turn_back(x, z, c, s):
     return c * x + s * z, c * z - s * x
 
 
-def produced_codes(asm, sled_codes) -> list:
-    """The codes :func:`channels_from_history` gives for this assembly with the rig input
-    channels ``sled_codes``, in the channel map's order (what ``channels=`` may ask for)."""
-    sites = _sites(asm)
-    codes = set(sled_codes) | set(sites["tensions"])
-    codes.update(stem + ax for stem in sites["acc"] for ax in ("ACX0", "ACZ0"))
-    codes.update(stem + ax for stem in sites["cells"] for ax in ("FOX0", "FOZ0", "MOY0"))
+def produced_codes(sites: ChannelSites, sled_codes) -> list:
+    """The codes :func:`channels_from_history` gives for an assembly with sensor sites
+    ``sites`` and the rig input channels ``sled_codes``, in the channel map's order (what
+    ``channels=`` may ask for)."""
+    codes = set(sled_codes) | set(sites.tensions)
+    codes.update(stem + ax for stem in sites.acc for ax in ("ACX0", "ACZ0"))
+    codes.update(stem + ax for stem in sites.cells for ax in ("FOX0", "FOZ0", "MOY0"))
     codes.update(("11HEAD0000THAVY0", "11HEAD0000THAAY0", "11HEAD0000THANY0", "11HEAD0000THDSX0",
                   "11HEAD0000THDSZ0", "11SPIN0100THDSX0", "11SPIN0100THDSZ0", "11SPIN0100THANY0",
                   "11NECKUP00THANY0"))
-    if sites["chest"] is not None:
+    if sites.chest is not None:
         codes.add("11CHST0000THDSX0")
-    return [c for c in sites["order"] if c in codes]
+    return [c for c in sites.order if c in codes]
 
 
-def channels_from_history(asm, hq, hv, ha, ho, field, sled, dt_out, ref, want=None):
+class _BodyTrig:
+    """cos / sin of body angles over a block, each computed once (several channels use the
+    same body)."""
+
+    def __init__(self, q):
+        self.q = q
+        self.done: dict = {}
+
+    def __call__(self, b):
+        if b not in self.done:
+            phi = self.q[:, b, 2]
+            self.done[b] = (np.cos(phi), np.sin(phi))
+        return self.done[b]
+
+
+def channels_from_history(asm, sites: ChannelSites, hq, hv, ha, ho, field, sled, dt_out, ref,
+                          want=None):
     """All channel-map channels that this rig produces for a block of output samples:
-    {code: values}; ``want``: a set of codes to compute (None: all). ``ref`` (from
-    :func:`new_reference` on the first block) carries the t0 values (zero offsets, initial
-    positions) and the last samples of the previous block."""
+    {code: values}; ``sites``: the assembly's :class:`ChannelSites`; ``want``: a set of codes
+    to compute (None: all). ``ref`` (from :func:`new_reference` on the first block) carries the
+    t0 values (zero offsets, initial positions) and the last samples of the previous block."""
     q, v, a = _body_kinematics(asm, hq, hv, ha, dt_out, ref)
-    sites = _sites(asm)
-    q0 = ref["q0"]
-    out = {}
-    trig = {}
-
-    def cs(b):
-        # cos / sin of a body's angle, once per block (several channels use the same body)
-        if b not in trig:
-            phi = q[:, b, 2]
-            trig[b] = (np.cos(phi), np.sin(phi))
-        return trig[b]
+    out = {code: np.asarray(values, dtype=np.float64) for code, values in sled.items()}
+    trig = _BodyTrig(q)
 
     def wanted(*codes):
         return want is None or any(c in want for c in codes)
 
-    for code, values in sled.items():
-        out[code] = np.asarray(values, dtype=np.float64)
+    _accelerometers(sites, q, v, a, field, ref, trig, wanted, out)
+    _head_and_t1(sites, q, v, a, ref["q0"], trig, wanted, out)
+    _load_cells(sites, q, ho, trig, wanted, out)
+    if sites.chest is not None and wanted("11CHST0000THDSX0"):
+        out["11CHST0000THDSX0"] = _chest_deflection(sites, q, ref, trig)
+    for code, row in sites.tensions.items():
+        if want is None or code in want:
+            out[code] = ho[:, row, L.OUT_SCALAR].copy()
+    ref["q_prev"] = np.concatenate([ref["q_prev"], hq[-2:]], axis=0)[-2:]
+    return {c: out[c] for c in sites.order if c in out and (want is None or c in want)}
+
+
+def _accelerometers(sites, q, v, a, field, ref, trig, wanted, out) -> None:
+    """The accelerometers: specific force of the sensor point in the body-fixed J211 axes,
+    zeroed at t0."""
     fx, fz = field
-    for stem, (b, lx, lz) in sites["acc"].items():
+    for stem, (b, lx, lz) in sites.acc.items():
         if not wanted(stem + "ACX0", stem + "ACZ0"):
             continue
         w = v[:, b, 2]
         al = a[:, b, 2]
-        c, s = cs(b)
+        c, s = trig(b)
         rx, rz = _turn(lx, lz, c, s)
         apx = a[:, b, 0] - al * rz - w * w * rx
         apz = a[:, b, 1] + al * rx - w * w * rz
@@ -170,52 +204,59 @@ def channels_from_history(asm, hq, hv, ha, ho, field, sled, dt_out, ref, want=No
         zero = ref["acc0"].setdefault(stem, (lxs[0], lzs[0]))
         out[stem + "ACX0"] = lxs - zero[0]
         out[stem + "ACZ0"] = -(lzs - zero[1])
-    hb = sites["head"]
+
+
+def _head_and_t1(sites, q, v, a, q0, trig, wanted, out) -> None:
+    """Head kinematics, T1 displacement and rotation, OC rotation."""
+    hb = sites.head
     out["11HEAD0000THAVY0"] = ROTATION_SIGN * v[:, hb, 2]
     out["11HEAD0000THAAY0"] = ROTATION_SIGN * a[:, hb, 2]
     out["11HEAD0000THANY0"] = ROTATION_SIGN * (q[:, hb, 2] - q0[hb, 2])
     out["11HEAD0000THDSX0"] = q[:, hb, 0] - q0[hb, 0]
     out["11HEAD0000THDSZ0"] = -(q[:, hb, 1] - q0[hb, 1])
-    tb, lx, lz = sites["t1"]
+    tb, lx, lz = sites.t1
     if wanted("11SPIN0100THDSX0", "11SPIN0100THDSZ0"):
-        px, pz = _turn(lx, lz, *cs(tb))
+        px, pz = _turn(lx, lz, *trig(tb))
         px0, pz0 = _rotate(lx, lz, q0[tb, 2])
         out["11SPIN0100THDSX0"] = px + q[:, tb, 0] - (px0 + q0[tb, 0])
         out["11SPIN0100THDSZ0"] = -(pz + q[:, tb, 1] - (pz0 + q0[tb, 1]))
     out["11SPIN0100THANY0"] = ROTATION_SIGN * (q[:, tb, 2] - q0[tb, 2])
     # OC rotation relative to its neutral (the design posture)
-    ntb = sites["neck_top"]
-    out["11NECKUP00THANY0"] = ROTATION_SIGN * (q[:, hb, 2] - q[:, ntb, 2] - sites["oc_theta0"])
-    for stem, (rows, (fb, lx, lz)) in sites["cells"].items():
+    ntb = sites.neck_top
+    out["11NECKUP00THANY0"] = ROTATION_SIGN * (q[:, hb, 2] - q[:, ntb, 2] - sites.oc_theta0)
+
+
+def _load_cells(sites, q, ho, trig, wanted, out) -> None:
+    """Load cells: the loads of their elements summed about the cell point, in its frame."""
+    fx_, fz_, m_, x_, z_ = L.OUT_FX, L.OUT_FZ, L.OUT_M, L.OUT_X, L.OUT_Z
+    for stem, (rows, (fb, lx, lz)) in sites.cells.items():
         if not wanted(stem + "FOX0", stem + "FOZ0", stem + "MOY0"):
             continue
-        c, s = cs(fb)
+        c, s = trig(fb)
         rx, rz = _turn(lx, lz, c, s)
         cx = q[:, fb, 0] + rx
         cz = q[:, fb, 1] + rz
-        Fx = sum(ho[:, r, 0] for r in rows)
-        Fz = sum(ho[:, r, 1] for r in rows)
-        M = sum(ho[:, r, 2] + (ho[:, r, 3] - cx) * ho[:, r, 1] - (ho[:, r, 4] - cz) * ho[:, r, 0]
+        Fx = sum(ho[:, r, fx_] for r in rows)
+        Fz = sum(ho[:, r, fz_] for r in rows)
+        M = sum(ho[:, r, m_] + (ho[:, r, x_] - cx) * ho[:, r, fz_] - (ho[:, r, z_] - cz) * ho[:, r, fx_]
                 for r in rows)
         flx, flz = _turn_back(Fx, Fz, c, s)
         out[stem + "FOX0"] = flx
         out[stem + "FOZ0"] = -flz
         out[stem + "MOY0"] = M
-    if sites["chest"] is not None and wanted("11CHST0000THDSX0"):
-        (sb, slx, slz), (thb, tlx, tlz) = sites["chest"]
-        sx, sz = _turn(slx, slz, *cs(sb))
-        tc, ts = cs(thb)
-        tx, tz = _turn(tlx, tlz, tc, ts)
-        dx = q[:, sb, 0] + sx - q[:, thb, 0] - tx
-        dz = q[:, sb, 1] + sz - q[:, thb, 1] - tz
-        dl, _ = _turn_back(dx, dz, tc, ts)
-        zero = ref.setdefault("chest0", dl[0])
-        out["11CHST0000THDSX0"] = dl - zero
-    for code, row in sites["tensions"].items():
-        if want is None or code in want:
-            out[code] = ho[:, row, 5].copy()
-    ref["q_prev"] = np.concatenate([ref["q_prev"], hq[-2:]], axis=0)[-2:]
-    return {c: out[c] for c in sites["order"] if c in out and (want is None or c in want)}
+
+
+def _chest_deflection(sites, q, ref, trig):
+    """Sternum to spine distance along the thorax x axis, zeroed at t0."""
+    (sb, slx, slz), (thb, tlx, tlz) = sites.chest
+    sx, sz = _turn(slx, slz, *trig(sb))
+    tc, ts = trig(thb)
+    tx, tz = _turn(tlx, tlz, tc, ts)
+    dx = q[:, sb, 0] + sx - q[:, thb, 0] - tx
+    dz = q[:, sb, 1] + sz - q[:, thb, 1] - tz
+    dl, _ = _turn_back(dx, dz, tc, ts)
+    zero = ref.setdefault("chest0", dl[0])
+    return dl - zero
 
 
 def body_tracks(asm, hq, skip_prefix="cushion_node"):

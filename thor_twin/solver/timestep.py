@@ -10,12 +10,13 @@ import math
 import numpy as np
 
 from .builder import Assembly
+from .kernels import layout as L
 
 
 def _slope_max(asm: Assembly, cid: int) -> float:
     if cid < 0:
         return 0.0
-    cx, cy, cs = asm.tables[0], asm.tables[1], asm.tables[3]
+    cx, cy, cs = asm.tables[L.CURVE_X], asm.tables[L.CURVE_Y], asm.tables[L.CURVE_START]
     x = cx[cs[cid]:cs[cid + 1]]
     y = cy[cs[cid]:cs[cid + 1]]
     if x.size < 2:
@@ -25,7 +26,7 @@ def _slope_max(asm: Assembly, cid: int) -> float:
 
 def _inv_m(asm, b, lx=0.0, lz=0.0):
     """1 / effective translational mass of body b at a point (lever arm through the inertia)."""
-    if asm.kind[b] != 0:
+    if asm.kind[b] != L.FREE:
         return 0.0
     im = asm.inv_mass[b]
     return float(im[0] + (lx * lx + lz * lz) * im[2])
@@ -43,67 +44,77 @@ def element_time_steps(asm: Assembly) -> dict[str, float]:
     t = asm.tables
     out = {}
     fam = asm.families
-    ai, af = t[7], t[8]
+    ai, af = t[L.AXIAL_INTS], t[L.AXIAL_FLTS]
     for e, name in enumerate(fam["axial"].names):
-        a, b = ai[e, 0], ai[e, 1]
-        k = max(_slope_max(asm, ai[e, 2]) * af[e, 6], _slope_max(asm, ai[e, 3]) * af[e, 7]) + af[e, 10]
-        im = _inv_m(asm, a, af[e, 0], af[e, 1]) + _inv_m(asm, b, af[e, 2], af[e, 3])
-        out[f"axial {name}"] = _dt(k, im, af[e, 5])
-    ri, rf = t[11], t[12]
+        a, b = ai[e, L.AXIAL_BODY_A], ai[e, L.AXIAL_BODY_B]
+        k = max(_slope_max(asm, ai[e, L.AXIAL_LOAD]) * af[e, L.AXIAL_LOAD_SCALE],
+                _slope_max(asm, ai[e, L.AXIAL_UNLOAD]) * af[e, L.AXIAL_UNLOAD_SCALE]) + af[e, L.AXIAL_STOP_STIFFNESS]
+        im = (_inv_m(asm, a, af[e, L.AXIAL_LAX], af[e, L.AXIAL_LAZ])
+              + _inv_m(asm, b, af[e, L.AXIAL_LBX], af[e, L.AXIAL_LBZ]))
+        out[f"axial {name}"] = _dt(k, im, af[e, L.AXIAL_DAMPING])
+    ri, rf = t[L.ROTATIONAL_INTS], t[L.ROTATIONAL_FLTS]
     for e, name in enumerate(fam["rotational"].names):
-        a, b = ri[e, 0], ri[e, 1]
-        k = max(_slope_max(asm, ri[e, 2]) * rf[e, 2], _slope_max(asm, ri[e, 3]) * rf[e, 3]) + rf[e, 6]
-        im = sum(float(asm.inv_mass[x, 2]) for x in (a, b) if asm.kind[x] == 0)
-        out[f"rotational {name}"] = _dt(k, im, rf[e, 1])
-    bi, bf = t[15], t[16]
+        a, b = ri[e, L.ROT_BODY_A], ri[e, L.ROT_BODY_B]
+        k = max(_slope_max(asm, ri[e, L.ROT_LOAD]) * rf[e, L.ROT_LOAD_SCALE],
+                _slope_max(asm, ri[e, L.ROT_UNLOAD]) * rf[e, L.ROT_UNLOAD_SCALE]) + rf[e, L.ROT_STOP_STIFFNESS]
+        im = sum(float(asm.inv_mass[x, 2]) for x in (a, b) if asm.kind[x] == L.FREE)
+        out[f"rotational {name}"] = _dt(k, im, rf[e, L.ROT_DAMPING])
+    bi, bf = t[L.BUSHING_INTS], t[L.BUSHING_FLTS]
     for e, name in enumerate(fam["bushing"].names):
-        a, b = bi[e, 0], bi[e, 1]
-        im = _inv_m(asm, a, bf[e, 0], bf[e, 1]) + _inv_m(asm, b, bf[e, 2], bf[e, 3])
-        out[f"bushing {name}"] = _dt(max(bf[e, 4], bf[e, 5]), im, max(bf[e, 6], bf[e, 7]))
-        imr = sum(float(asm.inv_mass[x, 2]) for x in (a, b) if asm.kind[x] == 0)
-        out[f"bushing {name} (rotation)"] = _dt(bf[e, 8], imr, bf[e, 9])
-    ei, ef = t[19], t[20]
+        a, b = bi[e, L.BUSH_BODY_A], bi[e, L.BUSH_BODY_B]
+        im = (_inv_m(asm, a, bf[e, L.BUSH_LAX], bf[e, L.BUSH_LAZ])
+              + _inv_m(asm, b, bf[e, L.BUSH_LBX], bf[e, L.BUSH_LBZ]))
+        out[f"bushing {name}"] = _dt(max(bf[e, L.BUSH_KX], bf[e, L.BUSH_KZ]), im,
+                                     max(bf[e, L.BUSH_CX], bf[e, L.BUSH_CZ]))
+        imr = sum(float(asm.inv_mass[x, 2]) for x in (a, b) if asm.kind[x] == L.FREE)
+        out[f"bushing {name} (rotation)"] = _dt(bf[e, L.BUSH_KR], imr, bf[e, L.BUSH_CR])
+    ei, ef = t[L.BEAM_INTS], t[L.BEAM_FLTS]
     for e, name in enumerate(fam["beam"].names):
-        a, b = ei[e, 0], ei[e, 1]
-        sc = ef[e, 17]
-        length = ef[e, 4]
-        im = _inv_m(asm, a, ef[e, 0], ef[e, 1]) + _inv_m(asm, b, ef[e, 2], ef[e, 3])
-        k_ax = sc * max(ef[e, 8], ef[e, 9])
-        k_lat = sc * ef[e, 11] / (length * length)
-        kb = sc * (max(_slope_max(asm, ei[e, 2]) * ef[e, 15], _slope_max(asm, ei[e, 3]) * ef[e, 16])
-                   if ei[e, 2] >= 0 else ef[e, 10])
-        imr = sum(float(asm.inv_mass[x, 2]) for x in (a, b) if asm.kind[x] == 0)
-        out[f"beam {name} (axial)"] = _dt(k_ax, im, ef[e, 12])
-        out[f"beam {name} (shear)"] = _dt(k_lat, im, ef[e, 14] / (length * length))
-        out[f"beam {name} (bending)"] = _dt(kb + 0.25 * sc * ef[e, 11], imr, ef[e, 13])
-    fi, ff = t[23], t[24]
-    rt_start, rt_cid = t[4], t[6]
+        a, b = ei[e, L.BEAM_BODY_A], ei[e, L.BEAM_BODY_B]
+        sc = ef[e, L.BEAM_STIFFNESS_SCALE]
+        length = ef[e, L.BEAM_LENGTH0]
+        im = (_inv_m(asm, a, ef[e, L.BEAM_LAX], ef[e, L.BEAM_LAZ])
+              + _inv_m(asm, b, ef[e, L.BEAM_LBX], ef[e, L.BEAM_LBZ]))
+        k_ax = sc * max(ef[e, L.BEAM_K_TENSION], ef[e, L.BEAM_K_COMPRESSION])
+        k_lat = sc * ef[e, L.BEAM_K_SHEAR] / (length * length)
+        kb = sc * (max(_slope_max(asm, ei[e, L.BEAM_LOAD]) * ef[e, L.BEAM_LOAD_SCALE],
+                       _slope_max(asm, ei[e, L.BEAM_UNLOAD]) * ef[e, L.BEAM_UNLOAD_SCALE])
+                   if ei[e, L.BEAM_LOAD] >= 0 else ef[e, L.BEAM_K_BEND])
+        imr = sum(float(asm.inv_mass[x, 2]) for x in (a, b) if asm.kind[x] == L.FREE)
+        out[f"beam {name} (axial)"] = _dt(k_ax, im, ef[e, L.BEAM_C_AXIAL])
+        out[f"beam {name} (shear)"] = _dt(k_lat, im, ef[e, L.BEAM_C_SHEAR] / (length * length))
+        out[f"beam {name} (bending)"] = _dt(kb + 0.25 * sc * ef[e, L.BEAM_K_SHEAR], imr, ef[e, L.BEAM_C_BEND])
+    fi, ff = t[L.FOAM_INTS], t[L.FOAM_FLTS]
+    rt_start, rt_cid = t[L.RATE_START], t[L.RATE_CURVE]
     for e, name in enumerate(fam["foam"].names):
-        a, s = fi[e, 0], fi[e, 1]
-        tab = int(ff[e, 21])
+        a, s = fi[e, L.FOAM_BODY_A], fi[e, L.FOAM_BODY_S]
+        tab = int(ff[e, L.FOAM_RATE_TABLE])
         slope = max(_slope_max(asm, rt_cid[i]) for i in range(rt_start[tab], rt_start[tab + 1]))
-        k = ff[e, 7] * slope * ff[e, 8] * max(1.0, ff[e, 9]) / ff[e, 6] + ff[e, 19]
-        im = _inv_m(asm, a, ff[e, 0], ff[e, 1]) + (_inv_m(asm, s) if fi[e, 3] == 0 else 0.0)
-        if fi[e, 3] == 1:
-            im += max(float(asm.inv_mass[n, 1]) for n in t[39])
+        k = (ff[e, L.FOAM_AREA] * slope * ff[e, L.FOAM_QS_SCALE] * max(1.0, ff[e, L.FOAM_RATE_SCALE])
+             / ff[e, L.FOAM_THICKNESS] + ff[e, L.FOAM_BOTTOM_STIFFNESS])
+        on_plane = fi[e, L.FOAM_SURFACE_KIND] == L.SURFACE_PLANE
+        im = _inv_m(asm, a, ff[e, L.FOAM_LAX], ff[e, L.FOAM_LAZ]) + (_inv_m(asm, s) if on_plane else 0.0)
+        if fi[e, L.FOAM_SURFACE_KIND] == L.SURFACE_MESH:
+            im += max(float(asm.inv_mass[n, 1]) for n in t[L.MESH_TOP_NODES])
         out[f"foam {name}"] = _dt(k, im)
-    ci, cf = t[27], t[28]
+    ci, cf = t[L.CONTACT_INTS], t[L.CONTACT_FLTS]
     for e, name in enumerate(fam["contact"].names):
-        a, s = ci[e, 0], ci[e, 1]
-        im = _inv_m(asm, a, cf[e, 0], cf[e, 1]) + _inv_m(asm, s)
-        out[f"contact {name}"] = _dt(max(cf[e, 7], cf[e, 10]), im, cf[e, 8])
-    li, lf = t[31], t[32]
-    bl_start, bl_body = t[35], t[36]
+        a, s = ci[e, L.CONTACT_BODY_A], ci[e, L.CONTACT_BODY_S]
+        im = _inv_m(asm, a, cf[e, L.CONTACT_LAX], cf[e, L.CONTACT_LAZ]) + _inv_m(asm, s)
+        out[f"contact {name}"] = _dt(max(cf[e, L.CONTACT_STIFFNESS], cf[e, L.CONTACT_K_TANGENTIAL]), im,
+                                     cf[e, L.CONTACT_DAMPING])
+    li, lf = t[L.BELT_INTS], t[L.BELT_FLTS]
+    bl_start, bl_body = t[L.BELT_PATH_START], t[L.BELT_PATH_BODY]
     for e, name in enumerate(fam["belt"].names):
-        k = max(lf[e, 1], _slope_max(asm, li[e, 0]))
+        k = max(lf[e, L.BELT_STIFFNESS], _slope_max(asm, li[e, L.BELT_LOAD]))
         bodies = bl_body[bl_start[e]:bl_start[e + 1]]
         im = max(_inv_m(asm, int(x)) for x in bodies)
-        out[f"belt {name}"] = _dt(2.0 * k, im, lf[e, 2])
-    mq, mf = t[40], t[41]
+        out[f"belt {name}"] = _dt(2.0 * k, im, lf[e, L.BELT_DAMPING])
+    mq, mf = t[L.MESH_INTS], t[L.MESH_FLTS]
     if len(fam["mesh"].names):
         share = np.zeros(len(asm.kind))
         for e in range(mq.shape[0]):
-            share[mq[e, :4]] += 1.0
+            share[mq[e, L.MESH_NODE0:L.MESH_NODE3 + 1]] += 1.0
     for e, name in enumerate(fam["mesh"].names):
         out[f"mesh {name}"] = _mesh_dt(asm, mq[e], mf[e], share)
     return out
@@ -115,11 +126,12 @@ def _mesh_dt(asm: Assembly, ints, flts, share) -> float:
     Poisson's ratio, plus the hourglass stiffness) on its share of the node masses (each node's
     mass split evenly between the quads that hold it, so that no assembled frequency exceeds the
     largest element one), over the degrees of freedom that move (free nodes, free components)."""
-    slope = max(_slope_max(asm, ints[4]), _slope_max(asm, ints[5]))
-    e_t = max(slope * flts[17] * max(1.0, flts[18]), flts[21])
-    vol = flts[16]
-    grad = flts[8:16].reshape(4, 2)
-    gam = flts[25:29]
+    slope = max(_slope_max(asm, ints[L.MESH_LOAD]), _slope_max(asm, ints[L.MESH_LOAD_HIGH_RATE]))
+    e_t = max(slope * flts[L.MESH_QS_SCALE] * max(1.0, flts[L.MESH_RATE_SCALE]),
+              flts[L.MESH_MODULUS])
+    vol = flts[L.MESH_VOLUME]
+    grad = flts[L.MESH_BX0:L.MESH_BZ3 + 1].reshape(4, 2)
+    gam = flts[L.MESH_GX0:L.MESH_GX3 + 1]
     bmat = np.zeros((3, 8))
     for i in range(4):
         bmat[0, 2 * i] = grad[i, 0]
@@ -130,11 +142,11 @@ def _mesh_dt(asm: Assembly, ints, flts, share) -> float:
     hg = np.zeros((8, 8))
     hg[0::2, 0::2] = np.outer(gam, gam)
     hg[1::2, 1::2] = np.outer(gam, gam)
-    k = k + flts[22] * hg
+    k = k + flts[L.MESH_HOURGLASS] * hg
     inv_m = np.zeros(8)
     for i in range(4):
         n = int(ints[i])
-        if asm.kind[n] == 0:
+        if asm.kind[n] == L.FREE:
             inv_m[2 * i:2 * i + 2] = asm.inv_mass[n, :2] * share[n]
     live = inv_m > 0
     if not live.any():
@@ -146,7 +158,7 @@ def _mesh_dt(asm: Assembly, ints, flts, share) -> float:
         return math.inf
     w = math.sqrt(w2)
     # hourglass viscosity (coefficient khg * damping_time on the hourglass mode)
-    c_hg = flts[22] * flts[23]
+    c_hg = flts[L.MESH_HOURGLASS] * flts[L.MESH_DAMPING_TIME]
     zeta = c_hg * float(np.sum((hg[np.ix_(live, live)].diagonal()) * inv_m[live])) / (2 * w)
     return 2.0 / w * (math.sqrt(1 + zeta * zeta) - zeta)
 

@@ -11,7 +11,7 @@ element is conservative up to its damping and hysteresis.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "85c5f63e583db037"
 
 import math
 
@@ -19,59 +19,60 @@ from numba import njit
 
 from .curves import hysteretic, mode_work
 from .rigid import apply_force, point_offset, store_load
-
-BEAM_F = ("lax", "laz", "lbx", "lbz", "length0", "beta0", "phia0", "phib0", "k_tension",
-          "k_compression", "k_bend", "k_shear", "c_axial", "c_bend", "c_shear", "load_scale",
-          "unload_scale", "stiffness_scale")
-BEAM_STATE_W = 14
+from .layout import (BEAM_BETA0, BEAM_BODY_A, BEAM_BODY_B, BEAM_C_AXIAL, BEAM_C_BEND,
+                     BEAM_C_SHEAR, BEAM_K_BEND, BEAM_K_COMPRESSION, BEAM_K_SHEAR, BEAM_K_TENSION,
+                     BEAM_LAX, BEAM_LAZ, BEAM_LBX, BEAM_LBZ, BEAM_LENGTH0, BEAM_LOAD,
+                     BEAM_LOAD_SCALE, BEAM_PHIA0, BEAM_PHIB0, BEAM_STIFFNESS_SCALE, BEAM_UNLOAD,
+                     BEAM_UNLOAD_SCALE, ENERGY_DAMPING, ENERGY_INTERNAL)
 
 
 @njit(cache=True, _nrt=False)
 def beam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energy):
     bad = -1
     for e in range(ints.shape[0]):
-        a = ints[e, 0]
-        b = ints[e, 1]
-        sc = flts[e, 17]
-        rax, raz = point_offset(tc, ts, a, flts[e, 0], flts[e, 1])
-        rbx, rbz = point_offset(tc, ts, b, flts[e, 2], flts[e, 3])
+        a = ints[e, BEAM_BODY_A]
+        b = ints[e, BEAM_BODY_B]
+        sc = flts[e, BEAM_STIFFNESS_SCALE]
+        rax, raz = point_offset(tc, ts, a, flts[e, BEAM_LAX], flts[e, BEAM_LAZ])
+        rbx, rbz = point_offset(tc, ts, b, flts[e, BEAM_LBX], flts[e, BEAM_LBZ])
         dx = q[b, 0] + rbx - q[a, 0] - rax
         dz = q[b, 1] + rbz - q[a, 1] - raz
         l2 = dx * dx + dz * dz
         length = math.sqrt(l2)
         ux, uz = dx / length, dz / length
-        dbeta = math.atan2(dz, dx) - flts[e, 5]
+        dbeta = math.atan2(dz, dx) - flts[e, BEAM_BETA0]
         if dbeta > math.pi:
             dbeta -= 2.0 * math.pi
         elif dbeta < -math.pi:
             dbeta += 2.0 * math.pi
-        th_a = q[a, 2] - flts[e, 6] - dbeta
-        th_b = q[b, 2] - flts[e, 7] - dbeta
-        d = length - flts[e, 4]
+        th_a = q[a, 2] - flts[e, BEAM_PHIA0] - dbeta
+        th_b = q[b, 2] - flts[e, BEAM_PHIB0] - dbeta
+        d = length - flts[e, BEAM_LENGTH0]
         kappa = th_b - th_a
         psi = 0.5 * (th_a + th_b)
-        n_el = sc * (flts[e, 8] if d > 0.0 else flts[e, 9]) * d
-        if ints[e, 2] >= 0:
-            mb_el = sc * hysteretic(cx, cy, cs, ints[e, 2], ints[e, 3], flts[e, 15], flts[e, 16],
+        n_el = sc * (flts[e, BEAM_K_TENSION] if d > 0.0 else flts[e, BEAM_K_COMPRESSION]) * d
+        if ints[e, BEAM_LOAD] >= 0:
+            mb_el = sc * hysteretic(cx, cy, cs, ints[e, BEAM_LOAD], ints[e, BEAM_UNLOAD],
+                                    flts[e, BEAM_LOAD_SCALE], flts[e, BEAM_UNLOAD_SCALE],
                                     kappa, st[e], 0)
         else:
-            mb_el = sc * flts[e, 10] * kappa
-        mp_el = sc * flts[e, 11] * psi
+            mb_el = sc * flts[e, BEAM_K_BEND] * kappa
+        mp_el = sc * flts[e, BEAM_K_SHEAR] * psi
         if first:
             st[e, 2] = d
             st[e, 3] = kappa
             st[e, 4] = psi
-        n_d = flts[e, 12] * (d - st[e, 2]) / dt
-        mb_d = flts[e, 13] * (kappa - st[e, 3]) / dt
-        mp_d = flts[e, 14] * (psi - st[e, 4]) / dt
+        n_d = flts[e, BEAM_C_AXIAL] * (d - st[e, 2]) / dt
+        mb_d = flts[e, BEAM_C_BEND] * (kappa - st[e, 3]) / dt
+        mp_d = flts[e, BEAM_C_SHEAR] * (psi - st[e, 4]) / dt
         # state: 0-1 bending envelope, 2-4 deformations (d, kappa, psi), 5-7 elastic, 8-10
         # viscous loads
         wn, wnd = mode_work(st, e, 2, 5, 8, d, n_el, n_d)
         wb, wbd = mode_work(st, e, 3, 6, 9, kappa, mb_el, mb_d)
         wp, wpd = mode_work(st, e, 4, 7, 10, psi, mp_el, mp_d)
         if not first:
-            energy[0] += wn + wb + wp
-            energy[1] += wnd + wbd + wpd
+            energy[ENERGY_INTERNAL] += wn + wb + wp
+            energy[ENERGY_DAMPING] += wnd + wbd + wpd
         n = n_el + n_d
         mb = mb_el + mb_d
         mp = mp_el + mp_d

@@ -13,7 +13,7 @@ summed turning angle of the path. Mode 1 (the static seating solve) pulls with t
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "85c5f63e583db037"
 
 import math
 
@@ -21,9 +21,9 @@ from numba import njit
 
 from .curves import account_work, hysteretic
 from .rigid import apply_force, point_offset, store_load
-
-BELT_F = ("length0", "stiffness", "damping", "load_scale", "unload_scale", "wrap_friction",
-          "v_eps", "pretension")
+from .layout import (BELT_DAMPING, BELT_LENGTH0, BELT_LOAD, BELT_LOAD_SCALE, BELT_MODE,
+                     BELT_MODE_PRETENSION, BELT_PRETENSION, BELT_STIFFNESS, BELT_UNLOAD,
+                     BELT_UNLOAD_SCALE, BELT_V_EPS, BELT_WRAP_FRICTION)
 
 
 @njit(cache=True, _nrt=False)
@@ -50,17 +50,18 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
             ax_, az_ = wx[i] - wx[i - 1], wz[i] - wz[i - 1]
             bx_, bz_ = wx[i + 1] - wx[i], wz[i + 1] - wz[i]
             wrap += abs(math.atan2(ax_ * bz_ - az_ * bx_, ax_ * bx_ + az_ * bz_))
-        d = length - flts[e, 0]
-        if ints[e, 2] == 1:
-            t_el = flts[e, 7]
+        d = length - flts[e, BELT_LENGTH0]
+        if ints[e, BELT_MODE] == BELT_MODE_PRETENSION:
+            t_el = flts[e, BELT_PRETENSION]
             t_dis = 0.0
         else:
             if d > 0.0:
-                if ints[e, 0] >= 0:
-                    t_el = max(hysteretic(cx, cy, cs, ints[e, 0], ints[e, 1], flts[e, 3],
-                                          flts[e, 4], d, st[e], 0), 0.0)
+                if ints[e, BELT_LOAD] >= 0:
+                    t_el = max(hysteretic(cx, cy, cs, ints[e, BELT_LOAD], ints[e, BELT_UNLOAD],
+                                          flts[e, BELT_LOAD_SCALE],
+                                          flts[e, BELT_UNLOAD_SCALE], d, st[e], 0), 0.0)
                 else:
-                    t_el = flts[e, 1] * d
+                    t_el = flts[e, BELT_STIFFNESS] * d
             else:
                 t_el = 0.0
             if first:
@@ -68,12 +69,14 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
             rate = (d - st[e, 2]) / dt
             t_dis = 0.0
             if d > 0.0:
-                t_dis = flts[e, 2] * rate
-                if flts[e, 5] > 0.0:
-                    t_dis += t_el * flts[e, 5] * wrap * math.tanh(rate / flts[e, 6])
+                t_dis = flts[e, BELT_DAMPING] * rate
+                if flts[e, BELT_WRAP_FRICTION] > 0.0:
+                    t_dis += (t_el * flts[e, BELT_WRAP_FRICTION] * wrap
+                              * math.tanh(rate / flts[e, BELT_V_EPS]))
                 if t_el + t_dis < 0.0:
                     t_dis = -t_el
-        account_work(st, e, d, t_el, t_dis, energy, not first and ints[e, 2] != 1)
+        account_work(st, e, d, t_el, t_dis, energy,
+                     not first and ints[e, BELT_MODE] != BELT_MODE_PRETENSION)
         tension = t_el + t_dis
         if not math.isfinite(tension) and bad < 0:
             bad = e

@@ -10,16 +10,16 @@ through deformation. Contact energy (penalty storage, damping and friction) goes
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "85c5f63e583db037"
 
 import math
 
 from numba import njit
 
 from .rigid import apply_force, point_offset, store_load, to_body
-
-CONTACT_F = ("lax", "laz", "radius", "p0x", "p0z", "nx", "nz", "stiffness", "damping", "mu",
-             "k_tangential")
+from .layout import (CONTACT_BODY_A, CONTACT_BODY_S, CONTACT_DAMPING, CONTACT_K_TANGENTIAL,
+                     CONTACT_LAX, CONTACT_LAZ, CONTACT_MU, CONTACT_NX, CONTACT_NZ, CONTACT_P0X,
+                     CONTACT_P0Z, CONTACT_RADIUS, CONTACT_STIFFNESS, ENERGY_CONTACT)
 
 
 @njit(cache=True, inline="always")
@@ -63,17 +63,17 @@ def contact_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
     2 Fn_d_prev, 3 tau anchor, 4 Ft_prev, 5 tau_prev, 6 in contact."""
     bad = -1
     for e in range(ints.shape[0]):
-        a = ints[e, 0]
-        s = ints[e, 1]
-        rx, rz = point_offset(tc, ts, a, flts[e, 0], flts[e, 1])
+        a = ints[e, CONTACT_BODY_A]
+        s = ints[e, CONTACT_BODY_S]
+        rx, rz = point_offset(tc, ts, a, flts[e, CONTACT_LAX], flts[e, CONTACT_LAZ])
         cxw = q[a, 0] + rx
         czw = q[a, 1] + rz
         lx, lz = to_frame(q, tc, ts, s, cxw, czw)
-        nx, nz = flts[e, 5], flts[e, 6]
-        g = (lx - flts[e, 3]) * nx + (lz - flts[e, 4]) * nz
-        p = flts[e, 2] - g
+        nx, nz = flts[e, CONTACT_NX], flts[e, CONTACT_NZ]
+        g = (lx - flts[e, CONTACT_P0X]) * nx + (lz - flts[e, CONTACT_P0Z]) * nz
+        p = flts[e, CONTACT_RADIUS] - g
         # slip coordinate of the material point in contact (centre + rolling)
-        tau = lx * nz - lz * nx + flts[e, 2] * (q[a, 2] - q[s, 2])
+        tau = lx * nz - lz * nx + flts[e, CONTACT_RADIUS] * (q[a, 2] - q[s, 2])
         if first:
             st[e, 0] = p
             st[e, 5] = tau
@@ -81,8 +81,8 @@ def contact_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         pp = max(p, 0.0)
         pp_prev = max(st[e, 0], 0.0)
         if p > 0.0:
-            fn_el = flts[e, 7] * p
-            fn_d = flts[e, 8] * (pp - pp_prev) / dt
+            fn_el = flts[e, CONTACT_STIFFNESS] * p
+            fn_d = flts[e, CONTACT_DAMPING] * (pp - pp_prev) / dt
             if fn_el + fn_d < 0.0:
                 fn_d = -fn_el
         else:
@@ -91,9 +91,9 @@ def contact_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         fn = fn_el + fn_d
         if st[e, 6] == 0.0 or p <= 0.0:
             st[e, 3] = tau  # (re)gain contact: friction starts unloaded
-        ft = elastic_slip(st[e], 3, tau, fn, flts[e, 9], flts[e, 10])
+        ft = elastic_slip(st[e], 3, tau, fn, flts[e, CONTACT_MU], flts[e, CONTACT_K_TANGENTIAL])
         if not first:
-            energy[2] += (0.5 * (st[e, 1] + fn_el) * (pp - pp_prev)
+            energy[ENERGY_CONTACT] += (0.5 * (st[e, 1] + fn_el) * (pp - pp_prev)
                           + 0.5 * (st[e, 2] + fn_d) * (pp - pp_prev)
                           - 0.5 * (st[e, 4] + ft) * (tau - st[e, 5]))
         st[e, 0] = p
@@ -107,8 +107,8 @@ def contact_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         if fn != 0.0 or ft != 0.0:
             # contact point on the circle's surface
             nwx, nwz = point_offset(tc, ts, s, nx, nz)
-            px = cxw - flts[e, 2] * nwx
-            pz = czw - flts[e, 2] * nwz
+            px = cxw - flts[e, CONTACT_RADIUS] * nwx
+            pz = czw - flts[e, CONTACT_RADIUS] * nwz
             fx, fz = apply_pair(q, f, tc, ts, a, s, px, pz, fn, ft, nx, nz)
         else:
             px, pz, fx, fz = cxw, czw, 0.0, 0.0

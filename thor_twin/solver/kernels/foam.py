@@ -17,7 +17,7 @@ friction -> energy[2].
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "85c5f63e583db037"
 
 import math
 
@@ -27,11 +27,12 @@ from .contact import apply_pair, elastic_slip, to_frame
 from .curves import curve_eval, curve_integral
 from .mesh import surface_gap
 from .rigid import apply_force, point_offset, store_load
-
-FOAM_F = ("lax", "laz", "p0x", "p0z", "nx", "nz", "thickness", "area", "qs_scale", "rate_scale",
-          "hu", "shape", "mu", "k_tangential", "visc_coeff", "visc_exponent", "hyst_fraction",
-          "hyst_rate_ref", "rate_tau", "bottom_stiffness", "eps_bottom", "rate_table")
-FOAM_STATE_W = 12
+from .layout import (ENERGY_CONTACT, ENERGY_DAMPING, ENERGY_INTERNAL, FOAM_AREA, FOAM_BODY_A,
+                     FOAM_BODY_S, FOAM_BOTTOM_STIFFNESS, FOAM_EPS_BOTTOM, FOAM_HU,
+                     FOAM_HYST_FRACTION, FOAM_HYST_RATE_REF, FOAM_K_TANGENTIAL, FOAM_LAX,
+                     FOAM_LAZ, FOAM_MU, FOAM_NX, FOAM_NZ, FOAM_P0X, FOAM_P0Z, FOAM_QS_SCALE,
+                     FOAM_RATE_SCALE, FOAM_RATE_TAU, FOAM_SHAPE, FOAM_SURFACE_KIND, FOAM_TABLE,
+                     FOAM_THICKNESS, FOAM_VISC_COEFF, FOAM_VISC_EXPONENT, SURFACE_MESH)
 
 
 @njit(cache=True, _nrt=False)
@@ -63,16 +64,16 @@ def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, table, flt, st, c,
                 energy):
     """Normal force of the foam law with rate table ``table`` (elastic part, dissipative part) at
     compression c (m); adds their trapezoidal work on the compression since the last step to
-    energy[0] / energy[1] and stores c and both parts (state 2, 4, 9)."""
-    h0 = flt[6]
-    area = flt[7]
+    energy[ENERGY_INTERNAL] / energy[ENERGY_DAMPING] and stores c and both parts (state 2, 4, 9)."""
+    h0 = flt[FOAM_THICKNESS]
+    area = flt[FOAM_AREA]
     tab_first = rt_start[table]
     if first:
         st[2] = c
         st[3] = 0.0
     eps = c / h0
     raw_rate = (c - st[2]) / (h0 * dt)
-    alpha = dt / (flt[18] + dt)
+    alpha = dt / (flt[FOAM_RATE_TAU] + dt)
     rate = st[3] + alpha * (raw_rate - st[3])
     st[3] = rate
     f_el = 0.0
@@ -80,34 +81,34 @@ def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, table, flt, st, c,
     if eps > 0.0:
         cid0 = rt_cid[tab_first]
         qs0 = curve_eval(cx, cy, cs, cid0, eps)
-        sig0 = flt[8] * qs0
+        sig0 = flt[FOAM_QS_SCALE] * qs0
         if eps >= st[0]:
             st[0] = eps
             sig = foam_stress_loading(cx, cy, cs, rt_start, rt_lograte, rt_cid, table, eps, qs0,
-                                      rate, flt[8], flt[9])
+                                      rate, flt[FOAM_QS_SCALE], flt[FOAM_RATE_SCALE])
         else:
             w0 = curve_integral(cx, cy, cw, cs, cid0, 0.0)
             w = curve_integral(cx, cy, cw, cs, cid0, eps) - w0
             wm = curve_integral(cx, cy, cw, cs, cid0, st[0]) - w0
             ratio = w / wm if wm > 0.0 else 1.0
             ratio = min(max(ratio, 0.0), 1.0)
-            sig = sig0 * (1.0 - (1.0 - flt[10]) * (1.0 - ratio ** flt[11]))
+            sig = sig0 * (1.0 - (1.0 - flt[FOAM_HU]) * (1.0 - ratio ** flt[FOAM_SHAPE]))
         f_el = area * max(sig, 0.0)
-        if eps > flt[20]:
-            f_el += flt[19] * (eps - flt[20]) * h0
+        if eps > flt[FOAM_EPS_BOTTOM]:
+            f_el += flt[FOAM_BOTTOM_STIFFNESS] * (eps - flt[FOAM_EPS_BOTTOM]) * h0
         sv = 0.0
-        if flt[14] > 0.0:
-            sv = flt[14] * math.copysign(abs(rate) ** flt[15], rate)
-        if flt[16] > 0.0:
-            sv += flt[16] * max(sig0, 0.0) * math.tanh(rate / flt[17])
+        if flt[FOAM_VISC_COEFF] > 0.0:
+            sv = flt[FOAM_VISC_COEFF] * math.copysign(abs(rate) ** flt[FOAM_VISC_EXPONENT], rate)
+        if flt[FOAM_HYST_FRACTION] > 0.0:
+            sv += flt[FOAM_HYST_FRACTION] * max(sig0, 0.0) * math.tanh(rate / flt[FOAM_HYST_RATE_REF])
         f_dis = area * sv
         if f_el + f_dis < 0.0:
             f_dis = -f_el
     cp = max(c, 0.0)
     cp_prev = max(st[2], 0.0)
     if not first:
-        energy[0] += 0.5 * (st[4] + f_el) * (cp - cp_prev)
-        energy[1] += 0.5 * (st[9] + f_dis) * (cp - cp_prev)
+        energy[ENERGY_INTERNAL] += 0.5 * (st[4] + f_el) * (cp - cp_prev)
+        energy[ENERGY_DAMPING] += 0.5 * (st[9] + f_dis) * (cp - cp_prev)
     st[2] = c
     st[4] = f_el
     st[9] = f_dis
@@ -123,20 +124,20 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
     3 filtered rate, 4 Fel_prev, 5 tau anchor, 6 Ft_prev, 7 tau_prev, 8 in contact, 9 Fdis_prev."""
     bad = -1
     for e in range(ints.shape[0]):
-        a = ints[e, 0]
-        s = ints[e, 1]
-        h0 = flts[e, 6]
-        rx, rz = point_offset(tc, ts, a, flts[e, 0], flts[e, 1])
+        a = ints[e, FOAM_BODY_A]
+        s = ints[e, FOAM_BODY_S]
+        h0 = flts[e, FOAM_THICKNESS]
+        rx, rz = point_offset(tc, ts, a, flts[e, FOAM_LAX], flts[e, FOAM_LAZ])
         px = q[a, 0] + rx
         pz = q[a, 1] + rz
-        if ints[e, 3] == 1:
+        if ints[e, FOAM_SURFACE_KIND] == SURFACE_MESH:
             # on the top surface of the foam mesh (the quadratic B-spline on its top nodes, see
             # mesh.surface_gap), gap along the seat normal: the force acts along the gap's
             # gradient on the body and, by the node weights, on the surface nodes, so that it
             # is conservative however the body slides or the surface deforms
             g, m, i0, w0, w1, w2 = surface_gap(q, seg_nodes, px, pz)
             c = h0 - g
-            f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, ints[e, 2],
+            f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, ints[e, FOAM_TABLE],
                                       flts[e], st[e], c, dt, first, energy)
             fn = f_el + f_dis
             fx = -fn * m
@@ -154,21 +155,21 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
                 f[n2, 1] -= w2 * fz
         else:
             lx, lz = to_frame(q, tc, ts, s, px, pz)
-            nx, nz = flts[e, 4], flts[e, 5]
-            g = (lx - flts[e, 2]) * nx + (lz - flts[e, 3]) * nz
+            nx, nz = flts[e, FOAM_NX], flts[e, FOAM_NZ]
+            g = (lx - flts[e, FOAM_P0X]) * nx + (lz - flts[e, FOAM_P0Z]) * nz
             c = h0 - g
             tau = lx * nz - lz * nx
             if first:
                 st[e, 7] = tau
                 st[e, 5] = tau
-            f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, ints[e, 2],
+            f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, ints[e, FOAM_TABLE],
                                       flts[e], st[e], c, dt, first, energy)
             fn = f_el + f_dis
             if st[e, 8] == 0.0 or c <= 0.0:
                 st[e, 5] = tau
-            ft = elastic_slip(st[e], 5, tau, fn, flts[e, 12], flts[e, 13])
+            ft = elastic_slip(st[e], 5, tau, fn, flts[e, FOAM_MU], flts[e, FOAM_K_TANGENTIAL])
             if not first:
-                energy[2] -= 0.5 * (st[e, 6] + ft) * (tau - st[e, 7])
+                energy[ENERGY_CONTACT] -= 0.5 * (st[e, 6] + ft) * (tau - st[e, 7])
             st[e, 6] = ft
             st[e, 7] = tau
             st[e, 8] = 1.0 if c > 0.0 else 0.0

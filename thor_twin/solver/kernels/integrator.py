@@ -6,13 +6,13 @@ Within output interval k-1 -> k the rig input (field = gravity - sled accelerati
 sled frame; prescribed body positions) is interpolated linearly between samples k-1 and k, so
 advancing to sample k needs only samples up to k (causal streaming).
 
-Family codes used in status reports: 0 axial spring, 1 rotational spring, 2 bushing, 3 beam,
-4 foam, 5 contact, 6 belt, 7 foam mesh, 8 body (diverged).
+Family codes used in status reports: :class:`layout.Family` (the element families in the order
+of their tables, then BODY for a diverged body).
 """
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "85c5f63e583db037"
 
 import math
 
@@ -23,10 +23,16 @@ from .belts import belt_forces
 from .contact import contact_forces
 from .foam import foam_forces
 from .mesh import mesh_forces
-from .rigid import FREE, body_trig
+from .layout import (AXIAL_OUT, BEAM_OUT, BELT_OUT, BUSHING_OUT, CONTACT_OUT, ENERGY_EXTERNAL,
+                     FAM_AXIAL, FAM_BEAM, FAM_BELT, FAM_BODY, FAM_BUSHING, FAM_CONTACT, FAM_FOAM,
+                     FAM_MESH, FAM_ROTATIONAL, FOAM_OUT, FREE, MESH_OUT, ROTATIONAL_OUT,
+                     SCRATCH_COS, SCRATCH_PATH_X, SCRATCH_PATH_Z, SCRATCH_SIN, STATUS_BAD_ELEMENT,
+                     STATUS_DIVERGED, STATUS_FAMILY, STATUS_INDEX, STATUS_KIND, STATUS_SAMPLE,
+                     STATUS_SUBSTEP, Family)
+from .rigid import body_trig
 from .springs import axial_forces, bushing_forces, rotational_forces
 
-FAMILIES = ("axial", "rotational", "bushing", "beam", "foam", "contact", "belt", "mesh", "body")
+FAMILIES = tuple(f.name.lower() for f in Family)   # family names by status code
 # a free body faster than this (m/s, rad/s) or further than this from the seat (m) has diverged
 V_LIMIT = 500.0
 Q_LIMIT = 50.0
@@ -38,6 +44,7 @@ def compute_forces(q, f, inv_mass, kind, tables, dt, first, energy, fieldx, fiel
     """Total force on every body at state q (elements + field forces on free bodies).
 
     Returns False (and fills ``status``) when an element produced a non-finite force."""
+    # the tables in layout.TABLE_NAMES order (tests/test_solver_layout.py checks the names)
     (cx, cy, cw, cs, rt_start, rt_lograte, rt_cid,
      ax_i, ax_f, ax_s, ax_o, ro_i, ro_f, ro_s, ro_o, bu_i, bu_f, bu_s, bu_o,
      be_i, be_f, be_s, be_o, fo_i, fo_f, fo_s, fo_o, co_i, co_f, co_s, co_o,
@@ -45,42 +52,42 @@ def compute_forces(q, f, inv_mass, kind, tables, dt, first, energy, fieldx, fiel
      me_nodes, me_quads, me_f, me_s, me_o) = tables
     if scratch.shape[0] < 4 or scratch.shape[1] < q.shape[0]:
         raise ValueError("tables: the scratch array needs 4 rows and a column per body")
-    tc = scratch[2]
-    ts = scratch[3]
+    tc = scratch[SCRATCH_COS]
+    ts = scratch[SCRATCH_SIN]
     body_trig(q, tc, ts)
     f[:, :] = 0.0
     fam = -1
     bad = -1
     idx = axial_forces(q, f, tc, ts, ax_i, ax_f, ax_s, ax_o, cx, cy, cs, dt, first, energy)
     if idx >= 0 and fam < 0:
-        fam, bad = 0, idx
+        fam, bad = FAM_AXIAL, idx
     idx = rotational_forces(q, f, ro_i, ro_f, ro_s, ro_o, cx, cy, cs, dt, first, energy)
     if idx >= 0 and fam < 0:
-        fam, bad = 1, idx
+        fam, bad = FAM_ROTATIONAL, idx
     idx = bushing_forces(q, f, tc, ts, bu_i, bu_f, bu_s, bu_o, dt, first, energy)
     if idx >= 0 and fam < 0:
-        fam, bad = 2, idx
+        fam, bad = FAM_BUSHING, idx
     idx = beam_forces(q, f, tc, ts, be_i, be_f, be_s, be_o, cx, cy, cs, dt, first, energy)
     if idx >= 0 and fam < 0:
-        fam, bad = 3, idx
+        fam, bad = FAM_BEAM, idx
     idx = foam_forces(q, f, tc, ts, fo_i, fo_f, fo_s, fo_o, cx, cy, cw, cs, rt_start, rt_lograte, rt_cid,
                       me_nodes, dt, first, energy)
     if idx >= 0 and fam < 0:
-        fam, bad = 4, idx
+        fam, bad = FAM_FOAM, idx
     idx = contact_forces(q, f, tc, ts, co_i, co_f, co_s, co_o, dt, first, energy)
     if idx >= 0 and fam < 0:
-        fam, bad = 5, idx
+        fam, bad = FAM_CONTACT, idx
     idx = belt_forces(q, f, tc, ts, bl_i, bl_f, bl_s, bl_o, bl_start, bl_body, bl_local, cx, cy, cs, dt,
-                      first, energy, scratch[0], scratch[1])
+                      first, energy, scratch[SCRATCH_PATH_X], scratch[SCRATCH_PATH_Z])
     if idx >= 0 and fam < 0:
-        fam, bad = 6, idx
+        fam, bad = FAM_BELT, idx
     idx = mesh_forces(q, f, me_quads, me_f, me_s, me_o, cx, cy, cs, dt, first, energy)
     if idx >= 0 and fam < 0:
-        fam, bad = 7, idx
+        fam, bad = FAM_MESH, idx
     if fam >= 0:
-        status[0] = 1
-        status[1] = fam
-        status[2] = bad
+        status[STATUS_KIND] = STATUS_BAD_ELEMENT
+        status[STATUS_FAMILY] = fam
+        status[STATUS_INDEX] = bad
         return False
     for b in range(q.shape[0]):
         if kind[b] == FREE:
@@ -130,14 +137,15 @@ def _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist
             else:
                 hist_v[k, b, j] = v[b, j]
                 hist_a[k, b, j] = 0.0
-    row = _copy_out(tables[10], hist_o, k, 0)
-    row = _copy_out(tables[14], hist_o, k, row)
-    row = _copy_out(tables[18], hist_o, k, row)
-    row = _copy_out(tables[22], hist_o, k, row)
-    row = _copy_out(tables[26], hist_o, k, row)
-    row = _copy_out(tables[30], hist_o, k, row)
-    row = _copy_out(tables[34], hist_o, k, row)
-    row = _copy_out(tables[43], hist_o, k, row)
+    # element output rows in family order (Assembly.rows)
+    row = _copy_out(tables[AXIAL_OUT], hist_o, k, 0)
+    row = _copy_out(tables[ROTATIONAL_OUT], hist_o, k, row)
+    row = _copy_out(tables[BUSHING_OUT], hist_o, k, row)
+    row = _copy_out(tables[BEAM_OUT], hist_o, k, row)
+    row = _copy_out(tables[FOAM_OUT], hist_o, k, row)
+    row = _copy_out(tables[CONTACT_OUT], hist_o, k, row)
+    row = _copy_out(tables[BELT_OUT], hist_o, k, row)
+    row = _copy_out(tables[MESH_OUT], hist_o, k, row)
     hist_e[k, 0] = kinetic_energy(v, f, inv_mass, kind, dt)
     for j in range(4):
         hist_e[k, 1 + j] = energy[j]
@@ -190,9 +198,9 @@ def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, 
                     q[b, c] += dq
                     if c == 0:
                         if inv_mass[b, 0] > 0.0:
-                            energy[3] += 0.5 * (fx_old + fx_new) * dq / inv_mass[b, 0]
+                            energy[ENERGY_EXTERNAL] += 0.5 * (fx_old + fx_new) * dq / inv_mass[b, 0]
                     elif c == 1:
-                        energy[3] += 0.5 * (fz_old + fz_new) * dq / inv_mass[b, 1]
+                        energy[ENERGY_EXTERNAL] += 0.5 * (fz_old + fz_new) * dq / inv_mass[b, 1]
             first_step[0] = False
             # prescribed bodies follow the rig input
             for i in range(npres):
@@ -207,10 +215,10 @@ def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, 
             for i in range(npres):
                 b = presc_idx[i]
                 for c in range(3):
-                    energy[3] -= 0.5 * (fprev[b, c] + f[b, c]) * v[b, c] * dt
+                    energy[ENERGY_EXTERNAL] -= 0.5 * (fprev[b, c] + f[b, c]) * v[b, c] * dt
             if not ok:
-                status[3] = k
-                status[4] = j
+                status[STATUS_SAMPLE] = k
+                status[STATUS_SUBSTEP] = j
                 return k - k0
             for b in range(nb):
                 if kind[b] != FREE:
@@ -218,11 +226,11 @@ def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, 
                 for c in range(3):
                     if not (abs(v[b, c]) < V_LIMIT and abs(q[b, c]) < Q_LIMIT
                             and math.isfinite(f[b, c])):
-                        status[0] = 2
-                        status[1] = 8
-                        status[2] = b
-                        status[3] = k
-                        status[4] = j
+                        status[STATUS_KIND] = STATUS_DIVERGED
+                        status[STATUS_FAMILY] = FAM_BODY
+                        status[STATUS_INDEX] = b
+                        status[STATUS_SAMPLE] = k
+                        status[STATUS_SUBSTEP] = j
                         return k - k0
         _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist_a, hist_o,
                 hist_e)

@@ -16,18 +16,19 @@ see docs/MODEL.md (meshed cushion).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "85c5f63e583db037"
 
 import math
 
 from numba import njit
 
 from .curves import curve_eval
-
-MESH_F = ("X0", "Z0", "X1", "Z1", "X2", "Z2", "X3", "Z3", "bx0", "bz0", "bx1", "bz1", "bx2",
-          "bz2", "bx3", "bz3", "volume", "qs_scale", "rate_scale", "hu", "shape", "modulus",
-          "hourglass", "damping_time", "rate_tau", "gx0", "gx1", "gx2", "gx3")
-MESH_STATE_W = 12
+from .layout import (ENERGY_DAMPING, ENERGY_INTERNAL, MESH_BX0, MESH_BX1, MESH_BX2, MESH_BX3,
+                     MESH_BZ0, MESH_BZ1, MESH_BZ2, MESH_BZ3, MESH_DAMPING_TIME, MESH_GX0,
+                     MESH_GX1, MESH_GX2, MESH_GX3, MESH_HOURGLASS, MESH_HU, MESH_LOAD,
+                     MESH_LOAD_HIGH_RATE, MESH_MODULUS, MESH_NODE0, MESH_NODE1, MESH_NODE2,
+                     MESH_NODE3, MESH_OUT_DET, MESH_QS_SCALE, MESH_RATE_SCALE, MESH_RATE_TAU,
+                     MESH_SHAPE, MESH_VOLUME, OUT_FX, OUT_FZ, OUT_SCALAR, OUT_X, OUT_Z)
 
 
 @njit(cache=True, inline="always")
@@ -148,25 +149,25 @@ def mesh_forces(q, f, quads, flts, st, out, cx, cy, cs, dt, first, energy):
     prev, 6 Pel work helper, 7 hourglass damping prev x, 8 z, 9/10 biot prev, 11 theta_prev."""
     bad = -1
     for e in range(quads.shape[0]):
-        n0 = quads[e, 0]
-        n1 = quads[e, 1]
-        n2 = quads[e, 2]
-        n3 = quads[e, 3]
-        cid_qs = quads[e, 4]
-        cid_rate = quads[e, 5]
+        n0 = quads[e, MESH_NODE0]
+        n1 = quads[e, MESH_NODE1]
+        n2 = quads[e, MESH_NODE2]
+        n3 = quads[e, MESH_NODE3]
+        cid_qs = quads[e, MESH_LOAD]
+        cid_rate = quads[e, MESH_LOAD_HIGH_RATE]
         # deformation gradient at the centre
-        f11 = (q[n0, 0] * flts[e, 8] + q[n1, 0] * flts[e, 10] + q[n2, 0] * flts[e, 12]
-               + q[n3, 0] * flts[e, 14])
-        f12 = (q[n0, 0] * flts[e, 9] + q[n1, 0] * flts[e, 11] + q[n2, 0] * flts[e, 13]
-               + q[n3, 0] * flts[e, 15])
-        f21 = (q[n0, 1] * flts[e, 8] + q[n1, 1] * flts[e, 10] + q[n2, 1] * flts[e, 12]
-               + q[n3, 1] * flts[e, 14])
-        f22 = (q[n0, 1] * flts[e, 9] + q[n1, 1] * flts[e, 11] + q[n2, 1] * flts[e, 13]
-               + q[n3, 1] * flts[e, 15])
+        f11 = (q[n0, 0] * flts[e, MESH_BX0] + q[n1, 0] * flts[e, MESH_BX1] + q[n2, 0] * flts[e, MESH_BX2]
+               + q[n3, 0] * flts[e, MESH_BX3])
+        f12 = (q[n0, 0] * flts[e, MESH_BZ0] + q[n1, 0] * flts[e, MESH_BZ1] + q[n2, 0] * flts[e, MESH_BZ2]
+               + q[n3, 0] * flts[e, MESH_BZ3])
+        f21 = (q[n0, 1] * flts[e, MESH_BX0] + q[n1, 1] * flts[e, MESH_BX1] + q[n2, 1] * flts[e, MESH_BX2]
+               + q[n3, 1] * flts[e, MESH_BX3])
+        f22 = (q[n0, 1] * flts[e, MESH_BZ0] + q[n1, 1] * flts[e, MESH_BZ1] + q[n2, 1] * flts[e, MESH_BZ2]
+               + q[n3, 1] * flts[e, MESH_BZ3])
         det = f11 * f22 - f12 * f21
         if not (det > 0.0):
-            # inverted (or NaN): reported through out[e, 2] (the caller names the element)
-            out[e, 2] = det
+            # inverted (or NaN): reported through out[e, MESH_OUT_DET] (the caller names the element)
+            out[e, MESH_OUT_DET] = det
             if bad < 0:
                 bad = e
             continue
@@ -197,15 +198,17 @@ def mesh_forces(q, f, quads, flts, st, out, cx, cy, cs, dt, first, energy):
             st[e, 0] = max(st[e, 0], comp)
             st[e, 1] = 0.0
         raw_rate = (comp - max(-st[e, 2], -st[e, 3], 0.0)) / dt
-        alpha = dt / (flts[e, 24] + dt)
+        alpha = dt / (flts[e, MESH_RATE_TAU] + dt)
         rate = st[e, 1] + alpha * (raw_rate - st[e, 1])
         st[e, 1] = rate
         emax = st[e, 0]
         loading = comp >= emax
-        t1 = _foam_biot(cx, cy, cs, cid_qs, cid_rate, 2.0, e1, rate, emax, loading, flts[e, 17],
-                        flts[e, 18], flts[e, 19], flts[e, 20], flts[e, 21])
-        t2 = _foam_biot(cx, cy, cs, cid_qs, cid_rate, 2.0, e2, rate, emax, loading, flts[e, 17],
-                        flts[e, 18], flts[e, 19], flts[e, 20], flts[e, 21])
+        t1 = _foam_biot(cx, cy, cs, cid_qs, cid_rate, 2.0, e1, rate, emax, loading,
+                        flts[e, MESH_QS_SCALE], flts[e, MESH_RATE_SCALE], flts[e, MESH_HU],
+                        flts[e, MESH_SHAPE], flts[e, MESH_MODULUS])
+        t2 = _foam_biot(cx, cy, cs, cid_qs, cid_rate, 2.0, e2, rate, emax, loading,
+                        flts[e, MESH_QS_SCALE], flts[e, MESH_RATE_SCALE], flts[e, MESH_HU],
+                        flts[e, MESH_SHAPE], flts[e, MESH_MODULUS])
         if comp > emax:
             st[e, 0] = comp
         # T in the reference-aligned frame, then P = R T
@@ -216,25 +219,25 @@ def mesh_forces(q, f, quads, flts, st, out, cx, cy, cs, dt, first, energy):
         p12 = c * t12 - s * t22
         p21 = s * t11 + c * t12
         p22 = s * t12 + c * t22
-        vol = flts[e, 16]
+        vol = flts[e, MESH_VOLUME]
         # hourglass modes (x and z): q = sum gamma_i x_i
-        hx = (flts[e, 25] * q[n0, 0] + flts[e, 26] * q[n1, 0] + flts[e, 27] * q[n2, 0]
-              + flts[e, 28] * q[n3, 0])
-        hz = (flts[e, 25] * q[n0, 1] + flts[e, 26] * q[n1, 1] + flts[e, 27] * q[n2, 1]
-              + flts[e, 28] * q[n3, 1])
-        khg = flts[e, 22]
+        hx = (flts[e, MESH_GX0] * q[n0, 0] + flts[e, MESH_GX1] * q[n1, 0] + flts[e, MESH_GX2] * q[n2, 0]
+              + flts[e, MESH_GX3] * q[n3, 0])
+        hz = (flts[e, MESH_GX0] * q[n0, 1] + flts[e, MESH_GX1] * q[n1, 1] + flts[e, MESH_GX2] * q[n2, 1]
+              + flts[e, MESH_GX3] * q[n3, 1])
+        khg = flts[e, MESH_HOURGLASS]
         if first:
             st[e, 4] = hx
             st[e, 5] = hz
-        chg = khg * flts[e, 23]
+        chg = khg * flts[e, MESH_DAMPING_TIME]
         dhx = chg * (hx - st[e, 4]) / dt
         dhz = chg * (hz - st[e, 5]) / dt
         if not first:
-            energy[0] += (0.5 * (st[e, 9] + t1) * (e1 - st[e, 2])
+            energy[ENERGY_INTERNAL] += (0.5 * (st[e, 9] + t1) * (e1 - st[e, 2])
                           + 0.5 * (st[e, 10] + t2) * (e2 - st[e, 3])) * vol
-            energy[0] += khg * (0.5 * (hx + st[e, 4]) * (hx - st[e, 4])
+            energy[ENERGY_INTERNAL] += khg * (0.5 * (hx + st[e, 4]) * (hx - st[e, 4])
                                 + 0.5 * (hz + st[e, 5]) * (hz - st[e, 5]))
-            energy[1] += (0.5 * (st[e, 7] + dhx) * (hx - st[e, 4])
+            energy[ENERGY_DAMPING] += (0.5 * (st[e, 7] + dhx) * (hx - st[e, 4])
                           + 0.5 * (st[e, 8] + dhz) * (hz - st[e, 5]))
         st[e, 2] = e1
         st[e, 3] = e2
@@ -247,18 +250,18 @@ def mesh_forces(q, f, quads, flts, st, out, cx, cy, cs, dt, first, energy):
         fhx = khg * hx + dhx
         fhz = khg * hz + dhz
         for i in range(4):
-            nb_ = quads[e, i]
-            bx = flts[e, 8 + 2 * i]
-            bz = flts[e, 9 + 2 * i]
-            g = flts[e, 25 + i]
+            nb_ = quads[e, MESH_NODE0 + i]
+            bx = flts[e, MESH_BX0 + 2 * i]
+            bz = flts[e, MESH_BZ0 + 2 * i]
+            g = flts[e, MESH_GX0 + i]
             f[nb_, 0] -= vol * (p11 * bx + p12 * bz) + g * fhx
             f[nb_, 1] -= vol * (p21 * bx + p22 * bz) + g * fhz
         if not (math.isfinite(t1) and math.isfinite(t2)) and bad < 0:
             bad = e
-        out[e, 0] = t1
-        out[e, 1] = t2
-        out[e, 2] = det
-        out[e, 3] = 0.25 * (q[n0, 0] + q[n1, 0] + q[n2, 0] + q[n3, 0])
-        out[e, 4] = 0.25 * (q[n0, 1] + q[n1, 1] + q[n2, 1] + q[n3, 1])
-        out[e, 5] = comp
+        out[e, OUT_FX] = t1
+        out[e, OUT_FZ] = t2
+        out[e, MESH_OUT_DET] = det
+        out[e, OUT_X] = 0.25 * (q[n0, 0] + q[n1, 0] + q[n2, 0] + q[n3, 0])
+        out[e, OUT_Z] = 0.25 * (q[n0, 1] + q[n1, 1] + q[n2, 1] + q[n3, 1])
+        out[e, OUT_SCALAR] = comp
     return bad

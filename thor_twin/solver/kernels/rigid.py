@@ -2,15 +2,19 @@
 counter-clockwise seen from the dummy's right = extension positive), points fixed in bodies,
 forces applied at points (the central-difference update itself is in integrator.advance).
 
-Body kinds: 0 free (integrated), 1 prescribed (moved by the rig input), 2 fixed to the sled.
+Body kinds (layout.BodyKind): FREE (integrated), PRESCRIBED (moved by the rig input), FIXED
+(to the sled).
 """
 from __future__ import annotations
+
+# hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
+SOURCES_STAMP = "85c5f63e583db037"
 
 import math
 
 from numba import njit
 
-FREE, PRESCRIBED, FIXED = 0, 1, 2
+from .layout import OUT_FX, OUT_FZ, OUT_M, OUT_SCALAR, OUT_X, OUT_Z
 
 
 @njit(cache=True, inline="always")
@@ -54,9 +58,9 @@ def store_load(out, e, fx, fz, m, px, pz, scalar):
     """Output row e of an element family: the load (fx, fz, pure moment m) the element puts on its
     body b, the sled-frame point (px, pz) it acts at, and the element's scalar (force, tension,
     moment); load cells are sums of these rows."""
-    out[e, 0] = fx
-    out[e, 1] = fz
-    out[e, 2] = m
-    out[e, 3] = px
-    out[e, 4] = pz
-    out[e, 5] = scalar
+    out[e, OUT_FX] = fx
+    out[e, OUT_FZ] = fz
+    out[e, OUT_M] = m
+    out[e, OUT_X] = px
+    out[e, OUT_Z] = pz
+    out[e, OUT_SCALAR] = scalar

@@ -14,7 +14,7 @@ in the sled frame — load cells are sums of these.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "85c5f63e583db037"
 
 import math
 
@@ -22,14 +22,14 @@ from numba import njit
 
 from .curves import account_work, hysteretic, mode_work
 from .rigid import apply_force, point_offset, store_load, to_body
-
-# column layouts (documented once, used by the builder)
-AXIAL_F = ("lax", "laz", "lbx", "lbz", "length0", "damping", "load_scale", "unload_scale",
-           "stop_lo", "stop_hi", "stop_stiffness")
-ROT_F = ("theta0", "damping", "load_scale", "unload_scale", "stop_lo", "stop_hi", "stop_stiffness")
-BUSH_F = ("lax", "laz", "lbx", "lbz", "kx", "kz", "cx", "cz", "kr", "cr", "theta0")
-STATE_W = 10
-OUT_W = 6
+from .layout import (AXIAL_BODY_A, AXIAL_BODY_B, AXIAL_DAMPING, AXIAL_LAX, AXIAL_LAZ, AXIAL_LBX,
+                     AXIAL_LBZ, AXIAL_LENGTH0, AXIAL_LOAD, AXIAL_LOAD_SCALE, AXIAL_STOP_HI,
+                     AXIAL_STOP_LO, AXIAL_STOP_STIFFNESS, AXIAL_UNLOAD, AXIAL_UNLOAD_SCALE,
+                     BUSH_BODY_A, BUSH_BODY_B, BUSH_CR, BUSH_CX, BUSH_CZ, BUSH_KR, BUSH_KX,
+                     BUSH_KZ, BUSH_LAX, BUSH_LAZ, BUSH_LBX, BUSH_LBZ, BUSH_THETA0, ENERGY_DAMPING,
+                     ENERGY_INTERNAL, ROT_BODY_A, ROT_BODY_B, ROT_DAMPING, ROT_LOAD,
+                     ROT_LOAD_SCALE, ROT_STOP_HI, ROT_STOP_LO, ROT_STOP_STIFFNESS, ROT_THETA0,
+                     ROT_UNLOAD, ROT_UNLOAD_SCALE)
 
 
 @njit(cache=True, inline="always")
@@ -50,10 +50,10 @@ def axial_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energ
     """
     bad = -1
     for e in range(ints.shape[0]):
-        a = ints[e, 0]
-        b = ints[e, 1]
-        rax, raz = point_offset(tc, ts, a, flts[e, 0], flts[e, 1])
-        rbx, rbz = point_offset(tc, ts, b, flts[e, 2], flts[e, 3])
+        a = ints[e, AXIAL_BODY_A]
+        b = ints[e, AXIAL_BODY_B]
+        rax, raz = point_offset(tc, ts, a, flts[e, AXIAL_LAX], flts[e, AXIAL_LAZ])
+        rbx, rbz = point_offset(tc, ts, b, flts[e, AXIAL_LBX], flts[e, AXIAL_LBZ])
         dx = q[b, 0] + rbx - q[a, 0] - rax
         dz = q[b, 1] + rbz - q[a, 1] - raz
         length = math.sqrt(dx * dx + dz * dz)
@@ -61,13 +61,14 @@ def axial_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energ
             ux, uz = 1.0, 0.0
         else:
             ux, uz = dx / length, dz / length
-        d = length - flts[e, 4]
-        fel = hysteretic(cx, cy, cs, ints[e, 2], ints[e, 3], flts[e, 6], flts[e, 7], d, st[e], 0)
-        fel += _stop(d, flts[e, 8], flts[e, 9], flts[e, 10])
+        d = length - flts[e, AXIAL_LENGTH0]
+        fel = hysteretic(cx, cy, cs, ints[e, AXIAL_LOAD], ints[e, AXIAL_UNLOAD],
+                         flts[e, AXIAL_LOAD_SCALE], flts[e, AXIAL_UNLOAD_SCALE], d, st[e], 0)
+        fel += _stop(d, flts[e, AXIAL_STOP_LO], flts[e, AXIAL_STOP_HI], flts[e, AXIAL_STOP_STIFFNESS])
         if first:
             st[e, 2] = d
         rate = (d - st[e, 2]) / dt
-        fd = flts[e, 5] * rate
+        fd = flts[e, AXIAL_DAMPING] * rate
         account_work(st, e, d, fel, fd, energy, not first)
         force = fel + fd
         if not math.isfinite(force) and bad < 0:
@@ -83,14 +84,15 @@ def rotational_forces(q, f, ints, flts, st, out, cx, cy, cs, dt, first, energy):
     """Rotational spring-dampers on d = phi_b - phi_a - theta0 (rad); moment on b is -M(d)."""
     bad = -1
     for e in range(ints.shape[0]):
-        a = ints[e, 0]
-        b = ints[e, 1]
-        d = q[b, 2] - q[a, 2] - flts[e, 0]
-        mel = hysteretic(cx, cy, cs, ints[e, 2], ints[e, 3], flts[e, 2], flts[e, 3], d, st[e], 0)
-        mel += _stop(d, flts[e, 4], flts[e, 5], flts[e, 6])
+        a = ints[e, ROT_BODY_A]
+        b = ints[e, ROT_BODY_B]
+        d = q[b, 2] - q[a, 2] - flts[e, ROT_THETA0]
+        mel = hysteretic(cx, cy, cs, ints[e, ROT_LOAD], ints[e, ROT_UNLOAD],
+                         flts[e, ROT_LOAD_SCALE], flts[e, ROT_UNLOAD_SCALE], d, st[e], 0)
+        mel += _stop(d, flts[e, ROT_STOP_LO], flts[e, ROT_STOP_HI], flts[e, ROT_STOP_STIFFNESS])
         if first:
             st[e, 2] = d
-        md = flts[e, 1] * (d - st[e, 2]) / dt
+        md = flts[e, ROT_DAMPING] * (d - st[e, 2]) / dt
         account_work(st, e, d, mel, md, energy, not first)
         m = mel + md
         if not math.isfinite(m) and bad < 0:
@@ -109,15 +111,15 @@ def bushing_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
     anisotropic bushing conservative."""
     bad = -1
     for e in range(ints.shape[0]):
-        a = ints[e, 0]
-        b = ints[e, 1]
-        rax, raz = point_offset(tc, ts, a, flts[e, 0], flts[e, 1])
-        rbx, rbz = point_offset(tc, ts, b, flts[e, 2], flts[e, 3])
+        a = ints[e, BUSH_BODY_A]
+        b = ints[e, BUSH_BODY_B]
+        rax, raz = point_offset(tc, ts, a, flts[e, BUSH_LAX], flts[e, BUSH_LAZ])
+        rbx, rbz = point_offset(tc, ts, b, flts[e, BUSH_LBX], flts[e, BUSH_LBZ])
         dx = q[b, 0] + rbx - q[a, 0] - rax
         dz = q[b, 1] + rbz - q[a, 1] - raz
         dlx, dlz = to_body(tc, ts, a, dx, dz)
-        dth = q[b, 2] - q[a, 2] - flts[e, 10]
-        kx, kz, kr = flts[e, 4], flts[e, 5], flts[e, 8]
+        dth = q[b, 2] - q[a, 2] - flts[e, BUSH_THETA0]
+        kx, kz, kr = flts[e, BUSH_KX], flts[e, BUSH_KZ], flts[e, BUSH_KR]
         if first:
             st[e, 0] = dlx
             st[e, 1] = dlz
@@ -125,16 +127,16 @@ def bushing_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         fx_el = kx * dlx
         fz_el = kz * dlz
         m_el = kr * dth
-        fdx = flts[e, 6] * (dlx - st[e, 0]) / dt
-        fdz = flts[e, 7] * (dlz - st[e, 1]) / dt
-        mdr = flts[e, 9] * (dth - st[e, 2]) / dt
+        fdx = flts[e, BUSH_CX] * (dlx - st[e, 0]) / dt
+        fdz = flts[e, BUSH_CZ] * (dlz - st[e, 1]) / dt
+        mdr = flts[e, BUSH_CR] * (dth - st[e, 2]) / dt
         # state: 0-2 deformations (dlx, dlz, dth), 3-5 elastic, 6-8 viscous loads
         wx, wdx = mode_work(st, e, 0, 3, 6, dlx, fx_el, fdx)
         wz, wdz = mode_work(st, e, 1, 4, 7, dlz, fz_el, fdz)
         wr, wdr = mode_work(st, e, 2, 5, 8, dth, m_el, mdr)
         if not first:
-            energy[0] += wx + wz + wr
-            energy[1] += wdx + wdz + wdr
+            energy[ENERGY_INTERNAL] += wx + wz + wr
+            energy[ENERGY_DAMPING] += wdx + wdz + wdr
         flx = fx_el + fdx
         flz = fz_el + fdz
         mr = m_el + mdr

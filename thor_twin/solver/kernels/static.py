@@ -9,24 +9,39 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "85c5f63e583db037"
 
 import numpy as np
 from numba import njit
 
 from .integrator import compute_forces
+from .layout import (AXIAL_STATE, BEAM_STATE, BELT_STATE, BUSHING_STATE, CONTACT_STATE, ENERGY_W,
+                     FOAM_STATE, MESH_STATE, ROTATIONAL_STATE, STATUS_W)
 
 
 @njit(cache=True, _nrt=False)
 def _reset(tables):
-    tables[9][:, :] = 0.0
-    tables[13][:, :] = 0.0
-    tables[17][:, :] = 0.0
-    tables[21][:, :] = 0.0
-    tables[25][:, :] = 0.0
-    tables[29][:, :] = 0.0
-    tables[33][:, :] = 0.0
-    tables[42][:, :] = 0.0
+    """Every element's history back to zero (before a trial state is evaluated)."""
+    tables[AXIAL_STATE][:, :] = 0.0
+    tables[ROTATIONAL_STATE][:, :] = 0.0
+    tables[BUSHING_STATE][:, :] = 0.0
+    tables[BEAM_STATE][:, :] = 0.0
+    tables[FOAM_STATE][:, :] = 0.0
+    tables[CONTACT_STATE][:, :] = 0.0
+    tables[BELT_STATE][:, :] = 0.0
+    tables[MESH_STATE][:, :] = 0.0
+
+
+@njit(cache=True)
+def _work_arrays(q, n):
+    """Work arrays of a solve over ``n`` DOFs of the bodies of ``q``: forces, two residuals,
+    energy accumulators and a status."""
+    f = np.zeros((q.shape[0], 3))
+    r = np.zeros(n)
+    r2 = np.zeros(n)
+    energy = np.zeros(ENERGY_W)
+    status = np.zeros(STATUS_W, dtype=np.int64)
+    return f, r, r2, energy, status
 
 
 @njit(cache=True, _nrt=False)
@@ -85,11 +100,7 @@ def _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_
                     k_anchor):
     """Newton / Levenberg-Marquardt on the net force plus weak springs to ``anchor``."""
     n = dofs.shape[0]
-    f = np.zeros((q.shape[0], 3))
-    r = np.zeros(n)
-    r2 = np.zeros(n)
-    energy = np.zeros(4)
-    status = np.zeros(5, dtype=np.int64)
+    f, r, r2, energy, status = _work_arrays(q, n)
     jac = np.zeros((n, n))
     _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status, anchor, k_anchor)
     res = np.max(np.abs(r))
@@ -132,11 +143,7 @@ def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out
     (a body held only by one-sided contacts and constant-tension straps) from each Newton solve;
     re-anchoring at the solution repeats until the springs carry nothing. Returns (iterations,
     final max |residual| without the springs); ``jac_out`` receives the last Jacobian."""
-    n = dofs.shape[0]
-    f = np.zeros((q.shape[0], 3))
-    r = np.zeros(n)
-    energy = np.zeros(4)
-    status = np.zeros(5, dtype=np.int64)
+    f, r, _, energy, status = _work_arrays(q, dofs.shape[0])
     total = 0
     k_anchor = 2000.0
     for outer in range(40):
@@ -168,11 +175,7 @@ def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac):
     max |residual|); the caller falls back to :func:`static_solve` when the residual is above
     ``tol``."""
     n = dofs.shape[0]
-    f = np.zeros((q.shape[0], 3))
-    r = np.zeros(n)
-    r2 = np.zeros(n)
-    energy = np.zeros(4)
-    status = np.zeros(5, dtype=np.int64)
+    f, r, r2, energy, status = _work_arrays(q, n)
     jw = jac.copy()
     _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status)
     res = np.max(np.abs(r))

@@ -1,0 +1,78 @@
+"""PreparedModel: what a run of one configuration starts from (the assembly, its seated state,
+the stable time step and the element that sets it, the model and its hash), made once per
+configuration and cached here, with the per-assembly things derived on first use (the sensor
+sites of the channel assembly, the drawing)."""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from functools import cached_property, lru_cache
+
+from . import assemble
+from .builder import Assembly
+from .model import Model, load_model, shared_model
+from .outputs import ChannelSites, channel_sites
+from .seating import SeatedState, seat
+from .timestep import stable_time_step
+
+
+@dataclass(kw_only=True, eq=False)
+class PreparedModel:
+    """One configuration (rig, posture, seat, pretension, model effects, parameters) ready to
+    run: shared by every session of it, read only (a session copies what it changes)."""
+
+    assembly: Assembly
+    model: Model               # the model with the configuration's parameters (a private copy)
+    model_hash: str            # its config_hash
+    seated: SeatedState        # static seating solve
+    dt_stable: float           # stable time step (s)
+    dt_limiting: str           # the element (and mode) that sets it
+
+    @cached_property
+    def sites(self) -> ChannelSites:
+        """The sensor sites of the channel assembly (fixed for the assembly: found once, not for
+        every block of a stream)."""
+        return channel_sites(self.assembly)
+
+    @cached_property
+    def geometry(self) -> dict:
+        """The drawing of the assembly (:func:`geometry.describe`; 10-45 ms, so on first use:
+        campaigns never draw). One dict that every result of the configuration shares, for
+        reading."""
+        from .geometry import describe
+
+        return describe(self.assembly, self.model)
+
+
+_MODEL_KEYS: dict = {}
+
+
+def model_key(model: Model) -> str:
+    """config_hash of the shared (never changed) model, kept per model object: hashing the whole
+    model file's parts was a millisecond of every session."""
+    hit = _MODEL_KEYS.get(id(model))
+    if hit is None or hit[0] is not model:
+        hit = _MODEL_KEYS[id(model)] = (model, model.config_hash())
+    return hit[1]
+
+
+@lru_cache(maxsize=32)
+def prepare(model_key: str, rig: str, posture_s: str, seat_s: str, pretension: float,
+            effects_s: str, params_s: str, warm: bool = False) -> PreparedModel:
+    """Assembly + static seating solve + stable step for one configuration (cached; the
+    arguments are the configuration frozen to JSON text). ``warm``: a configuration with
+    parameters starts its seating solve from the nominal configuration's seated state (see
+    :func:`api.simulate`, ``warm_start``)."""
+    params = json.loads(params_s)
+    # the builder changes the model it is given: a private copy (with_params copies)
+    model = shared_model().with_params(params) if params else load_model()
+    asm = assemble.build(model, rig, json.loads(posture_s), json.loads(seat_s), pretension,
+                         json.loads(effects_s))
+    warm_from = None
+    if params and warm:
+        # the nominal configuration: same rig, posture, seat and effects, no parameters
+        warm_from = prepare(model_key, rig, posture_s, seat_s, pretension, effects_s, "{}").seated
+    seated = seat(asm, warm_from)
+    dt_stable, limiting = stable_time_step(asm)
+    return PreparedModel(assembly=asm, model=model, model_hash=model.config_hash(), seated=seated,
+                         dt_stable=dt_stable, dt_limiting=limiting)
