@@ -74,14 +74,10 @@ class DummySolver(LabNode):
             return SolverSession(self.test, effects=self.effects, params=self.model_params, lab=self.lab,
                                  seed=self.seed, output_rate=rate)
 
-        # The channels a rig produces are known once a sample is solved: a probe session solves
-        # two samples at rest (which also loads the numba kernels before the test starts).
         with self.starting("loading the solver kernels"):
             self.session = session()
-            probe = session()
-            rest = {c: np.zeros(1) for c in self.sled_codes}
-            probe.step(rest)
-            self.codes = list(probe.step(rest))
+            self.session.load_kernels()   # numba loads them now, not in the test's first block
+            self.codes = self.session.channel_codes
         cmap = load_channel_map()
         self.marker_every = max(1, int(round(rate / self.marker_rate_hz))) if self.marker_rate_hz > 0 else 0
         s = self.session
