@@ -85,3 +85,27 @@ def test_the_kernel_unpacks_the_tables_in_layout_order():
     part = {"i": "ints", "f": "flts", "s": "state", "o": "out"}
     full = [short.get(n) or f"{fam[n[:2]]}_{part[n[3:]]}" for n in names]
     assert full == list(L.TABLE_NAMES)
+
+
+def test_no_solver_module_sets_attributes_on_objects_it_does_not_own():
+    """Issue 14: state is declared, not attached. In thor_twin/solver an attribute is assigned
+    only through ``self`` (an object's own methods), never on another object (``asm.x = ...``)."""
+    import ast
+    from pathlib import Path
+
+    import thor_twin.solver
+
+    found = []
+    for path in sorted(Path(thor_twin.solver.__file__).parent.rglob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text())):
+            targets = node.targets if isinstance(node, ast.Assign) else (
+                [node.target] if isinstance(node, (ast.AugAssign, ast.AnnAssign)) else [])
+            for target in targets:
+                for sub in ast.walk(target):
+                    if isinstance(sub, ast.Attribute) and isinstance(sub.ctx, ast.Store):
+                        root = sub
+                        while isinstance(root, ast.Attribute):
+                            root = root.value
+                        if not (isinstance(root, ast.Name) and root.id == "self"):
+                            found.append(f"{path.name}:{node.lineno} {ast.unparse(target)}")
+    assert not found, found

@@ -184,7 +184,7 @@ class SolverSession:
                                 _freeze(dict(self.spec.seat or {})),
                                 float(self.spec.harness_pretension_n), _freeze(model_effects),
                                 _freeze(all_params), self.warm_start and bool(all_params))
-        self.asm = asm = self.prepared.assembly
+        self.asm = self.prepared.assembly   # (shared with every session of the configuration)
         self.want = _wanted_channels(self.prepared, channels)
         self.posture = posture
         rate = self.output_rate
