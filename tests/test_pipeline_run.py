@@ -100,8 +100,11 @@ def test_sigint_mid_test_stops_every_node_and_leaves_no_bag(tmp_path):
     runs = tmp_path / "runs"
     env = _env(runs, DOMAIN + 2)
     env["THOR_TWIN_NODE_ARGS"] = "-p end_timeout_s:=60.0"
+    # SIGINT at its default in the script: a shell started with it ignored (a background job of a
+    # non-interactive shell, as CI may start the suite) cannot trap it, and would finish the run
     proc = subprocess.Popen(["bash", "launch_scripts/run_lab.sh", "vdt_12g_100ms"], cwd=REPO, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True,
+                            preexec_fn=_default_interrupt_signals)
     deadline = time.monotonic() + 60
     logs = None
     while time.monotonic() < deadline:  # wait until the recorder has opened its partial bag
@@ -122,6 +125,11 @@ def test_sigint_mid_test_stops_every_node_and_leaves_no_bag(tmp_path):
     assert "bag:" not in out and "interrupted" in err
     assert not [p for p in runs.iterdir() if p.is_dir() and (p / "metadata.yaml").exists()]
     assert not [p for p in runs.iterdir() if ".partial" in p.name]
+
+
+def _default_interrupt_signals():
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
 
 
 def _node_pids(parent: int, logs: Path) -> list[int]:
