@@ -16,6 +16,7 @@ import sys
 import time
 from contextlib import ExitStack
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from thor_twin import pipeline
 from thor_twin.display import TF_STATIC_TOPIC, TF_TYPE, serialize, static_transforms
@@ -25,6 +26,9 @@ from thor_twin.io.atomic import atomic_dir
 from thor_twin.paths import runs_dir
 
 from ._common import LabNode, Param, StreamBuffers, message_class, run, stream_topics
+
+if TYPE_CHECKING:
+    from rosbags.rosbag2 import Writer
 
 # Message types whose CDR starts with a std_msgs/Header or builtin_interfaces/Time (the log time).
 _STAMPED_PREFIXES = ("geometry_msgs/msg/", "sensor_msgs/msg/", "diagnostic_msgs/msg/DiagnosticArray",
@@ -48,25 +52,25 @@ class Recorder(LabNode):
     }
 
     def __init__(self, context=None, **kwargs):
-        self.stream_types = stream_topics()
+        self.stream_types: dict[str, str] = stream_topics()  # topic -> message type
         self.subscribes = tuple(self.stream_types) + (pipeline.TRUTH, pipeline.RESULTS)
         super().__init__(self.node_name, context=context, **kwargs)
-        self.bag_path = self.params["bag_path"]
+        self.bag_path: str = self.params["bag_path"]
         self.wait_for_rating = bool(self.params["wait_for_rating"])
-        self.compression = self.params["compression"] or None
+        self.compression: str | None = self.params["compression"] or None
         if self.compression not in (None, "zstd"):
             raise OutputError(f"recorder: compression {self.compression!r} not supported (zstd or '')")
         self.types = {**self.stream_types, **OTHER_TOPICS}
         self.buffers = StreamBuffers(self.node_name, self.report_progress)
         self.stack = ExitStack()
-        self.writer = None
+        self.writer: Writer | None = None  # open from the test's metadata to the bag's end
         self.path: Path | None = None  # the bag, once the test is known
         self.inner: Path | None = None
         self.conns: dict[str, object] = {}
         self.backlog: list[tuple[str, bytes]] = []
-        self.last_stamp = 0
-        self.results = 0
-        self.truth = 0
+        self.last_stamp = 0  # ns, of the latest message written
+        self.results = 0  # /rating/results messages written
+        self.truth = 0  # /twin/truth messages written
         for topic, msgtype in self.types.items():
             self.subscribe(message_class(msgtype), topic, lambda raw, t=topic: self.on_message(t, raw), raw=True)
         self.follow_test()
@@ -182,17 +186,16 @@ class Recorder(LabNode):
 
 
 def _rosbags_qos(profile):
-    from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness, QosReliability,
-                                    QosTime)
-
+    """The rosbags Qos of an rclpy QoSProfile (a publisher's offered QoS)."""
     def t(d):
         ns = d.nanoseconds
-        return QosTime(ns // pipeline.NS, ns % pipeline.NS) if ns < 2**63 - 1 else QosTime(0x7FFFFFFF, 0xFFFFFFFF)
+        return divmod(ns, pipeline.NS) if ns < 2**63 - 1 else (0x7FFFFFFF, 0xFFFFFFFF)
 
-    return Qos(QosHistory(int(profile.history)), int(profile.depth), QosReliability(int(profile.reliability)),
-               QosDurability(int(profile.durability)), t(profile.deadline), t(profile.lifespan),
-               QosLiveliness(int(profile.liveliness)), t(profile.liveliness_lease_duration),
-               bool(profile.avoid_ros_namespace_conventions))
+    return bagio.rosbags_qos(profile.history, profile.depth, profile.reliability, profile.durability,
+                             deadline=t(profile.deadline), lifespan=t(profile.lifespan),
+                             liveliness=profile.liveliness,
+                             liveliness_lease=t(profile.liveliness_lease_duration),
+                             avoid_ros_namespace_conventions=profile.avoid_ros_namespace_conventions)
 
 
 def main(args=None) -> int:

@@ -9,7 +9,7 @@ import pytest
 
 from thor_twin.animate import animation_json, build_animation, render_frames
 from thor_twin.cli import main
-from thor_twin.errors import BagError, ChannelError, ConfigError, FileFormatError
+from thor_twin.errors import BagError, ChannelError, ConfigError, FileFormatError, InputDataError
 
 
 @pytest.fixture(scope="module")
@@ -97,7 +97,7 @@ def test_bad_bags(twin_bag, tmp_path):
     rec.metadata = {"source": "bag"}
     nameless = tmp_path / "nameless"
     write_test_bag(nameless, rec)
-    with pytest.raises(ConfigError, match="names no test spec"):
+    with pytest.raises(InputDataError, match="names no test spec"):
         animate_bag(nameless, tmp_path / "x.html")
     assert not (tmp_path / "x.gif").exists() and not (tmp_path / "x.html").exists()
 

@@ -7,7 +7,8 @@ import pytest
 from thor_twin.channels import ChannelCode, load_channel_map
 from thor_twin.errors import ChannelError, ConfigError, InputDataError, OutputError, SampleRateError, UnitError, UnknownNameError
 from thor_twin.io.atomic import atomic_dir
-from thor_twin.pulses import SLED_X, SLED_Z, PulseSpec, get_test, load_test_matrix, sled_input
+from thor_twin.pulses import SLED_X, SLED_Z, PulseSpec, get_test, load_test_matrix, sled_input, spec_of_record
+from thor_twin.rig_inputs import T1_MOTION, T1_MOTION_KEYS, t1_motion_codes
 from thor_twin.testdata import TestRecord
 from thor_twin.units import G0, from_si, to_si
 
@@ -50,6 +51,32 @@ def test_channel_map_find_by_exact_code_then_match_key():
     for key, specs in by_key.items():
         assert len({(s.group, s.unit, s.cfc) for s in specs}) == 1, key
         assert cm.find(key[:10] + "XX" + key[12:15] + "0") is specs[0]
+
+
+def test_rig_input_table():
+    assert [ChannelCode.parse(c).match_key for c in T1_MOTION] == list(T1_MOTION_KEYS)
+    assert [ChannelCode.parse(c).match_key for c in t1_motion_codes("HM")] == list(T1_MOTION_KEYS)
+    assert t1_motion_codes("HM")[2] == "11SPIN0100HMANY0" and T1_MOTION[0] == "11SPIN0100THDSX0"
+    cm = load_channel_map()
+    assert all(cm.get(c).group == "input" for c in (SLED_X, SLED_Z))
+
+
+def test_spec_of_record_precedence_and_error():
+    t = np.arange(50) * 1e-4
+    hia = get_test("hia_6g_40ms")
+    named = TestRecord("run 7", t, metadata={"test": "hia_6g_40ms"})
+    assert spec_of_record(named) == hia
+    assert spec_of_record(named, "vdt_10g_40ms").name == "vdt_10g_40ms"  # explicit test first
+    custom = hia.to_dict()
+    custom.pop("name")
+    custom["harness_pretension_n"] = 120.0
+    rec = TestRecord("run 8", t, metadata={"test": "hia_6g_40ms", "test_spec": custom})
+    spec = spec_of_record(rec)
+    assert spec.harness_pretension_n == 120.0 and spec.name == "hia_6g_40ms"
+    assert spec.duration_s == hia.duration_s  # the spec's own; a replay runs rec.duration_s
+    assert spec_of_record(TestRecord("r", t, metadata={"test_spec": hia})) is hia
+    with pytest.raises(InputDataError, match="test run 9: its metadata names no test spec"):
+        spec_of_record(TestRecord("run 9", t, metadata={"rig": "hia"}))
 
 
 def test_units_roundtrip():

@@ -10,8 +10,8 @@ from thor_twin.cli import main
 from thor_twin.errors import OutputError
 from thor_twin.instrumentation import SensorConfig, instrument
 from thor_twin.io.bag import read_test_bag
-from thor_twin.io.reference import (MAX_BYTES, REFERENCE_TESTS, build_reference, config_hash, load_reference,
-                                    reference_seed)
+from thor_twin.io.reference import load_reference
+from thor_twin.reference_library import MAX_BYTES, REFERENCE_TESTS, build_reference, config_hash, reference_seed
 from thor_twin.pulses import get_test, sled_input
 from thor_twin.testdata import TestRecord
 
@@ -101,7 +101,8 @@ def test_cli_nbdl_and_csv(tmp_path, capsys):
 
 
 def test_committed_library_is_labelled_and_small():
-    from thor_twin.io.reference import MAX_BYTES, REFERENCE_TESTS, load_manifest
+    from thor_twin.io.reference import load_manifest
+    from thor_twin.reference_library import MAX_BYTES, REFERENCE_TESTS
     from thor_twin.paths import reference_dir
 
     folder = reference_dir()

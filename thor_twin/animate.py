@@ -38,7 +38,7 @@ def segment_color(name: str) -> str:
     return PALETTE.get(name.split(".")[0], "#dddddd")
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Animation:
     """Frames of the sagittal view and the two time histories beside it."""
 
@@ -87,14 +87,14 @@ def _pulse_of(record):
     """The rig input shown beside the dummy: the sled acceleration along the pulse (the sled
     channel with the larger peak: x on the HIA, z on the VDT and the drop tower), or the T1 x
     motion."""
-    from .pulses import SLED_X, SLED_Z
+    from .rig_inputs import SLED_X, SLED_Z, T1_MOTION
 
     sled = [ch for ch in (record.find(SLED_X), record.find(SLED_Z)) if ch is not None and np.any(ch.values != 0)]
     if sled:
         ch = max(sled, key=lambda c: float(np.max(np.abs(c.values))))
         y, unit = _display(ch.values, ch.unit)
         return {"t": record.t, "y": y, "label": f"sled {ch.code}", "unit": unit}
-    ch = record.find("11SPIN0100THDSX0")
+    ch = record.find(T1_MOTION[0])
     if ch is not None:
         y, unit = _display(ch.values, ch.unit)
         return {"t": record.t, "y": y, "label": f"T1 x (input) {ch.code}", "unit": unit}
@@ -103,7 +103,7 @@ def _pulse_of(record):
 
 def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FRAMES) -> Animation:
     """Re-simulate the test of ``record`` (a TestRecord from a bag) and build the frames."""
-    from .diagnosis.inputs import test_spec_of
+    from .pulses import spec_of_record
     from .solver import simulate
     from .solver.geometry import NECK_PREFIX, drawing, local_shapes
 
@@ -115,11 +115,11 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
         raise ChannelError(f"bag {record.name} has no channel {code} "
                            f"(has {', '.join(sorted(record.channels))})")
     meta = record.metadata
-    spec = test_spec_of(record)   # ConfigError when the bag names no test
+    spec = spec_of_record(record)   # InputDataError when the bag names no test
     lab = meta.get("source") == "lab"
     seed = meta.get("seed")
     sim = simulate(spec, effects=meta.get("effects") or None, params=meta.get("params") or None,
-                   duration=spec.duration_s, output_rate=record.rate_hz, lab=lab,
+                   duration=record.duration_s, output_rate=record.rate_hz, lab=lab,
                    seed=seed if lab else None, input=record)
     geo = sim.geometry
     t_sim = sim.t + float(record.t[0])
@@ -135,8 +135,8 @@ def build_animation(record, channel: str | None = None, frames: int = DEFAULT_FR
     if twin is not None and sim.channels[twin].size == ch.values.size:
         scale = float(np.max(np.abs(ch.values))) or 1.0
         deviation = float(np.max(np.abs(sim.channels[twin] - ch.values)) / scale)
-    return Animation(record.name, spec.rig, t_sim[idx], drawn["segments"], drawn["neck"], belts,
-                     drawn["rig"], drawn["joints"],
+    return Animation(name=record.name, rig=spec.rig, t=t_sim[idx], segments=drawn["segments"],
+                     neck=drawn["neck"], belts=belts, rig_shapes=drawn["rig"], joints=drawn["joints"],
                      pulse=_pulse_of(record), channel={"t": record.t, "y": y, "label": ch.code, "unit": unit, "code": ch.code},
                      replay_deviation=deviation,
                      metadata={"test": spec.name, "source": meta.get("source"), "synthetic": meta.get("synthetic"),

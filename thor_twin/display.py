@@ -28,6 +28,8 @@ import math
 
 import numpy as np
 
+from .units import NS
+
 DISPLAY_FRAME = "sled"
 J211_FRAME = "sled_j211"
 MARKERS_TOPIC = "/twin/markers"
@@ -44,7 +46,6 @@ NECK_WIDTH_M = 0.07
 BELT_WIDTH_M = 0.02
 JOINT_DIAMETER_M = 0.024
 SPHERE_DIAMETER_M = 0.08
-_NS = 1_000_000_000
 
 
 def _ts():
@@ -65,7 +66,7 @@ def rgba(hex_color: str, alpha: float = 1.0) -> tuple:
 
 
 def _stamp(msg, stamp_ns: int) -> None:
-    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(int(stamp_ns), _NS)
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(int(stamp_ns), NS)
 
 
 def static_transforms(stamp_ns: int = 0):
@@ -93,7 +94,7 @@ class _Builder:
         self._types = ts.types
 
     def header(self, stamp_ns: int):
-        sec, nsec = divmod(int(stamp_ns), _NS)
+        sec, nsec = divmod(int(stamp_ns), NS)
         t = self._types
         return t["std_msgs/msg/Header"](stamp=t["builtin_interfaces/msg/Time"](sec=sec, nanosec=nsec),
                                         frame_id=self.frame)

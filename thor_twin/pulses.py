@@ -19,14 +19,11 @@ import yaml
 
 from .errors import ConfigError, InputDataError, UnknownNameError, did_you_mean
 from .paths import config_file
+from .rig_inputs import MAX_PEAK_G, SLED_X, SLED_Z
 from .units import G0
 
 RIGS = ("hia", "vdt", "drop_tower", "landing", "nbdl", "neck_pendulum")
 SHAPES = ("half_sine", "haversine", "trapezoid", "triangle", "measured", "t1_motion")
-SLED_X = "10SLED000000ACX0"
-SLED_Z = "10SLED000000ACZ0"
-# Anything above this is not a sled pulse (drop-tower peaks of the matrix are <= 30 g).
-MAX_PEAK_G = 200.0
 
 
 @dataclass(frozen=True)
@@ -222,3 +219,32 @@ def get_test(test: "str | TestSpec | dict") -> TestSpec:
     except KeyError:
         raise UnknownNameError(f"unknown test {test!r}{did_you_mean(test, matrix)} "
                                f"(thor-twin tests lists {len(matrix)})") from None
+
+
+def spec_of_record(record, test: str = "") -> TestSpec:
+    """The TestSpec a recorded test (a TestRecord) was made on, the one answer for every replay:
+    the matrix test ``test`` when given, else what its metadata names (:func:`spec_of_metadata`).
+    The spec keeps its own duration: a replay runs over the record's (``TestRecord.duration_s``),
+    which ``simulate`` bounds like a spec's. Raises InputDataError naming the test when the
+    metadata names no test."""
+    if test:
+        return get_test(test)
+    spec = spec_of_metadata(record.metadata or {}, record.name)
+    if spec is None:
+        raise InputDataError(f"test {record.name}: its metadata names no test spec ('test_spec') or matrix "
+                             "test ('test'), so the twin does not know the rig to replay it on")
+    return spec
+
+
+def spec_of_metadata(meta: dict, name: str) -> TestSpec | None:
+    """The TestSpec that test metadata (a record's, or a /test/metadata document's) names: its
+    ``test_spec`` (a dict, named by its own ``name``, else the metadata's ``test``, else ``name``;
+    or a TestSpec), else its matrix ``test``; None when it names neither."""
+    spec = meta.get("test_spec")
+    if isinstance(spec, TestSpec):
+        return spec
+    if isinstance(spec, dict) and spec:
+        return get_test({"name": meta.get("test") or name, **spec})
+    if meta.get("test"):
+        return get_test(meta["test"])
+    return None

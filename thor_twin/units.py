@@ -8,6 +8,7 @@ import numpy as np
 
 from .errors import UnitError
 
+NS = 1_000_000_000  # nanoseconds per second: ROS time stamps (builtin_interfaces/Time, bag log times)
 G0 = 9.80665  # standard gravity, m/s^2 (ISO 80000-3; SAE J211 uses the same value)
 # US customary units of FAA / NASA data, exact by definition (international yard and pound
 # agreement 1959; NIST SP 811 Appendix B): 1 in = 0.0254 m, 1 ft = 0.3048 m, 1 lb = 0.45359237 kg,

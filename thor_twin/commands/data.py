@@ -123,7 +123,7 @@ def run_import_csv(args) -> int:
 
 
 def run_reference(args) -> int:
-    from ..io.reference import build_reference
+    from ..reference_library import build_reference
 
     out, manifest = build_reference(out=args.out, tests=args.tests, overwrite=args.overwrite)
     print(f"wrote {out}: {len(manifest['bags'])} synthetic lab bags, {manifest['total_bytes'] / 1e6:.2f} MB "

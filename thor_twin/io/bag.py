@@ -46,6 +46,7 @@ import numpy as np
 from ..channels import ChannelMap, load_channel_map
 from ..errors import BagError, ChannelError, TransportError
 from ..testdata import TestRecord
+from ..units import NS
 from .atomic import atomic_dir
 
 FORMAT = "thor_twin.bag/1"
@@ -63,7 +64,6 @@ _BODY = {
     "geometry_msgs/msg/TwistStamped": "twist",
 }
 _FIELD_RE = re.compile(r"^([a-z_]+)\[([A-Za-z0-9_]+)\]$")
-_NS = 1_000_000_000
 COMPRESSIONS = ("zstd", "zstd-file", None)
 
 
@@ -75,25 +75,40 @@ def typestore():
     return get_typestore(Stores.ROS2_JAZZY)
 
 
+def rosbags_qos(history, depth: int, reliability, durability, *, deadline=(0, 0), lifespan=(0, 0),
+                liveliness="automatic", liveliness_lease=(0, 0),
+                avoid_ros_namespace_conventions: bool = False):
+    """A rosbags ``Qos`` (the offered QoS of a connection in metadata.yaml), the one place that
+    builds one. Policies by name (``"keep_last"``, ``"best_effort"``, ...) or by their rmw
+    number (rclpy's enums); durations as (sec, nanosec)."""
+    from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
+                                    QosReliability, QosTime)
+
+    def policy(enum, value):
+        return enum[value.upper()] if isinstance(value, str) else enum(int(value))
+
+    return Qos(policy(QosHistory, history), int(depth), policy(QosReliability, reliability),
+               policy(QosDurability, durability), QosTime(*deadline), QosTime(*lifespan),
+               policy(QosLiveliness, liveliness), QosTime(*liveliness_lease),
+               bool(avoid_ros_namespace_conventions))
+
+
+# The profiles a written bag records: (history, depth, reliability, durability).
+_BAG_QOS = {
+    "sensor": ("keep_all", 0, "reliable", "volatile"),
+    "latched": ("keep_last", 1, "reliable", "transient_local"),
+    "display": ("keep_last", 10, "best_effort", "volatile"),
+}
+
+
 def qos_profile(kind: str = "sensor"):
     """Offered QoS recorded per connection: ``sensor`` = reliable KEEP_ALL volatile (the
     pipeline's lossless profile), ``latched`` = reliable KEEP_LAST 1 transient-local (test
     metadata, results, /tf_static), ``display`` = best-effort KEEP_LAST 10 volatile (markers: a
     slow viewer drops frames instead of throttling the publisher; msg_configs/qos.yaml)."""
-    from rosbags.interfaces import (Qos, QosDurability, QosHistory, QosLiveliness,
-                                    QosReliability, QosTime)
-
-    zero = QosTime(0, 0)
-    if kind == "sensor":
-        return Qos(QosHistory.KEEP_ALL, 0, QosReliability.RELIABLE, QosDurability.VOLATILE, zero, zero,
-                   QosLiveliness.AUTOMATIC, zero, False)
-    if kind == "latched":
-        return Qos(QosHistory.KEEP_LAST, 1, QosReliability.RELIABLE, QosDurability.TRANSIENT_LOCAL, zero,
-                   zero, QosLiveliness.AUTOMATIC, zero, False)
-    if kind == "display":
-        return Qos(QosHistory.KEEP_LAST, 10, QosReliability.BEST_EFFORT, QosDurability.VOLATILE, zero, zero,
-                   QosLiveliness.AUTOMATIC, zero, False)
-    raise ValueError(f"unknown QoS kind {kind!r} (sensor, latched, display)")
+    if kind not in _BAG_QOS:
+        raise ValueError(f"unknown QoS kind {kind!r} (sensor, latched, display)")
+    return rosbags_qos(*_BAG_QOS[kind])
 
 
 def generic_topic(code: str) -> str:
@@ -191,7 +206,7 @@ def _has_header(msg) -> bool:
 
 
 def _set_stamp(msg, stamp_ns: int) -> None:
-    sec, nsec = divmod(int(stamp_ns), _NS)
+    sec, nsec = divmod(int(stamp_ns), NS)
     msg.header.stamp.sec = sec
     msg.header.stamp.nanosec = nsec
 
@@ -204,7 +219,7 @@ def _sentinel(k: int) -> float:
     return 3.141592653589793e-250 * (1.0 + (k + 1) / 4099.0)
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Layout:
     """Byte offsets of the float64 fields and the stamp in a fixed-size CDR message."""
 
@@ -212,6 +227,34 @@ class Layout:
     value_offsets: list[int]
     sec_offset: int | None
     nsec_offset: int | None
+
+    def encode(self, stamps_ns: np.ndarray, values: list[np.ndarray]) -> np.ndarray:
+        """(n, L) uint8 rows, one CDR message per sample: the template with ``values`` (one
+        array per value offset) and the header stamps filled in (``row.tobytes()`` is the
+        message rosbags and rclpy serialise)."""
+        stamps = np.asarray(stamps_ns, dtype=np.int64)
+        n = stamps.size
+        buf = np.empty((n, len(self.template)), dtype=np.uint8)
+        buf[:] = np.frombuffer(self.template, dtype=np.uint8)
+        for off, v in zip(self.value_offsets, values):
+            buf[:, off:off + 8] = np.ascontiguousarray(v, dtype="<f8").view(np.uint8).reshape(n, 8)
+        if self.sec_offset is not None:
+            sec, nsec = np.divmod(stamps, NS)
+            buf[:, self.sec_offset:self.sec_offset + 4] = sec.astype("<i4").view(np.uint8).reshape(n, 4)
+            buf[:, self.nsec_offset:self.nsec_offset + 4] = nsec.astype("<u4").view(np.uint8).reshape(n, 4)
+        return buf
+
+    def decode(self, rows: np.ndarray) -> list[np.ndarray]:
+        """The float64 columns (one per value offset) of (n, L) uint8 rows."""
+        n = rows.shape[0]
+        return [rows[:, off:off + 8].copy().view("<f8").reshape(n) for off in self.value_offsets]
+
+    def decode_stamps(self, rows: np.ndarray) -> np.ndarray:
+        """The header stamps (int64 ns) of (n, L) uint8 rows."""
+        n = rows.shape[0]
+        sec = rows[:, self.sec_offset:self.sec_offset + 4].copy().view("<i4").reshape(n).astype(np.int64)
+        nsec = rows[:, self.nsec_offset:self.nsec_offset + 4].copy().view("<u4").reshape(n).astype(np.int64)
+        return sec * NS + nsec
 
     def mask(self) -> np.ndarray:
         """True for the bytes that stay constant from sample to sample."""
@@ -254,14 +297,15 @@ def message_layout(msg, refs: list[FieldRef], joint_index: dict[str, int]) -> La
         nsec_off = _find_once(data, np.uint32(_SENTINEL_NSEC).tobytes())
         if sec_off is None or nsec_off is None:
             return None
-    return Layout(bytes(ts.serialize_cdr(msg, msg.__msgtype__)), offsets, sec_off, nsec_off)
+    return Layout(template=bytes(ts.serialize_cdr(msg, msg.__msgtype__)), value_offsets=offsets,
+                  sec_offset=sec_off, nsec_offset=nsec_off)
 
 
 # ---------------------------------------------------------------------------------------------
 # topics of a record
 
 
-@dataclass
+@dataclass(kw_only=True)
 class TopicPlan:
     """One topic to write: message type, frame, channels (code, field) in message order."""
 
@@ -322,14 +366,15 @@ def plan_topics(codes, channel_map: ChannelMap | None = None) -> list[TopicPlan]
     code_set = set(codes)
     for spec in cmap:  # map order keeps message layouts stable between records
         if spec.code in code_set:
-            plan = plans.setdefault(spec.topic, TopicPlan(spec.topic, spec.msg_type, spec.frame))
+            plan = plans.setdefault(spec.topic, TopicPlan(topic=spec.topic, msgtype=spec.msg_type, frame=spec.frame))
             plan.codes.append(spec.code)
             plan.refs.append(FieldRef.parse(spec.msg_type, spec.field))
             plan.fields.append(spec.field)
     for code in codes:
         if code not in cmap:
             topic = generic_topic(code)
-            plans[topic] = TopicPlan(topic, GENERIC_TYPE, "", [code], [FieldRef(("data",))], ["data"])
+            plans[topic] = TopicPlan(topic=topic, msgtype=GENERIC_TYPE, frame="", codes=[code],
+                                     refs=[FieldRef(("data",))], fields=["data"])
     return list(plans.values())
 
 
@@ -342,7 +387,7 @@ def time_base(t: np.ndarray) -> dict:
     t0 = float(t[0])
     n = int(t.size)
     dt = float((t[-1] - t[0]) / (n - 1))
-    offset = 0 if t0 >= 0 else int(math.ceil(-t0)) * _NS
+    offset = 0 if t0 >= 0 else int(math.ceil(-t0)) * NS
     return {"t0": t0, "dt": dt, "n": n, "stamp_offset_ns": offset}
 
 
@@ -396,14 +441,7 @@ def _serialized_samples(plan: TopicPlan, record: TestRecord, stamps: np.ndarray)
     if layout is None:  # no fixed layout: serialise each sample (slow, never met with the map)
         rows = [full(i) for i in range(n)]
         return np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(n, -1), msg
-    buf = np.empty((n, len(layout.template)), dtype=np.uint8)
-    buf[:] = np.frombuffer(layout.template, dtype=np.uint8)
-    for off, v in zip(layout.value_offsets, values):
-        buf[:, off:off + 8] = np.ascontiguousarray(v, dtype="<f8").view(np.uint8).reshape(n, 8)
-    if layout.sec_offset is not None:
-        sec, nsec = np.divmod(stamps, _NS)
-        buf[:, layout.sec_offset:layout.sec_offset + 4] = sec.astype("<i4").view(np.uint8).reshape(n, 4)
-        buf[:, layout.nsec_offset:layout.nsec_offset + 4] = nsec.astype("<u4").view(np.uint8).reshape(n, 4)
+    buf = layout.encode(stamps, values)
     for i in {0, n - 1}:  # the filled bytes must be what typestore (and rclpy) would write
         if buf[i].tobytes() != full(i):
             raise BagError(f"topic {plan.topic}: CDR layout check failed at sample {i} (internal error)")
@@ -500,7 +538,7 @@ def _check_file_name(metadata_yaml: Path, name: str) -> None:
 # reading
 
 
-@dataclass
+@dataclass(kw_only=True)
 class BagTopic:
     """The raw messages of one topic: type, offered QoS, log times (ns), CDR bytes."""
 
@@ -537,7 +575,7 @@ def read_bag_topics(path) -> dict[str, BagTopic]:
             by_id = {}
             for conn in reader.connections:
                 qos = list(getattr(conn.ext, "offered_qos_profiles", []) or [])
-                by_id[conn.id] = topics.setdefault(conn.topic, BagTopic(conn.topic, conn.msgtype, qos))
+                by_id[conn.id] = topics.setdefault(conn.topic, BagTopic(topic=conn.topic, msgtype=conn.msgtype, qos=qos))
             for conn, log_time, raw in reader.messages():
                 bt = by_id[conn.id]
                 bt.log_times.append(log_time)
@@ -607,11 +645,9 @@ def _decode_topic(bt: BagTopic, refs: list[FieldRef], path: Path) -> tuple[np.nd
         mask[:len(layout.template)] = layout.mask()
         varying = np.flatnonzero(mask & np.any(buf != buf[0], axis=0))
         if all(_is_padding(bt.raw[0], int(col), bt.msgtype) for col in varying):
-            cols = [buf[:, off:off + 8].copy().view("<f8").reshape(n).astype(np.float64) for off in layout.value_offsets]
+            cols = layout.decode(buf)
             if layout.sec_offset is not None:
-                sec = buf[:, layout.sec_offset:layout.sec_offset + 4].copy().view("<i4").reshape(n).astype(np.int64)
-                nsec = buf[:, layout.nsec_offset:layout.nsec_offset + 4].copy().view("<u4").reshape(n).astype(np.int64)
-                stamps = sec * _NS + nsec
+                stamps = layout.decode_stamps(buf)
             else:
                 stamps = np.asarray(bt.log_times, dtype=np.int64)
             return stamps, cols
@@ -627,7 +663,7 @@ def _decode_topic(bt: BagTopic, refs: list[FieldRef], path: Path) -> tuple[np.nd
             joint_index = {nm: j for j, nm in enumerate(ref_names)}
         for col, ref in zip(cols, refs):
             col[i] = _get_value(msg, ref, joint_index)
-        stamps[i] = (msg.header.stamp.sec * _NS + msg.header.stamp.nanosec) if _has_header(msg) else bt.log_times[i]
+        stamps[i] = (msg.header.stamp.sec * NS + msg.header.stamp.nanosec) if _has_header(msg) else bt.log_times[i]
     return stamps, cols
 
 

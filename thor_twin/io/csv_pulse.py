@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FileFormatError, InputDataError, UnitError
+from ..rig_inputs import MAX_PEAK_G, SLED_X, SLED_Z
 from ..testdata import TestRecord, check_uniform
 from ..units import G0, si_unit_of, to_si
 
@@ -26,7 +27,6 @@ _SPLIT = re.compile(r"[,;\t ]+")
 _TIME_UNITS = {"s": "s", "sec": "s", "secs": "s", "second": "s", "seconds": "s", "ms": "ms", "msec": "ms",
                "millisecond": "ms", "milliseconds": "ms"}
 _UNIT_IN_NAME = re.compile(r"[\[(]\s*([^\])]+?)\s*[\])]|_([A-Za-z/^*0-9]+)$")
-MAX_PEAK_G = 200.0
 
 
 def _cells(line: str) -> list[str]:
@@ -70,38 +70,14 @@ def read_pulse_csv(path, unit: str = "g", time_unit: str | None = None, column: 
     if not path.is_file():
         raise FileFormatError(f"{path}: no such CSV file")
     lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
-    start = None
-    for i, line in enumerate(lines):
-        if line.strip() and _is_numeric_row(_cells(line)):
-            start = i
-            break
+    start = next((i for i, line in enumerate(lines) if line.strip() and _is_numeric_row(_cells(line))), None)
     if start is None:
         raise FileFormatError(f"{path}: no numeric data rows (time, acceleration)")
     header = [c.strip() for c in re.split(r"[,;\t]", lines[start - 1])] if start > 0 else []
     if len(header) == 1 and header[0]:
         header = _cells(lines[start - 1])
-    # units declared in the header
     if header:
-        if len(header) <= column:
-            raise FileFormatError(f"{path}: line {start}: header {header} has no column {column}")
-        t_decl = _unit_of(header[0], _is_time_unit)
-        if t_decl is not None:
-            t_decl = _TIME_UNITS.get(t_decl.lower())
-            if t_decl is None:
-                raise UnitError(f"{path}: line {start}: time column {header[0]!r}: unknown time unit")
-            if time_unit is not None and _TIME_UNITS.get(time_unit.lower()) != t_decl:
-                raise UnitError(f"{path}: line {start}: header declares time in {t_decl}, caller in {time_unit}")
-            time_unit = t_decl
-        a_decl = _unit_of(header[column], _is_unit)
-        if a_decl is not None:
-            try:
-                same = si_unit_of(a_decl) == si_unit_of(unit) and to_si(1.0, a_decl)[0] == to_si(1.0, unit)[0]
-            except UnitError:
-                raise UnitError(f"{path}: line {start}: acceleration column {header[column]!r}: unknown unit "
-                                f"{a_decl!r}") from None
-            if not same:
-                raise UnitError(f"{path}: line {start}: header declares the acceleration in {a_decl}, "
-                                f"the caller in {unit}; declare one unit")
+        time_unit = _header_units(header, column, unit, time_unit, f"{path}: line {start}")
     if time_unit is None:
         raise UnitError(f"{path}: the time unit is not declared: name the column 'time [s]' or 'time [ms]', "
                         "or pass time_unit (--time-unit)")
@@ -110,6 +86,53 @@ def read_pulse_csv(path, unit: str = "g", time_unit: str | None = None, column: 
         raise UnitError(f"{path}: unknown time unit {time_unit!r} (s or ms)")
     if si_unit_of(unit) != "m/s^2":
         raise UnitError(f"{path}: acceleration unit {unit!r} is not an acceleration")
+    rows = _data_rows(lines, start, column, path)
+    line_no = np.array([r[0] for r in rows])
+    t, _ = to_si(np.array([r[1] for r in rows]), t_key)
+    a, _ = to_si(np.array([r[2] for r in rows]), unit)
+    try:
+        check_uniform(t, what=str(path))
+    except InputDataError as exc:
+        m = re.search(r"sample (\d+)", str(exc))
+        where = f" (line {line_no[int(m.group(1))]})" if m else ""
+        raise type(exc)(f"{exc}{where}") from None
+    peak = float(np.max(np.abs(a)))
+    if peak > MAX_PEAK_G * G0:
+        i = int(np.argmax(np.abs(a)))
+        raise InputDataError(f"{path}: line {line_no[i]}: pulse peak {peak / G0:.1f} g is absurd (> {MAX_PEAK_G} g); "
+                             f"wrong unit ({unit})?")
+    return t, a
+
+
+def _header_units(header: list[str], column: int, unit: str, time_unit: str | None, where: str) -> str | None:
+    """The time unit after checking the units the header declares against the caller's
+    (``where``: file and line, for the errors)."""
+    if len(header) <= column:
+        raise FileFormatError(f"{where}: header {header} has no column {column}")
+    t_decl = _unit_of(header[0], _is_time_unit)
+    if t_decl is not None:
+        t_decl = _TIME_UNITS.get(t_decl.lower())
+        if t_decl is None:
+            raise UnitError(f"{where}: time column {header[0]!r}: unknown time unit")
+        if time_unit is not None and _TIME_UNITS.get(time_unit.lower()) != t_decl:
+            raise UnitError(f"{where}: header declares time in {t_decl}, caller in {time_unit}")
+        time_unit = t_decl
+    a_decl = _unit_of(header[column], _is_unit)
+    if a_decl is not None:
+        try:
+            same = si_unit_of(a_decl) == si_unit_of(unit) and to_si(1.0, a_decl)[0] == to_si(1.0, unit)[0]
+        except UnitError:
+            raise UnitError(f"{where}: acceleration column {header[column]!r}: unknown unit "
+                            f"{a_decl!r}") from None
+        if not same:
+            raise UnitError(f"{where}: header declares the acceleration in {a_decl}, "
+                            f"the caller in {unit}; declare one unit")
+    return time_unit
+
+
+def _data_rows(lines: list[str], start: int, column: int, path: Path) -> list[tuple]:
+    """(line number, time, value of ``column``) of the data rows from line index ``start``:
+    the same width on every row, numbers only, finite, at least two."""
     rows = []
     width = None
     for i in range(start, len(lines)):
@@ -131,28 +154,13 @@ def read_pulse_csv(path, unit: str = "g", time_unit: str | None = None, column: 
         raise FileFormatError(f"{path}: line {start + 1}: no column {column} (the data have {width})")
     if len(rows) < 2:
         raise InputDataError(f"{path}: need at least 2 samples, got {len(rows)}")
-    line_no = np.array([r[0] for r in rows])
-    t, _ = to_si(np.array([r[1] for r in rows]), t_key)
-    a, _ = to_si(np.array([r[2] for r in rows]), unit)
-    try:
-        check_uniform(t, what=str(path))
-    except InputDataError as exc:
-        m = re.search(r"sample (\d+)", str(exc))
-        where = f" (line {line_no[int(m.group(1))]})" if m else ""
-        raise type(exc)(f"{exc}{where}") from None
-    peak = float(np.max(np.abs(a)))
-    if peak > MAX_PEAK_G * G0:
-        i = int(np.argmax(np.abs(a)))
-        raise InputDataError(f"{path}: line {line_no[i]}: pulse peak {peak / G0:.1f} g is absurd (> {MAX_PEAK_G} g); "
-                             f"wrong unit ({unit})?")
-    return t, a
+    return rows
 
 
 def pulse_record(t: np.ndarray, accel: np.ndarray, axis: str = "x", signed: bool = False, name: str = "pulse",
                  source: str = "", rig: str | None = None) -> TestRecord:
     """A TestRecord holding the two sled channels of a measured pulse (J211 signs: the magnitude
     is applied as ``-a`` along the rig axis, as :func:`thor_twin.pulses.sled_input` does)."""
-    from ..pulses import SLED_X, SLED_Z
 
     if axis not in ("x", "z"):
         raise InputDataError(f"pulse axis {axis!r} must be x or z")

@@ -30,6 +30,7 @@ import numpy as np
 
 from ..channels import ChannelCode
 from ..errors import ChannelError, ConfigError, FileFormatError, SampleRateError, UnitError
+from ..rig_inputs import SLED_AXES, t1_motion_codes
 from ..testdata import TestRecord, check_uniform
 from ..units import G0, si_unit_of, to_si
 
@@ -55,8 +56,7 @@ DECLARED_UNITS: dict[str, tuple[str, str]] = {
 }
 # The rig input of the NBDL rig: prescribed T1 motion (what thor_twin.solver takes as input),
 # relative to the sled, and the sled (frame) acceleration derived from the T1 channels.
-INPUT_CODES = ("11SPIN0100HMDSX0", "11SPIN0100HMDSZ0", "11SPIN0100HMANY0")
-SLED_CODES = ("10SLED000000ACX0", "10SLED000000ACZ0")
+INPUT_CODES = t1_motion_codes("HM")
 T1_ACCEL_CODES = ("11SPIN0100HMACX0", "11SPIN0100HMACZ0")
 # smoothing of the derived sled pulse: SAE J211 CFC 60 (the class J211 gives sled acceleration
 # for integration / kinematics) on displacements and accelerations alike, before differentiating
@@ -79,7 +79,7 @@ def plausible_peaks(sled_peak_g: float) -> dict[str, tuple[float, float]]:
     }
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Corridor:
     """ARCGen characteristic average and corridor of one channel (SI, time in s)."""
 
@@ -202,12 +202,7 @@ def read_nbdl(folder, units: dict[str, str] | None = None, sled_peak_g: float = 
     folder = Path(folder)
     if not folder.is_dir():
         raise FileFormatError(f"{folder}: not an NBDL folder (no such directory)")
-    declared = {name: unit for name, (_, unit) in DECLARED_UNITS.items()}
-    for name, unit in (units or {}).items():
-        if name not in declared:
-            raise ChannelError(f"unknown NBDL channel {name!r} in the unit overrides (known: {', '.join(declared)})")
-        si_unit_of(unit)  # UnitError for an unknown unit
-        declared[name] = unit
+    declared = _declared_units(units)
     runs: dict[str, dict] = {}
     time_base = None
     found = []
@@ -216,78 +211,110 @@ def read_nbdl(folder, units: dict[str, str] | None = None, sled_peak_g: float = 
         if not path.is_file():
             continue
         found.append(name)
-        mat = _loadmat(path)
-        curves = mat.get("responseCurves")
-        if curves is None:
-            raise FileFormatError(f"{path}: no variable 'responseCurves' (ARCGen format)")
-        for k, curve in enumerate(np.atleast_1d(curves)):
-            where = f"{path}: responseCurves[{k}]"
-            try:
-                run = str(curve.specId)
-                data = np.asarray(curve.data, dtype=np.float64)
-            except AttributeError:
-                raise FileFormatError(f"{where}: needs fields specId and data") from None
-            if data.ndim != 2 or data.shape[1] != 2 or data.shape[0] < 2:
-                raise FileFormatError(f"{where} (run {run}): data has shape {data.shape}, expected N x 2")
-            if not np.all(np.isfinite(data)):
-                i = int(np.argmax(~np.all(np.isfinite(data), axis=1)))
-                raise FileFormatError(f"{where} (run {run}): NaN/Inf at row {i}")
-            t = _time_s(data[:, 0], f"{where} (run {run}) time column")
+        for run, where, t, raw in _response_curves(path):
             if time_base is None:
                 time_base = (t, path)
             elif t.size != time_base[0].size or not np.allclose(t, time_base[0], rtol=0, atol=1e-9):
                 raise SampleRateError(f"{where} (run {run}): time base {t.size} samples {t[0]:.4f}..{t[-1]:.4f} s "
                                       f"differs from {time_base[1].name}'s")
-            values, si = to_si(data[:, 1], declared[name])
-            parsed = ChannelCode.parse(code)
-            if parsed.si_unit != si:
-                raise UnitError(f"{path}: channel {code} ({name}): declared unit {declared[name]!r} is {si}, "
-                                f"dimension {parsed.dimension} needs {parsed.si_unit}")
-            check_plausible(values, code, declared[name], f"{path} (run {run})", sled_peak_g)
-            runs.setdefault(run, {})[code] = (values * j211_sign(code), si)
+            runs.setdefault(run, {})[code] = _si_values(raw, code, name, declared[name], path, run, sled_peak_g)
     if not found:
         raise FileFormatError(f"{folder}: no ARCGen channel files ({', '.join(n + '.mat' for n in DECLARED_UNITS)})")
-    t = time_base[0]
-    records = []
     codes_all = [DECLARED_UNITS[n][0] for n in found]
+    units_declared = {DECLARED_UNITS[n][0]: declared[n] for n in found}
+    arcgen = {DECLARED_UNITS[n][0]: n for n in found}
+    records = []
     for run in sorted(runs, key=lambda r: (len(r), r)):
         missing = [c for c in codes_all if c not in runs[run]]
         if missing:
             raise ChannelError(f"{folder}: run {run} lacks channels {', '.join(missing)}")
-        vals = {c: v for c, (v, _) in runs[run].items()}
-        derive = all(c in vals for c in T1_ACCEL_CODES + INPUT_CODES[:2])
-        derived = {}
-        if derive:
-            sx, sz = derive_sled_acceleration(time_base[0], vals)
-            derived = {SLED_CODES[0]: sx, SLED_CODES[1]: sz}
-        meta = {"test": TEST_NAME, "rig": RIG, "source": "nbdl", "synthetic": False, "run": run,
-                "subject": "human volunteer", "provenance": PROVENANCE,
-                "input_channels": [c for c in INPUT_CODES if c in runs[run]] + list(derived),
-                "units_declared": {DECLARED_UNITS[n][0]: declared[n] for n in found},
-                "arcgen_channels": {DECLARED_UNITS[n][0]: n for n in found},
-                "sled_peak_g": sled_peak_g,
-                "filter": "as processed by the data's authors (not stated); filter class 0 in the codes",
-                "polarity": "SAE J211 (converted from the distributed x fwd / z up / flexion-positive frame: "
-                            "z and y-rotation channels negated)"}
-        if derived:
-            meta["derived_channels"] = {
-                code: {"estimate": True, "measured": False,
-                       "what": f"sled (frame) acceleration {axis}, SAE J211, derived: T1 AC{axis} - "
-                               f"d2(T1 DS{axis})/dt2 (the T1 displacements are sled-relative)",
-                       "from": [f"11SPIN0100HMAC{axis}0", f"11SPIN0100HMDS{axis}0"],
-                       "filter": f"CFC {SLED_CFC} (SAE J211) on both before differentiating; "
-                                 "second derivative by central differences",
-                       "accel_frame": "sled axes (T1 accelerations taken as given in the sled axes)",
-                       "function": "thor_twin.io.nbdl.derive_sled_acceleration"}
-                for code, axis in zip(SLED_CODES, "XZ")}
-        rec = TestRecord(f"{TEST_NAME}_{run}", t.copy(), metadata=meta)
-        for code in codes_all:
-            values, si = runs[run][code]
-            rec.add(code, values, si)
-        for code, values in derived.items():
-            rec.add(code, values, "m/s^2")
-        records.append(rec)
+        records.append(_run_record(run, time_base[0], runs[run], codes_all, units_declared, arcgen, sled_peak_g))
     return records
+
+
+def _declared_units(units: dict[str, str] | None) -> dict[str, str]:
+    """ARCGen channel name -> unit: the declared ones with the caller's overrides (checked)."""
+    declared = {name: unit for name, (_, unit) in DECLARED_UNITS.items()}
+    for name, unit in (units or {}).items():
+        if name not in declared:
+            raise ChannelError(f"unknown NBDL channel {name!r} in the unit overrides (known: {', '.join(declared)})")
+        si_unit_of(unit)  # UnitError for an unknown unit
+        declared[name] = unit
+    return declared
+
+
+def _response_curves(path: Path):
+    """(run, where, t (s), raw values) of every response curve of one ARCGen channel file."""
+    mat = _loadmat(path)
+    curves = mat.get("responseCurves")
+    if curves is None:
+        raise FileFormatError(f"{path}: no variable 'responseCurves' (ARCGen format)")
+    for k, curve in enumerate(np.atleast_1d(curves)):
+        where = f"{path}: responseCurves[{k}]"
+        try:
+            run = str(curve.specId)
+            data = np.asarray(curve.data, dtype=np.float64)
+        except AttributeError:
+            raise FileFormatError(f"{where}: needs fields specId and data") from None
+        if data.ndim != 2 or data.shape[1] != 2 or data.shape[0] < 2:
+            raise FileFormatError(f"{where} (run {run}): data has shape {data.shape}, expected N x 2")
+        if not np.all(np.isfinite(data)):
+            i = int(np.argmax(~np.all(np.isfinite(data), axis=1)))
+            raise FileFormatError(f"{where} (run {run}): NaN/Inf at row {i}")
+        yield run, where, _time_s(data[:, 0], f"{where} (run {run}) time column"), data[:, 1]
+
+
+def _si_values(raw: np.ndarray, code: str, name: str, unit: str, path: Path, run: str,
+               sled_peak_g: float) -> tuple[np.ndarray, str]:
+    """(values in SI and SAE J211 polarity, SI unit) of one curve of channel ``name`` (``code``),
+    declared in ``unit``; UnitError / a plausibility error naming file, run and channel."""
+    values, si = to_si(raw, unit)
+    parsed = ChannelCode.parse(code)
+    if parsed.si_unit != si:
+        raise UnitError(f"{path}: channel {code} ({name}): declared unit {unit!r} is {si}, "
+                        f"dimension {parsed.dimension} needs {parsed.si_unit}")
+    check_plausible(values, code, unit, f"{path} (run {run})", sled_peak_g)
+    return values * j211_sign(code), si
+
+
+def _run_record(run: str, t: np.ndarray, channels: dict, codes: list[str], units_declared: dict,
+                arcgen: dict, sled_peak_g: float) -> TestRecord:
+    """The TestRecord of one run: its channels (``{code: (values, unit)}``) in ``codes`` order,
+    the derived sled acceleration when the T1 channels allow it, and the run's metadata."""
+    vals = {c: v for c, (v, _) in channels.items()}
+    derived = {}
+    if all(c in vals for c in T1_ACCEL_CODES + INPUT_CODES[:2]):
+        sx, sz = derive_sled_acceleration(t, vals)
+        derived = {SLED_AXES[0]: sx, SLED_AXES[1]: sz}
+    meta = {"test": TEST_NAME, "rig": RIG, "source": "nbdl", "synthetic": False, "run": run,
+            "subject": "human volunteer", "provenance": PROVENANCE,
+            "input_channels": [c for c in INPUT_CODES if c in channels] + list(derived),
+            "units_declared": dict(units_declared), "arcgen_channels": dict(arcgen),
+            "sled_peak_g": sled_peak_g,
+            "filter": "as processed by the data's authors (not stated); filter class 0 in the codes",
+            "polarity": "SAE J211 (converted from the distributed x fwd / z up / flexion-positive frame: "
+                        "z and y-rotation channels negated)"}
+    if derived:
+        meta["derived_channels"] = {code: _derived_sled_note(axis) for code, axis in zip(SLED_AXES, "XZ")}
+    rec = TestRecord(f"{TEST_NAME}_{run}", t.copy(), metadata=meta)
+    for code in codes:
+        values, si = channels[code]
+        rec.add(code, values, si)
+    for code, values in derived.items():
+        rec.add(code, values, "m/s^2")
+    return rec
+
+
+def _derived_sled_note(axis: str) -> dict:
+    """What the metadata says of a derived sled acceleration channel (axis X or Z)."""
+    return {"estimate": True, "measured": False,
+            "what": f"sled (frame) acceleration {axis}, SAE J211, derived: T1 AC{axis} - "
+                    f"d2(T1 DS{axis})/dt2 (the T1 displacements are sled-relative)",
+            "from": [f"11SPIN0100HMAC{axis}0", f"11SPIN0100HMDS{axis}0"],
+            "filter": f"CFC {SLED_CFC} (SAE J211) on both before differentiating; "
+                      "second derivative by central differences",
+            "accel_frame": "sled axes (T1 accelerations taken as given in the sled axes)",
+            "function": "thor_twin.io.nbdl.derive_sled_acceleration"}
 
 
 def read_nbdl_corridors(folder, units: dict[str, str] | None = None,
@@ -314,7 +341,8 @@ def read_nbdl_corridors(folder, units: dict[str, str] | None = None,
         conv = {k: to_si(v[:, 1], unit)[0] for k, v in arrays.items()}
         check_plausible(conv["pointAvg"], code, unit, str(path), sled_peak_g)
         conv = {k: v * j211_sign(code) for k, v in conv.items()}
-        out[code] = Corridor(code, t, conv["pointAvg"], conv["innerCorr"], conv["outerCorr"], si_unit_of(unit))
+        out[code] = Corridor(code=code, t=t, average=conv["pointAvg"], inner=conv["innerCorr"],
+                             outer=conv["outerCorr"], unit=si_unit_of(unit))
     return out
 
 
