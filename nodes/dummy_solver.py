@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
@@ -19,10 +20,14 @@ from visualization_msgs.msg import MarkerArray
 
 from thor_twin import pipeline
 from thor_twin.channels import load_channel_map
-from thor_twin.errors import ConfigError
+from thor_twin.errors import ConfigError, TransportError
 
 from ._common import LabNode, Param, message_class, run
 from ._markers import segment_markers
+
+if TYPE_CHECKING:
+    from thor_twin.pulses import TestSpec
+    from thor_twin.solver import SolverSession
 
 
 class DummySolver(LabNode):
@@ -47,11 +52,18 @@ class DummySolver(LabNode):
         self.lab = bool(p["lab"])
         self.seed = None if p["seed"] < 0 else int(p["seed"])
         self.marker_rate_hz = float(p["marker_rate_hz"])
-        self.session = None
+        # known from /test/spec
+        self.test: TestSpec | None = None
+        self.n = 0  # samples of the test
+        self.sled_codes: list[str] = []
+        self.codec: pipeline.TopicCodec | None = None
+        self.check: pipeline.SampleCheck | None = None
+        self.session: SolverSession | None = None
+        self.codes: list[str] = []  # the truth channels, in /twin/truth row order
+        self.marker_every = 0  # samples between /twin/markers frames; 0 = off
         self.finished_session = False
-        self.check = None
-        self.pending: list[bytes] = []
-        self.outbox: list = []
+        self.pending: list[bytes] = []  # sled messages of the block being collected
+        self.outbox: list[Float64MultiArray] = []  # truth blocks waiting for matched subscribers
         self.done_samples = 0
         self.next_marker = 0
         self.truth_pub = self.publisher(Float64MultiArray, pipeline.TRUTH)
@@ -89,7 +101,7 @@ class DummySolver(LabNode):
 
     def on_sled(self, raw: bytes):
         if self.check is None:
-            raise pipeline.TransportError("dummy_solver: sled sample before /test/spec")
+            raise TransportError("dummy_solver: sled sample before /test/spec")
         self.check.push(pipeline.stamp_of(raw))
         self.pending.append(raw)
         if self.check.complete:

@@ -10,6 +10,7 @@ the sensor frame, raw values (filter class 0), SAE J211 polarity, SI units.
 from __future__ import annotations
 
 import sys
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,6 +20,9 @@ from thor_twin import pipeline
 from thor_twin.errors import ConfigError
 
 from ._common import LabNode, Param, run, stream_topics
+
+if TYPE_CHECKING:
+    from thor_twin.instrumentation import SensorConfig
 
 SENSOR_CONFIGS = ("auto", "ideal", "lab")
 
@@ -36,17 +40,23 @@ class Instrumentation(LabNode):
 
     def __init__(self, context=None, **kwargs):
         super().__init__(self.node_name, context=context, **kwargs)
-        self.sensor_config = self.params["sensor_config"]
-        self.seed = None if self.params["seed"] < 0 else int(self.params["seed"])
+        self.sensor_config: str = self.params["sensor_config"]
+        self.seed: int | None = None if self.params["seed"] < 0 else int(self.params["seed"])
         if self.sensor_config not in SENSOR_CONFIGS:
             raise ConfigError(f"instrumentation: sensor_config {self.sensor_config!r} not in {SENSOR_CONFIGS}")
         # every channel-map topic except the rig input exists from the start, so DDS matches
         # before the test and a rig's channel set only decides which fields are filled
         self.pubs = {topic: self.publisher(msgtype, topic)
                      for topic, msgtype in stream_topics(include_input=False).items()}
-        self.blocks: list = []
-        self.codecs = None
-        self.check = None
+        self.blocks: list[tuple[int, object]] = []  # (rows, data) of truth blocks not yet published
+        # known from /test/metadata
+        self.codecs: list[pipeline.TopicCodec] | None = None
+        self.check: pipeline.BlockCheck | None = None
+        self.truth_codes: list[str] = []
+        self.stamps: np.ndarray = np.zeros(0, dtype=np.int64)
+        self.config: SensorConfig | None = None
+        self.streaming = True  # ideal DAQ: block by block; else the whole record after the test
+        self.truth_parts: list[dict[str, np.ndarray]] = []
         self.follow_test(spec=True, metadata=True, status=True)
         self.subscribe(Float64MultiArray, pipeline.TRUTH, self.on_truth)
         self.every(0.005, self.tick)
@@ -66,7 +76,7 @@ class Instrumentation(LabNode):
         # sample's steady state), so a realistic DAQ publishes after the test, as a lab DAQ
         # downloads its memory after the shot; either way the channels equal instrument().
         self.streaming = self.config.is_ideal
-        self.truth_parts: list = []
+        self.truth_parts = []
         self.flush()
 
     def on_truth(self, msg):

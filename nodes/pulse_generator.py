@@ -53,9 +53,9 @@ class PulseGenerator(LabNode):
         self.stamps = pipeline.expected_stamps(self.doc["time_base"])
         self.n = self.stamps.size
         self.codec = pipeline.TopicCodec.for_codes(pipeline.SLED_TOPIC, self.sled_codes)
-        self.sent = 0
-        self.solved = 0
-        self.state = "waiting"
+        self.sent = 0  # sled samples published
+        self.solved = 0  # samples of solver truth seen (flow control)
+        self.state = "waiting"  # waiting -> running -> ended
         self.pubs = {pipeline.SLED_TOPIC: self.publisher(self.codec.plan.msgtype, pipeline.SLED_TOPIC),
                      pipeline.METADATA: self.publisher(String, pipeline.METADATA),
                      pipeline.STATUS: self._status_pub}

@@ -16,6 +16,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 from thor_twin import pipeline
 from thor_twin.io.bag import read_test_bag
+from thor_twin.testdata import TestRecord
 
 from ._common import LabNode, Param, StreamBuffers, message_class, run, stream_topics
 
@@ -30,21 +31,21 @@ class Rating(LabNode):
     }
 
     def __init__(self, context=None, **kwargs):
-        self.stream_types = stream_topics()
+        self.stream_types: dict[str, str] = stream_topics()  # topic -> message type
         self.subscribes = tuple(self.stream_types)
         super().__init__(self.node_name, context=context, **kwargs)
         reference = self.params["reference"]
-        self.metric = self.params["metric"]
-        self.report_path = self.params["report_path"]
-        self.reference = read_test_bag(reference) if reference else None
+        self.metric: str = self.params["metric"]
+        self.report_path: str = self.params["report_path"]
+        self.reference: TestRecord | None = read_test_bag(reference) if reference else None
         self.buffers = StreamBuffers(self.node_name, self.report_progress)
+        self.evaluation: dict | None = None  # what /rating/results says, once rated
+        self.rated = False
         self.results_pub = self.publisher(DiagnosticArray, pipeline.RESULTS)
         for topic, msgtype in self.stream_types.items():
             self.subscribe(message_class(msgtype), topic, lambda raw, t=topic: self.buffers.add(t, raw), raw=True)
         self.follow_test()
         self.every(0.01, self.tick)
-        self.evaluation = None
-        self.rated = False
 
     def on_spec(self, doc):
         from thor_twin.warmup import rating_kernels
