@@ -151,8 +151,7 @@ def simulate_twin(record: TestRecord, test: str | None = None, effects=None, par
     if spec.rig != "nbdl":
         raise ConfigError(f"test {spec.name} runs on rig {spec.rig!r}; biofidelity drives the head-neck "
                           "rig 'nbdl' with the volunteers' T1 motion")
-    duration = float(record.t[-1] - record.t[0]) + record.dt
-    return simulate(spec, effects=effects, params=params, duration=duration, output_rate=output_rate,
+    return simulate(spec, effects=effects, params=params, duration=record.duration_s, output_rate=output_rate,
                     input=record)
 
 

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import criteria_kernels as K
-from .errors import ChannelError, InputDataError, UnknownNameError
+from .errors import InputDataError, UnknownNameError
 from .signals.checks import finite_1d
 from .testdata import check_uniform
 from .units import from_si
@@ -376,12 +376,15 @@ def bric(wx=None, wy=None, wz=None, dummy: str = "THOR", critical: str | tuple |
 
 # --------------------------------------------------------------------------- summary
 
-HEAD_ACC = ("11HEAD0000??ACX?", "11HEAD0000??ACY?", "11HEAD0000??ACZ?")
-HEAD_AV = ("11HEAD0000??AVX?", "11HEAD0000??AVY?", "11HEAD0000??AVZ?")
-NECK_UP = {"fx": "11NECKUP00??FOX?", "fz": "11NECKUP00??FOZ?", "my": "11NECKUP00??MOY?"}
-NECK_LO = {"fz": "11NECKLO00??FOZ?", "my": "11NECKLO00??MOY?"}
-LUMBAR_FZ = "11LUSP0000??FOZ?"
-SLED_ACC = ("10SLED000000ACX?", "10SLED000000ACY?", "10SLED000000ACZ?")
+# The channels each criterion reads, as the THOR's raw codes; a record's channel is found by
+# ``TestRecord.find``: that code, else the one channel with its match key (any test-object type,
+# any filter class: a volunteer's HM or a test's filtered channel).
+HEAD_ACC = ("11HEAD0000THACX0", "11HEAD0000THACY0", "11HEAD0000THACZ0")
+HEAD_AV = ("11HEAD0000THAVX0", "11HEAD0000THAVY0", "11HEAD0000THAVZ0")
+NECK_UP = {"fx": "11NECKUP00THFOX0", "fz": "11NECKUP00THFOZ0", "my": "11NECKUP00THMOY0"}
+NECK_LO = {"fz": "11NECKLO00THFOZ0", "my": "11NECKLO00THMOY0"}
+LUMBAR_FZ = "11LUSP0000THFOZ0"
+SLED_ACC = ("10SLED000000ACX0", "10SLED000000ACY0", "10SLED000000ACZ0")
 # Protocol filter classes where they override the channel map: Nij per FMVSS 208 (CFC 600 for
 # neck forces and moments), BrIC per NHTSA (CFC 60 angular rate), DRI / Brinkley on the seat
 # acceleration CFC 60 (SAE J211 vehicle structure).
@@ -389,25 +392,10 @@ NIJ_CFC = 600
 BRIC_CFC = 60
 SEAT_CFC = 60
 HIC_WINDOWS = {"HIC15": 0.015, "HIC36": 0.036}
-# The channels (match-key patterns) each criterion of injury_summary reads.
+# The channels (codes, matched by match key) each criterion of injury_summary reads.
 CRITERION_CHANNELS = {"HIC15": HEAD_ACC, "HIC36": HEAD_ACC, "BrIC": HEAD_AV,
                       "Nij": tuple(NECK_UP.values()), "BC": tuple(NECK_LO.values()),
                       "lumbar_load": (LUMBAR_FZ,), "DRI": SLED_ACC, "Brinkley_beta": SLED_ACC}
-
-
-def pattern_key(pattern: str) -> str:
-    """The match key of a channel pattern (test-object type and filter class wildcarded)."""
-    return pattern[:10] + "??" + pattern[12:15] + "?"
-
-
-def _find(record, pattern):
-    """The record's channel whose match key equals the pattern's (8 chars wildcards '?')."""
-    key = pattern_key(pattern)
-    hits = [c for c in record.channels.values() if c.parsed.match_key == key]
-    if len(hits) > 1:
-        raise ChannelError(f"test {record.name}: {pattern} matches several channels "
-                           f"({', '.join(c.code for c in hits)})")
-    return hits[0] if hits else None
 
 
 def filtered_channel(record, channel, cfc=None, channel_map=None):
@@ -418,10 +406,7 @@ def filtered_channel(record, channel, cfc=None, channel_map=None):
 
     if cfc is None:
         cmap = channel_map if channel_map is not None else load_channel_map()
-        spec = cmap.by_code.get(channel.code)
-        if spec is None:
-            key = channel.parsed.match_key
-            spec = next((s for s in cmap if s.parsed.match_key == key), None)
+        spec = cmap.find(channel.code)
         cfc = spec.cfc if spec is not None else None
     if channel.parsed.filter_class != "0" or cfc is None:
         return channel.values  # already filtered (filter letter), or no class to apply
@@ -432,11 +417,101 @@ def head_resultant_g(record, channel_map=None):
     """(head acceleration channels, their resultant in g, each filtered as the criteria read
     it); the resultant is None with fewer than two components."""
     present = [(c, filtered_channel(record, c, None, channel_map))
-               for c in (_find(record, p) for p in HEAD_ACC) if c is not None]
+               for c in (record.find(code) for code in HEAD_ACC) if c is not None]
     channels = [c for c, _ in present]
     if len(present) >= 2 or (present and present[0][0].parsed.direction == "R"):
         return channels, np.sqrt(sum(from_si(v, "g") ** 2 for _, v in present))
     return channels, None
+
+
+class _CriterionChannels:
+    """The record's channels as the criteria read them: found by match key, filtered by the
+    channel map's class or the protocol's (``cfc``)."""
+
+    def __init__(self, record, channel_map):
+        self.record = record
+        self.cmap = channel_map
+
+    def get(self, code, cfc=None):
+        """(channel, filtered values) of the record's channel matching ``code``, or (None, None)."""
+        ch = self.record.find(code)
+        return (ch, filtered_channel(self.record, ch, cfc, self.cmap)) if ch is not None else (None, None)
+
+
+def _hic_entries(chs: _CriterionChannels, out: dict, skipped: dict) -> None:
+    heads, acc_g = head_resultant_g(chs.record, chs.cmap)
+    if acc_g is None:
+        skipped["HIC"] = "needs at least two head acceleration components"
+        return
+    for name, w in HIC_WINDOWS.items():
+        r = hic(chs.record.t, acc_g, w)
+        out[name] = {"value": r.value, "limit": 700.0 if w == 0.015 else 1000.0, "t1": r.t1, "t2": r.t2,
+                     "unit": "", "channels": [c.code for c in heads],
+                     "source": "FMVSS 208 limits HIC15 700, HIC36 1000"}
+
+
+def _bric_entry(chs: _CriterionChannels, dummy: str, out: dict, skipped: dict) -> None:
+    avs = [chs.get(p, BRIC_CFC) for p in HEAD_AV]
+    if not any(c is not None for c, _ in avs):
+        skipped["BrIC"] = "no head angular velocity channel"
+        return
+    r = bric(*(v for _, v in avs), dummy=dummy)
+    out["BrIC"] = {"value": r.value, "limit": 1.0, "peaks_rad_s": r.peaks, "unit": "",
+                   "channels": [c.code for c, _ in avs if c is not None], "source": r.source,
+                   "note": "axes without data contribute 0"}
+
+
+def _neck_entries(chs: _CriterionChannels, dummy: str, out: dict, skipped: dict) -> None:
+    t = chs.record.t
+    (cfx, fx), (cfz, fz), (cmy, my) = (chs.get(NECK_UP[k], NIJ_CFC) for k in ("fx", "fz", "my"))
+    if cfz is not None and cmy is not None:
+        r = nij(fz, my, dummy=dummy, t=t, fx=fx)
+        out["Nij"] = {"value": r.value, "limit": 1.0, "mode": r.mode, "t": r.t_peak, "modes": r.modes,
+                      "intercepts": list(r.intercepts), "lever_arm_m": r.lever_arm, "unit": "",
+                      "channels": [c.code for c in (cfx, cfz, cmy) if c is not None], "source": r.source}
+    else:
+        skipped["Nij"] = "needs upper neck Fz and My"
+    (cfz, fz), (cmy, my) = (chs.get(NECK_LO[k]) for k in ("fz", "my"))
+    if cfz is not None and cmy is not None:
+        r = lower_neck_bc(fz, my, t=t)
+        out["BC"] = {"value": r.value, "limit": 1.0, "t": r.t_peak, "unit": "", "fzc_N": BC_FZC,
+                     "myc_Nm": BC_MYC, "channels": [cfz.code, cmy.code], "source": r.detail["source"]}
+    else:
+        skipped["BC"] = "needs lower neck Fz and My"
+
+
+def _lumbar_entry(chs: _CriterionChannels, out: dict, skipped: dict) -> None:
+    cfz, fz = chs.get(LUMBAR_FZ)
+    if cfz is None:
+        skipped["lumbar_load"] = "no lumbar Fz channel"
+        return
+    r = lumbar_load(fz, t=chs.record.t)
+    out["lumbar_load"] = {"value": r.value, "limit": r.limit, "t": r.t_peak, "unit": "N",
+                          "channels": [cfz.code], "source": r.detail["source"]}
+
+
+def _seat_entries(chs: _CriterionChannels, out: dict, skipped: dict) -> None:
+    t = chs.record.t
+    sled = [chs.get(p, SEAT_CFC) for p in SLED_ACC]
+    (csx, sx), (csy, sy), (csz, sz) = sled
+    if csz is not None:
+        # J211 z is down: an upward seat acceleration (spine compression) is negative z.
+        r = dri(t, -from_si(sz, "g"))
+        out["DRI"] = {"value": r.value, "limit": None, "t": r.t_peak, "unit": "",
+                      "channels": [csz.code], "source": "Stech & Payne 1969 (omega 52.9 rad/s, zeta 0.224)"}
+    else:
+        skipped["DRI"] = "no seat/sled z acceleration"
+    if not any(c is not None for c, _ in sled):
+        skipped["Brinkley_beta"] = "no seat/sled acceleration"
+        return
+    r = brinkley(t, from_si(sx, "g") if csx is not None else None,
+                 from_si(sy, "g") if csy is not None else None,
+                 -from_si(sz, "g") if csz is not None else None)
+    out["Brinkley_beta"] = {"value": r.beta, "limit": 1.0, "t": r.t_peak, "level": r.level,
+                            "peaks": {k: list(v) for k, v in r.peaks.items()}, "unit": "",
+                            "channels": [c.code for c, _ in sled if c is not None],
+                            "source": r.source,
+                            "note": "seat acceleration as input; x = J211 x (eyeballs in), z = -J211 z"}
 
 
 def injury_summary(record, channel_map=None, dummy: str = "THOR") -> dict:
@@ -447,78 +522,13 @@ def injury_summary(record, channel_map=None, dummy: str = "THOR") -> dict:
 
     cmap = channel_map if channel_map is not None else load_channel_map()
     record.check_finite()
-    t = record.t
+    chs = _CriterionChannels(record, cmap)
     out: dict = {}
     skipped: dict = {}
-
-    def get(pattern, cfc=None):
-        ch = _find(record, pattern)
-        return (ch, filtered_channel(record, ch, cfc, cmap)) if ch is not None else (None, None)
-
-    heads, acc_g = head_resultant_g(record, cmap)
-    if acc_g is not None:
-        for name, w in HIC_WINDOWS.items():
-            r = hic(t, acc_g, w)
-            out[name] = {"value": r.value, "limit": 700.0 if w == 0.015 else 1000.0, "t1": r.t1, "t2": r.t2,
-                         "unit": "", "channels": [c.code for c in heads],
-                         "source": "FMVSS 208 limits HIC15 700, HIC36 1000"}
-    else:
-        skipped["HIC"] = "needs at least two head acceleration components"
-
-    avs = [get(p, BRIC_CFC) for p in HEAD_AV]
-    if any(c is not None for c, _ in avs):
-        r = bric(*(v for _, v in avs), dummy=dummy)
-        out["BrIC"] = {"value": r.value, "limit": 1.0, "peaks_rad_s": r.peaks, "unit": "",
-                       "channels": [c.code for c, _ in avs if c is not None], "source": r.source,
-                       "note": "axes without data contribute 0"}
-    else:
-        skipped["BrIC"] = "no head angular velocity channel"
-
-    (cfx, fx), (cfz, fz), (cmy, my) = (get(NECK_UP[k], NIJ_CFC) for k in ("fx", "fz", "my"))
-    if cfz is not None and cmy is not None:
-        r = nij(fz, my, dummy=dummy, t=t, fx=fx)
-        out["Nij"] = {"value": r.value, "limit": 1.0, "mode": r.mode, "t": r.t_peak, "modes": r.modes,
-                      "intercepts": list(r.intercepts), "lever_arm_m": r.lever_arm, "unit": "",
-                      "channels": [c.code for c in (cfx, cfz, cmy) if c is not None], "source": r.source}
-    else:
-        skipped["Nij"] = "needs upper neck Fz and My"
-
-    (cfz, fz), (cmy, my) = (get(NECK_LO[k]) for k in ("fz", "my"))
-    if cfz is not None and cmy is not None:
-        r = lower_neck_bc(fz, my, t=t)
-        out["BC"] = {"value": r.value, "limit": 1.0, "t": r.t_peak, "unit": "", "fzc_N": BC_FZC,
-                     "myc_Nm": BC_MYC, "channels": [cfz.code, cmy.code], "source": r.detail["source"]}
-    else:
-        skipped["BC"] = "needs lower neck Fz and My"
-
-    cfz, fz = get(LUMBAR_FZ)
-    if cfz is not None:
-        r = lumbar_load(fz, t=t)
-        out["lumbar_load"] = {"value": r.value, "limit": r.limit, "t": r.t_peak, "unit": "N",
-                              "channels": [cfz.code], "source": r.detail["source"]}
-    else:
-        skipped["lumbar_load"] = "no lumbar Fz channel"
-
-    sled = [get(p, SEAT_CFC) for p in SLED_ACC]
-    (csx, sx), (csy, sy), (csz, sz) = sled
-    if csz is not None:
-        # J211 z is down: an upward seat acceleration (spine compression) is negative z.
-        up_g = -from_si(sz, "g")
-        r = dri(t, up_g)
-        out["DRI"] = {"value": r.value, "limit": None, "t": r.t_peak, "unit": "",
-                      "channels": [csz.code], "source": "Stech & Payne 1969 (omega 52.9 rad/s, zeta 0.224)"}
-    else:
-        skipped["DRI"] = "no seat/sled z acceleration"
-    if any(c is not None for c, _ in sled):
-        r = brinkley(t, from_si(sx, "g") if csx is not None else None,
-                     from_si(sy, "g") if csy is not None else None,
-                     -from_si(sz, "g") if csz is not None else None)
-        out["Brinkley_beta"] = {"value": r.beta, "limit": 1.0, "t": r.t_peak, "level": r.level,
-                                "peaks": {k: list(v) for k, v in r.peaks.items()}, "unit": "",
-                                "channels": [c.code for c, _ in sled if c is not None],
-                                "source": r.source,
-                                "note": "seat acceleration as input; x = J211 x (eyeballs in), z = -J211 z"}
-    else:
-        skipped["Brinkley_beta"] = "no seat/sled acceleration"
+    _hic_entries(chs, out, skipped)
+    _bric_entry(chs, dummy, out, skipped)
+    _neck_entries(chs, dummy, out, skipped)
+    _lumbar_entry(chs, out, skipped)
+    _seat_entries(chs, out, skipped)
     out["skipped"] = skipped
     return out

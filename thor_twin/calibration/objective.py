@@ -289,8 +289,7 @@ class ReplayObjective:
 
         record = self.records[index]
         spec, effects, params = self.configuration(values, index)
-        duration = float(record.t[-1] - record.t[0]) + record.dt
-        result = simulate(spec, effects=effects or None, params=params or None, duration=duration,
+        result = simulate(spec, effects=effects or None, params=params or None, duration=record.duration_s,
                           output_rate=record.rate_hz, seed=self.seed, input=record)
         return result.to_record(name=f"{record.name}@twin")
 

@@ -111,8 +111,8 @@ def compute_outputs(record, outputs) -> dict[str, float]:
     on :func:`thor_twin.injury.head_resultant_g`. A channel's peak is read after the same
     filtering (:func:`thor_twin.injury.filtered_channel`).
     """
-    from ..channels import load_channel_map
-    from ..injury import CRITERION_CHANNELS, HIC_WINDOWS, filtered_channel, pattern_key
+    from ..channels import ChannelCode, load_channel_map
+    from ..injury import CRITERION_CHANNELS, HIC_WINDOWS, filtered_channel
 
     out: dict[str, float] = {}
     criteria = [o for o in outputs if ":" not in o]
@@ -125,7 +125,7 @@ def compute_outputs(record, outputs) -> dict[str, float]:
         from ..injury import injury_summary
         from ..testdata import TestRecord
 
-        wanted = {pattern_key(p) for o in summary_needed for p in CRITERION_CHANNELS[o]}
+        wanted = {ChannelCode.parse(code).match_key for o in summary_needed for code in CRITERION_CHANNELS[o]}
         keep = {c: ch for c, ch in record.channels.items() if ch.parsed.match_key in wanted}
         summary = injury_summary(TestRecord(record.name, record.t, keep, record.metadata), channel_map=cmap)
         for name in summary_needed:

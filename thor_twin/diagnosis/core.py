@@ -1,7 +1,9 @@
 """The gap diagnosis: where the sim-to-real gap lies, which candidate explains it, how far it
 shrinks (DESIGN.md §8; method in docs/DIAGNOSIS.md).
 
-Steps of :func:`diagnose`:
+Steps of :func:`diagnose`, one function each (``_setup``, ``_run_baseline``, ``_noise_floor``,
+``_screening``, ``_Validation.fit`` / ``.run``, ``_stepwise`` and ``_conclude``), each returning a
+small dataclass that the next reads; ``SimulationCount`` counts the simulations of them all:
 
 1. checks: the split, channel sets, rig inputs, candidate names (before any simulation);
 2. baseline: the twin replays each test's own input (``ReplayObjective`` of
@@ -261,8 +263,7 @@ def _replica_gap(work: _Work, index: int, seed: int) -> float:
     obj = work.val
     record = obj.records[index]
     spec, effects, params = obj.configuration({}, index)
-    duration = float(record.t[-1] - record.t[0]) + record.dt
-    kwargs = dict(effects=effects or None, params=params or None, duration=duration,
+    kwargs = dict(effects=effects or None, params=params or None, duration=record.duration_s,
                   output_rate=record.rate_hz, input=record)
     from ..solver import simulate
 
@@ -270,6 +271,254 @@ def _replica_gap(work: _Work, index: int, seed: int) -> float:
     replica = simulate(spec, lab=True, seed=seed, **kwargs).to_record(name=f"{record.name}@replica{seed}")
     rating = rate_tests(replica, ideal, metric=obj.metric, channels=work.codes, channel_map=obj.channel_map)
     return 1.0 - float(rating.total)
+
+
+class SimulationCount:
+    """The number of simulations one diagnosis has run (the JSON's ``simulations``): one
+    counter that every stage adds to, instead of a ``nonlocal`` in a closure."""
+
+    def __init__(self):
+        self.total = 0
+
+    def add(self, n: int) -> None:
+        self.total += int(n)
+
+
+@dataclass(kw_only=True)
+class _Setup:
+    """Step 1's outcome: the checked tests, the compared channels, the candidates and the
+    objectives every later step replays through."""
+
+    calibration: list
+    validation: list
+    codes: list[str]
+    cands: list[Candidate]
+    cal: object          # ReplayObjective on the calibration tests
+    val: object          # ReplayObjective on the validation tests
+    work: _Work
+
+
+@dataclass(kw_only=True)
+class _BaselineRun:
+    """Step 2's outcome: the baseline twins of every test, their ratings, and the gap."""
+
+    cal_twins: list
+    val_twins: list
+    cal_ratings: list
+    val_ratings: list
+    baseline: Baseline
+    before_units: np.ndarray   # validation (test, channel) gaps of the baseline
+
+
+@dataclass(kw_only=True)
+class _Screening:
+    """Step 4's outcome: each candidate's screening signatures and its best screening point."""
+
+    sigs: dict          # {candidate index: [(values, proxy cost, decimated signature)]}
+    base_sig: list      # decimated baseline twins of the calibration tests
+    screen: dict        # {candidate index: (values, proxy cost)} best over the baseline residual
+    order: list[int]    # candidate indices, best screened first
+
+
+@dataclass(kw_only=True)
+class _Search:
+    """Step 7's outcome: the accepted steps of the stepwise search and why it stopped."""
+
+    chosen: int
+    floor: float
+    steps: list
+    stop_reason: str
+
+
+def _check_options(metric, fit_on, refine_top, max_steps) -> None:
+    check_metric(metric)
+    if fit_on not in FIT_OBJECTIVES:
+        raise UnknownNameError(f"unknown fit objective {fit_on!r} (known: {', '.join(FIT_OBJECTIVES)})")
+    if not isinstance(refine_top, int) or refine_top < 1:
+        raise ConfigError(f"refine_top = {refine_top!r}: fit at least one candidate")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
+        raise ConfigError(f"max_steps = {max_steps!r}: the search needs at least one step (--max-steps N, N >= 1)")
+
+
+def _setup(calibration, validation, candidates, metric, channels, exclude) -> _Setup:
+    """Step 1: check the split, channel sets, rig inputs and candidate names (before any
+    simulation); build the objectives on both sets of tests."""
+    from ..calibration.objective import ReplayObjective
+    from ..calibration.space import ParameterSpace
+
+    _inputs.check_records(calibration + validation)
+    _inputs.check_split(calibration, validation)
+    for r in calibration + validation:
+        _inputs.input_keys(r)
+    cmap = load_channel_map()
+    codes = _inputs.common_channels(calibration + validation, cmap)
+    if channels:
+        codes = _choose_channels(codes, channels)
+    cands = resolve_candidates(candidates, exclude)
+    specs_all = {p.name: p for c in cands for p in c.space}
+    kinds_space = ParameterSpace(list(specs_all.values()))
+    cal = ReplayObjective(calibration, space=kinds_space, metric=metric, channels=codes, channel_map=cmap)
+    val = ReplayObjective(validation, space=kinds_space, metric=metric, channels=codes, channel_map=cmap)
+    cfc = {c: (cmap.get(c).cfc if c in cmap else ChannelCode.parse(c).cfc) for c in codes}
+    ref_cal = [{c: _filtered(r.find(c).values, r.dt, cfc[c]) for c in codes} for r in calibration]
+    return _Setup(calibration=calibration, validation=validation, codes=codes, cands=cands, cal=cal, val=val,
+                  work=_Work(cal, val, codes, cfc, ref_cal))
+
+
+def _run_baseline(s: _Setup, sims: SimulationCount) -> _BaselineRun:
+    """Step 2: the twin replays each test's own input, rated against the test."""
+    cal_twins = [s.cal.replay_one({}, i) for i in range(len(s.calibration))]
+    val_twins = [s.val.replay_one({}, i) for i in range(len(s.validation))]
+    sims.add(len(s.calibration) + len(s.validation))
+    cal_ratings = [s.cal.rate_one({}, i, t) for i, t in enumerate(cal_twins)]
+    val_ratings = [s.val.rate_one({}, i, t) for i, t in enumerate(val_twins)]
+    return _BaselineRun(cal_twins=cal_twins, val_twins=val_twins, cal_ratings=cal_ratings,
+                        val_ratings=val_ratings,
+                        baseline=_baseline(s.codes, s.calibration, s.validation, cal_ratings, val_ratings),
+                        before_units=_units(val_ratings, s.codes))
+
+
+def _screening(s: _Setup, b: _BaselineRun, campaign, screen_levels, sims: SimulationCount) -> _Screening:
+    """Step 4: every candidate's signature on the calibration tests at its screening points,
+    and its best point over the baseline residual."""
+    points, owners = [], []
+    for ci, c in enumerate(s.cands):
+        for p in _screen_points(c, screen_levels):
+            points.append(p)
+            owners.append(ci)
+    outs = campaign.map(_job, [("sig", p) for p in points], context=s.work, desc="screen")
+    sims.add(len(points) * len(s.calibration))
+    sigs: dict[int, list] = {}
+    for ci, p, (cost, sig) in zip(owners, points, outs):
+        sigs.setdefault(ci, []).append((p, float(cost), sig))
+    base_sig = [_decimated(t, s.work, i) for i, t in enumerate(b.cal_twins)]
+    resid0 = [r - y for r, y in zip(s.work.ref_dec, base_sig)]
+    screen = {ci: _superposed_best(s.cands[ci], sigs[ci], resid0, base_sig, s.work) for ci in sigs}
+    order = sorted(range(len(s.cands)), key=lambda ci: screen[ci][1])
+    return _Screening(sigs=sigs, base_sig=base_sig, screen=screen, order=order)
+
+
+class _Validation:
+    """Steps 5 and 6: the fitted candidates (``fitted``: {index: (values, calibration gap,
+    evaluations)}) and every candidate rated on the validation tests (``results``,
+    ``val_units``)."""
+
+    def __init__(self, s: _Setup, b: _BaselineRun, sc: _Screening, campaign, seed: int, fit_on: str,
+                 rate_screened: bool, sims: SimulationCount):
+        self.s, self.b, self.sc = s, b, sc
+        self.campaign, self.seed, self.fit_on = campaign, seed, fit_on
+        self.rate_screened, self.sims = rate_screened, sims
+        self.fitted: dict[int, tuple[dict, object, int]] = {}
+        self.results: dict[int, CandidateResult] = {}
+        self.val_units: dict[int, np.ndarray] = {}
+
+    def fit(self, ci: int) -> None:
+        """Fit candidate ``ci`` on the calibration tests from its screening point."""
+        s = self.s
+        self.fitted[ci] = _fit(s.work, s.cands[ci], self.sc.screen[ci][0], self.campaign, self.seed, self.fit_on)
+        self.sims.add(self.fitted[ci][2] * len(s.calibration))
+
+    def score(self, cis) -> None:
+        """Rate candidates ``cis`` on the validation tests at their point (fitted, or screened:
+        then also on the calibration tests unless ``rate_screened`` is off)."""
+        s, screen, fitted = self.s, self.sc.screen, self.fitted
+        jobs = []
+        for ci in cis:
+            vals = fitted[ci][0] if ci in fitted else screen[ci][0]
+            jobs.append(("val", vals))
+            if ci not in fitted and self.rate_screened:
+                jobs.append(("cal", vals))
+        out = iter(self.campaign.map(_job, jobs, context=s.work, desc="validate"))
+        self.sims.add(sum(len(s.validation) if j[0] == "val" else len(s.calibration) for j in jobs))
+        for ci in cis:
+            v = next(out)
+            if ci in fitted:
+                vals, cal_gap, n_eval = fitted[ci]
+            else:
+                vals, n_eval = screen[ci][0], 0
+                cal_gap = next(out).gap if self.rate_screened else math.nan
+            if math.isinf(cal_gap):
+                cal_gap = 1.0
+            self.results[ci], self.val_units[ci] = _candidate_result(
+                s.cands[ci], vals, cal_gap, v, self.b.baseline.gap_validation, self.b.before_units, s.codes,
+                ci in fitted, screen[ci][1], n_eval, self.seed)
+
+    def run(self, validate_top: int, refine_top: int) -> None:
+        self.score(self.sc.order[:max(validate_top, refine_top)])
+        # the verdict must rest on a fitted candidate: fit whatever outranks the fitted ones
+        while True:
+            top = max(self.results, key=lambda ci: self.results[ci].shrink)
+            if top in self.fitted:
+                break
+            self.fit(top)
+            self.score([top])
+        for ci in range(len(self.s.cands)):
+            if ci not in self.results:
+                self.results[ci] = _screened_only(self.s.cands[ci], self.sc.screen[ci])
+
+
+def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked, repeat_floor, campaign,
+              seed, fit_on, max_steps, sims: SimulationCount) -> _Search:
+    """Step 7: accept step 1 when it beats the noise floor, then add candidates refitted
+    jointly with those before it while each step does."""
+    results = v.results
+    chosen = _choose(ranked, results, repeat_floor)
+    floor = _floor([results[chosen]], repeat_floor)
+    steps: list[_Accepted] = []
+    stop_reason = ""
+    candidate = _Accepted(ci=chosen, values=results[chosen].raw_values, gap=results[chosen].gap_validation,
+                          units=v.val_units[chosen], improvement=dict(results[chosen].improvement))
+    prev_gap, prev_units = b.baseline.gap_validation, b.before_units
+    for k in range(max_steps):
+        if k > 0:
+            candidate, n_sims = _next_step(s.work, campaign, s.cands, sc.sigs, steps, sc.base_sig, s.codes,
+                                           prev_units, seed, fit_on)
+            sims.add(n_sims)
+            if candidate is None:
+                stop_reason = "no candidate left to add"
+                break
+        improvement = prev_gap - candidate.gap
+        p = candidate.improvement.get("p_improve", 0.0)
+        step_floor = _floor_of(candidate.improvement, repeat_floor)
+        if not (improvement > step_floor and p >= P_IMPROVE):
+            why = (f"improvement {improvement:.4f} <= noise floor {step_floor:.4f}" if improvement <= step_floor
+                   else f"improves in only {p * 100:.0f} % of bootstrap resamples (< {P_IMPROVE * 100:.0f} %)")
+            stop_reason = (f"{'no candidate beats the noise floor' if k == 0 else f'step {k + 1} stops'}: "
+                           f"best {s.cands[candidate.ci].name} — {why}")
+            break
+        candidate.floor = step_floor
+        steps.append(candidate)
+        prev_gap, prev_units = candidate.gap, candidate.units
+        if k + 1 < max_steps:
+            twins = [s.cal.replay_one(candidate.values, i) for i in range(len(s.calibration))]
+            sims.add(len(s.calibration))
+            candidate.sig = [_decimated(t, s.work, i) for i, t in enumerate(twins)]
+    else:
+        stop_reason = f"--max-steps {max_steps} reached"
+    return _Search(chosen=chosen, floor=floor, steps=steps, stop_reason=stop_reason)
+
+
+def _conclude(s: _Setup, b: _BaselineRun, v: _Validation, search: _Search, nuisance_gap, campaign,
+              sims: SimulationCount) -> Verdict:
+    """Step 8: the bound flags of the accepted steps, the residual gap, the verdict."""
+    steps, chosen = search.steps, search.chosen
+    final_values = steps[-1].values if steps else None
+    flags, n_sims = _bound_flags(s.work, campaign, s.cands, steps, final_values)
+    sims.add(n_sims)
+    residual, n_sims = _residual(s.val, s.codes, final_values, b.baseline)
+    sims.add(n_sims)
+    return _verdict(s.cands, steps, flags, b.baseline.gap_validation, search.floor, b.before_units, s.codes,
+                    nuisance_gap, search.stop_reason, v.results[chosen].name,
+                    v.results[chosen].channels_validation, residual)
+
+
+def _overlays(s: _Setup, b: _BaselineRun, v: _Validation, search: _Search, sims: SimulationCount) -> dict:
+    """{validation test: (test, baseline twin, twin after the search)} for the report."""
+    steps = search.steps
+    after_vals = steps[-1].values if steps else v.results[search.chosen].raw_values
+    overlays = {r.name: (r, b.val_twins[i], s.val.replay_one(after_vals, i)) for i, r in enumerate(s.validation)}
+    sims.add(len(s.validation))
+    return overlays
 
 
 def diagnose(calibration, validation, candidates="all", metric: str = "iso18571", *,
@@ -291,196 +540,58 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
     docs/DIAGNOSIS.md), "rating" on the rating objective itself; validation is always the rating.
     """
     from ..calibration.campaign import Campaign
-    from ..calibration.objective import ReplayObjective
 
     t_start = time.perf_counter()
     timing: dict[str, float] = {}
     calibration, validation = list(calibration), list(validation)
-    check_metric(metric)
-    if fit_on not in FIT_OBJECTIVES:
-        raise UnknownNameError(f"unknown fit objective {fit_on!r} (known: {', '.join(FIT_OBJECTIVES)})")
-    if not isinstance(refine_top, int) or refine_top < 1:
-        raise ConfigError(f"refine_top = {refine_top!r}: fit at least one candidate")
-    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
-        raise ConfigError(f"max_steps = {max_steps!r}: the search needs at least one step (--max-steps N, N >= 1)")
-    _inputs.check_records(calibration + validation)
-    _inputs.check_split(calibration, validation)
-    for r in calibration + validation:
-        _inputs.input_keys(r)
-    cmap = load_channel_map()
-    codes = _inputs.common_channels(calibration + validation, cmap)
-    if channels:
-        codes = _choose_channels(codes, channels)
-    cands = resolve_candidates(candidates, exclude)
-    specs_all = {p.name: p for c in cands for p in c.space}
-    from ..calibration.space import ParameterSpace
-
-    kinds_space = ParameterSpace(list(specs_all.values()))
-    cal = ReplayObjective(calibration, space=kinds_space, metric=metric, channels=codes, channel_map=cmap)
-    val = ReplayObjective(validation, space=kinds_space, metric=metric, channels=codes, channel_map=cmap)
-    cfc = {c: (cmap.get(c).cfc if c in cmap else ChannelCode.parse(c).cfc) for c in codes}
-    ref_cal = [{c: _filtered(r.find(c).values, r.dt, cfc[c]) for c in codes} for r in calibration]
-    work = _Work(cal, val, codes, cfc, ref_cal)
-
+    _check_options(metric, fit_on, refine_top, max_steps)
+    s = _setup(calibration, validation, candidates, metric, channels, exclude)
     own_campaign = campaign is None
     campaign = campaign or Campaign(workers=workers, desc="diagnose")
-    sims = 0
+    sims = SimulationCount()
+
+    def timed(name, t0):
+        timing[name] = time.perf_counter() - t0
+        stage.update(1)
+
     try:
         stage = progress(total=5, desc="diagnose", unit="stage")
-        # -- baseline and where
         t0 = time.perf_counter()
-        base_cal_twins = [cal.replay_one({}, i) for i in range(len(calibration))]
-        base_val_twins = [val.replay_one({}, i) for i in range(len(validation))]
-        sims += len(calibration) + len(validation)
-        base_cal_ratings = [cal.rate_one({}, i, t) for i, t in enumerate(base_cal_twins)]
-        base_val_ratings = [val.rate_one({}, i, t) for i, t in enumerate(base_val_twins)]
-        baseline = _baseline(codes, calibration, validation, base_cal_ratings, base_val_ratings)
-        before_units = _units(base_val_ratings, codes)
-        timing["baseline"] = time.perf_counter() - t0
-        stage.update(1)
-
-        # -- noise floor
+        b = _run_baseline(s, sims)
+        timed("baseline", t0)
         t0 = time.perf_counter()
         repeat_floor, method, nuisance_gap = _noise_floor(
-            work, campaign, calibration + validation, validation, base_cal_ratings + base_val_ratings,
-            replicas, seed)
+            s.work, campaign, calibration + validation, validation, b.cal_ratings + b.val_ratings, replicas, seed)
         if nuisance_gap is not None:
-            sims += 2 * replicas * len(validation)
-        timing["noise_floor"] = time.perf_counter() - t0
-        stage.update(1)
-
-        # -- screening: every candidate's signature on the calibration tests
+            sims.add(2 * replicas * len(validation))
+        timed("noise_floor", t0)
         t0 = time.perf_counter()
-        points, owners = [], []
-        for ci, c in enumerate(cands):
-            for p in _screen_points(c, screen_levels):
-                points.append(p)
-                owners.append(ci)
-        outs = campaign.map(_job, [("sig", p) for p in points], context=work, desc="screen")
-        sims += len(points) * len(calibration)
-        sigs: dict[int, list] = {}
-        for ci, p, (cost, sig) in zip(owners, points, outs):
-            sigs.setdefault(ci, []).append((p, float(cost), sig))
-        base_sig = [_decimated(t, work, i) for i, t in enumerate(base_cal_twins)]
-        timing["screen"] = time.perf_counter() - t0
-        stage.update(1)
-
-        # -- step 1: fit the best-screened candidates on the calibration tests, validate
+        sc = _screening(s, b, campaign, screen_levels, sims)
+        timed("screen", t0)
         t0 = time.perf_counter()
-        resid0 = [r - b for r, b in zip(work.ref_dec, base_sig)]
-        screen = {ci: _superposed_best(cands[ci], sigs[ci], resid0, base_sig, work) for ci in sigs}
-        order = sorted(range(len(cands)), key=lambda ci: screen[ci][1])
-        fitted: dict[int, tuple[dict, object, int]] = {}
-        for ci in order[:refine_top]:
-            fitted[ci] = _fit(work, cands[ci], screen[ci][0], campaign, seed, fit_on)
-            sims += fitted[ci][2] * len(calibration)
-        timing["fit"] = time.perf_counter() - t0
-        stage.update(1)
-
+        v = _Validation(s, b, sc, campaign, seed, fit_on, rate_screened, sims)
+        for ci in sc.order[:refine_top]:
+            v.fit(ci)
+        timed("fit", t0)
         t0 = time.perf_counter()
-        results: dict[int, CandidateResult] = {}
-        val_units: dict[int, np.ndarray] = {}
-
-        def score(cis):
-            nonlocal sims
-            jobs = []
-            for ci in cis:
-                vals = fitted[ci][0] if ci in fitted else screen[ci][0]
-                jobs.append(("val", vals))
-                if ci not in fitted and rate_screened:
-                    jobs.append(("cal", vals))
-            out = iter(campaign.map(_job, jobs, context=work, desc="validate"))
-            sims += sum(len(validation) if j[0] == "val" else len(calibration) for j in jobs)
-            for ci in cis:
-                v = next(out)
-                if ci in fitted:
-                    vals, cal_gap, n_eval = fitted[ci]
-                else:
-                    vals, n_eval = screen[ci][0], 0
-                    cal_gap = next(out).gap if rate_screened else math.nan
-                if math.isinf(cal_gap):
-                    cal_gap = 1.0
-                results[ci], val_units[ci] = _candidate_result(
-                    cands[ci], vals, cal_gap, v, baseline.gap_validation, before_units, codes, ci in fitted,
-                    screen[ci][1], n_eval, seed)
-
-        score(order[:max(validate_top, refine_top)])
-        # the verdict must rest on a fitted candidate: fit whatever outranks the fitted ones
-        while True:
-            top = max(results, key=lambda ci: results[ci].shrink)
-            if top in fitted:
-                break
-            fitted[top] = _fit(work, cands[top], screen[top][0], campaign, seed, fit_on)
-            sims += fitted[top][2] * len(calibration)
-            score([top])
-        for ci in range(len(cands)):
-            if ci not in results:
-                results[ci] = _screened_only(cands[ci], screen[ci])
-        timing["validate"] = time.perf_counter() - t0
-        stage.update(1)
-
-        # -- the stepwise search: accept step 1, then add candidates refitted jointly
+        v.run(validate_top, refine_top)
+        timed("validate", t0)
         t0 = time.perf_counter()
-        ranked = _rank(results)
-        chosen = _choose(ranked, results, repeat_floor)
-        floor = _floor([results[chosen]], repeat_floor)
-        steps: list[_Accepted] = []
-        stop_reason = ""
-        candidate = _Accepted(ci=chosen, values=results[chosen].raw_values, gap=results[chosen].gap_validation,
-                              units=val_units[chosen], improvement=dict(results[chosen].improvement))
-        prev_gap, prev_units = baseline.gap_validation, before_units
-        for k in range(max_steps):
-            if k > 0:
-                candidate, n_sims = _next_step(work, campaign, cands, sigs, steps, base_sig, codes,
-                                               prev_units, seed, fit_on)
-                sims += n_sims
-                if candidate is None:
-                    stop_reason = "no candidate left to add"
-                    break
-            improvement = prev_gap - candidate.gap
-            p = candidate.improvement.get("p_improve", 0.0)
-            step_floor = _floor_of(candidate.improvement, repeat_floor)
-            if not (improvement > step_floor and p >= P_IMPROVE):
-                why = (f"improvement {improvement:.4f} <= noise floor {step_floor:.4f}" if improvement <= step_floor
-                       else f"improves in only {p * 100:.0f} % of bootstrap resamples (< {P_IMPROVE * 100:.0f} %)")
-                stop_reason = (f"{'no candidate beats the noise floor' if k == 0 else f'step {k + 1} stops'}: "
-                               f"best {cands[candidate.ci].name} — {why}")
-                break
-            candidate.floor = step_floor
-            steps.append(candidate)
-            prev_gap, prev_units = candidate.gap, candidate.units
-            if k + 1 < max_steps:
-                twins = [cal.replay_one(candidate.values, i) for i in range(len(calibration))]
-                sims += len(calibration)
-                candidate.sig = [_decimated(t, work, i) for i, t in enumerate(twins)]
-        else:
-            stop_reason = f"--max-steps {max_steps} reached"
+        ranked = _rank(v.results)
+        search = _stepwise(s, b, sc, v, ranked, repeat_floor, campaign, seed, fit_on, max_steps, sims)
         timing["steps"] = time.perf_counter() - t0
-
-        final_values = steps[-1].values if steps else None
-        flags, n_sims = _bound_flags(work, campaign, cands, steps, final_values)
-        sims += n_sims
-        residual, n_sims = _residual(val, codes, final_values, baseline)
-        sims += n_sims
-        verdict = _verdict(cands, steps, flags, baseline.gap_validation, floor, before_units, codes,
-                           nuisance_gap, stop_reason, results[chosen].name,
-                           results[chosen].channels_validation, residual)
+        verdict = _conclude(s, b, v, search, nuisance_gap, campaign, sims)
         stage.update(1)
         stage.close()
-        overlays = {}
-        if keep_overlays:
-            after_vals = final_values if final_values is not None else results[chosen].raw_values
-            for i, r in enumerate(validation):
-                overlays[r.name] = (r, base_val_twins[i], val.replay_one(after_vals, i))
-            sims += len(validation)
+        overlays = _overlays(s, b, v, search, sims) if keep_overlays else {}
     finally:
         if own_campaign:
             campaign.close()
     timing["total"] = time.perf_counter() - t_start
     return Diagnosis(metric=metric, calibration_tests=[r.name for r in calibration],
-                     validation_tests=[r.name for r in validation], noise_floor=floor, noise_method=method,
-                     baseline=baseline, candidates=[results[ci] for ci in ranked], verdict=verdict,
-                     channels=codes, timing_s=timing, simulations=sims, overlays=overlays,
+                     validation_tests=[r.name for r in validation], noise_floor=search.floor, noise_method=method,
+                     baseline=b.baseline, candidates=[v.results[ci] for ci in ranked], verdict=verdict,
+                     channels=s.codes, timing_s=timing, simulations=sims.total, overlays=overlays,
                      nuisance_gap=nuisance_gap,
                      synthetic=any(bool(r.metadata.get("synthetic")) for r in calibration + validation))
 

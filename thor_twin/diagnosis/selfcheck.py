@@ -434,22 +434,10 @@ def _abbrev(name: str) -> str:
     return name
 
 
-def self_check(effects=None, seeds: int = 3, null_cases: int = 5, candidates="all",
-               metric: str = "iso18571", cal_pulses=CALIBRATION_PULSES, val_pulses=VALIDATION_PULSES,
-               workers: int | None = None, on_case=None, min_signature_gap: float = MIN_SIGNATURE_GAP,
-               classes=None, class_cases: int = 5, seed_base: int = 0, a_cases: int | None = None,
-               **diagnose_kwargs) -> SelfCheck:
-    """Run the self-check. ``classes`` (default a and e): a = every effect (default: the whole
-    catalog) × ``seeds`` seeds; b, d = ``class_cases`` cases each (seeds 1..N); c = the
-    LOO_EFFECTS (or ``effects``) in turn, ``class_cases`` cases; e = ``null_cases`` cases
-    without an effect. ``on_case(case)`` is called after each case. ``min_signature_gap``:
-    draws less visible than this are redrawn (0: keep every draw). ``seed_base``: case seeds are
-    ``seed_base + 1 ...`` (a final run draws its cases from seeds that development never saw).
-    ``a_cases``: class a on that many effects drawn from ``seed_base`` (one seed each) instead of
-    every effect × ``seeds``, and the plan goes round by round, one case of every class a round."""
-    from ..calibration.campaign import Campaign
+def _case_names(effects, seeds, null_cases, class_cases, classes, min_signature_gap, a_cases, seed_base):
+    """(classes, effect names of class a, effects of class c, seeds per effect) after checking
+    the self-check's options."""
     from .candidates import make_candidate
-    from .core import diagnose
 
     classes = ("a", "e") if classes in (None, [], ()) else tuple(classes)
     bad = [k for k in classes if k not in CLASSES]
@@ -474,25 +462,98 @@ def self_check(effects=None, seeds: int = 3, null_cases: int = 5, candidates="al
         rng = np.random.default_rng([int(seed_base), 1])
         names = [names[i] for i in sorted(rng.choice(len(names), size=a_cases, replace=False))]
         seeds = min(seeds, 1) if a_cases else 0
-    # round by round (every effect at seed 1, a null case, every effect at seed 2, ...), so that a
-    # partial run already covers the whole catalog; then the other classes, case by case in turn
+    return classes, names, loo, seeds
+
+
+def _case_plan(classes, names, loo, seeds, null_cases, class_cases, a_cases) -> list[tuple]:
+    """[(class, effect or None, seed)] in the order they run: round by round (every effect at
+    seed 1, a null case, every effect at seed 2, ...), so that a partial run already covers the
+    whole catalog; then the other classes, case by case in turn. With ``a_cases``: one case of
+    every class per round (a partial run covers every class)."""
     plan = []
     if a_cases is not None:
-        # one case of every class per round (a partial run covers every class)
         for r in range(1, max(a_cases, class_cases, null_cases) + 1):
             plan += [("a", names[r - 1], r)] if "a" in classes and r <= a_cases else []
             plan += [(k, loo[(r - 1) % len(loo)] if k == "c" else None, r) for k in ("b", "c", "d")
                      if k in classes and r <= class_cases and (k != "c" or loo)]
             plan += [("e", None, r)] if "e" in classes and r <= null_cases else []
+        return plan
+    if "a" in classes or "e" in classes:
+        for r in range(1, max(seeds if "a" in classes else 0, null_cases if "e" in classes else 0) + 1):
+            plan += [("a", n, r) for n in names] if "a" in classes and r <= seeds else []
+            plan += [("e", None, r)] if "e" in classes and r <= null_cases else []
+    for r in range(1, class_cases + 1):
+        plan += [("b", None, r)] if "b" in classes else []
+        plan += [("c", loo[(r - 1) % len(loo)], r)] if "c" in classes and loo else []
+        plan += [("d", None, r)] if "d" in classes else []
+    return plan
+
+
+@dataclass(kw_only=True)
+class _Lab:
+    """The synthetic lab data of one case and what was withheld in it."""
+
+    cal: list
+    val: list
+    truth: str            # effect name(s), model:<part>.<parameter>, or NULL
+    params: dict          # the drawn parameters
+    draws: int
+    signature_gap: float
+    parts: list           # the parts the withheld cause acts on
+    exclude: list | None  # candidates withheld from the diagnosis too (class c), else None
+
+
+def _make_lab(klass: str, effect, seed: int, cal_pulses, val_pulses, metric, min_signature_gap) -> _Lab:
+    if klass == "b":
+        cal, val, truth, params, draws, sig = make_pair_case(seed, cal_pulses, val_pulses, metric, min_signature_gap)
+        parts = sorted({p for n in truth.split("+") for p in EFFECT_PARTS.get(n, ())})
+    elif klass == "d":
+        cal, val, truth, params, draws, sig = make_perturbation_case(seed, cal_pulses, val_pulses, metric,
+                                                                     min_signature_gap)
+        parts = [truth.split(":", 1)[1].split(".", 1)[0]]
     else:
-        if "a" in classes or "e" in classes:
-            for r in range(1, max(seeds if "a" in classes else 0, null_cases if "e" in classes else 0) + 1):
-                plan += [("a", n, r) for n in names] if "a" in classes and r <= seeds else []
-                plan += [("e", None, r)] if "e" in classes and r <= null_cases else []
-        for r in range(1, class_cases + 1):
-            plan += [("b", None, r)] if "b" in classes else []
-            plan += [("c", loo[(r - 1) % len(loo)], r)] if "c" in classes and loo else []
-            plan += [("d", None, r)] if "d" in classes else []
+        cal, val, params, draws, sig = make_case(effect, seed, cal_pulses, val_pulses, metric, min_signature_gap)
+        truth = effect or NULL
+        parts = list(EFFECT_PARTS.get(effect, ())) if effect else []
+    return _Lab(cal=cal, val=val, truth=truth, params=params, draws=draws, signature_gap=sig, parts=parts,
+                exclude=[effect] if klass == "c" else None)  # leave-one-out: the effect is no candidate either
+
+
+def _case_result(klass: str, seed: int, lab: _Lab, d, oracle, seconds: float) -> CaseResult:
+    """The self-check's record of one case's diagnosis ``d``."""
+    ranks = [i + 1 for i, c in enumerate(d.candidates) if c.name == lab.truth]
+    v = d.verdict
+    steps = [(st.name, st.candidate_kind if st.explained else st.kind, tuple(st.parts)) for st in v.steps]
+    return CaseResult(truth=lab.truth, seed=seed, params=lab.params, predicted=v.name or UNEXPLAINED,
+                      best=v.best, gap_before=v.gap_before, gap_after=v.gap_after, shrink=v.shrink,
+                      best_shrink=d.candidates[0].shrink if d.candidates else 0.0,
+                      noise_floor=d.noise_floor, seconds=seconds,
+                      rank_of_truth=ranks[0] if ranks else None, oracle_gap_after=oracle,
+                      nuisance_gap=d.nuisance_gap, draws=lab.draws,
+                      signature_gap=lab.signature_gap if lab.truth != NULL else None, klass=klass,
+                      explained=bool(v.explained), kind=v.kind, steps=steps,
+                      truth_parts=lab.parts, explained_fraction=v.explained_fraction)
+
+
+def self_check(effects=None, seeds: int = 3, null_cases: int = 5, candidates="all",
+               metric: str = "iso18571", cal_pulses=CALIBRATION_PULSES, val_pulses=VALIDATION_PULSES,
+               workers: int | None = None, on_case=None, min_signature_gap: float = MIN_SIGNATURE_GAP,
+               classes=None, class_cases: int = 5, seed_base: int = 0, a_cases: int | None = None,
+               **diagnose_kwargs) -> SelfCheck:
+    """Run the self-check. ``classes`` (default a and e): a = every effect (default: the whole
+    catalog) × ``seeds`` seeds; b, d = ``class_cases`` cases each (seeds 1..N); c = the
+    LOO_EFFECTS (or ``effects``) in turn, ``class_cases`` cases; e = ``null_cases`` cases
+    without an effect. ``on_case(case)`` is called after each case. ``min_signature_gap``:
+    draws less visible than this are redrawn (0: keep every draw). ``seed_base``: case seeds are
+    ``seed_base + 1 ...`` (a final run draws its cases from seeds that development never saw).
+    ``a_cases``: class a on that many effects drawn from ``seed_base`` (one seed each) instead of
+    every effect × ``seeds``, and the plan goes round by round, one case of every class a round."""
+    from ..calibration.campaign import Campaign
+    from .core import diagnose
+
+    classes, names, loo, seeds = _case_names(effects, seeds, null_cases, class_cases, classes, min_signature_gap,
+                                             a_cases, seed_base)
+    plan = _case_plan(classes, names, loo, seeds, null_cases, class_cases, a_cases)
     if not plan:
         raise ConfigError("self-check with no cases: give effects and seeds >= 1, null cases or class cases")
     out = SelfCheck(calibration_pulses=tuple(cal_pulses), validation_pulses=tuple(val_pulses), metric=metric,
@@ -502,37 +563,13 @@ def self_check(effects=None, seeds: int = 3, null_cases: int = 5, candidates="al
             seed = int(seed_base) + seed
             t0 = time.perf_counter()
             kwargs = {"rate_screened": False, **diagnose_kwargs}
-            if klass == "b":
-                cal, val, truth, params, draws, sig = make_pair_case(seed, cal_pulses, val_pulses, metric,
-                                                                     min_signature_gap)
-                parts = sorted({p for n in truth.split("+") for p in EFFECT_PARTS.get(n, ())})
-            elif klass == "d":
-                cal, val, truth, params, draws, sig = make_perturbation_case(seed, cal_pulses, val_pulses, metric,
-                                                                             min_signature_gap)
-                parts = [truth.split(":", 1)[1].split(".", 1)[0]]
-            else:
-                cal, val, params, draws, sig = make_case(effect, seed, cal_pulses, val_pulses, metric,
-                                                         min_signature_gap)
-                truth = effect or NULL
-                parts = list(EFFECT_PARTS.get(effect, ())) if effect else []
-                if klass == "c":  # leave-one-out: the effect is no candidate either
-                    kwargs["exclude"] = list(kwargs.get("exclude") or []) + [effect]
-            d = diagnose(cal, val, candidates=candidates, metric=metric, campaign=campaign, seed=seed,
+            lab = _make_lab(klass, effect, seed, cal_pulses, val_pulses, metric, min_signature_gap)
+            if lab.exclude:
+                kwargs["exclude"] = list(kwargs.get("exclude") or []) + lab.exclude
+            d = diagnose(lab.cal, lab.val, candidates=candidates, metric=metric, campaign=campaign, seed=seed,
                          keep_overlays=False, **kwargs)
-            ranks = [i + 1 for i, c in enumerate(d.candidates) if c.name == truth]
-            oracle = _oracle_gap(effect, params, val, d) if klass == "a" and effect else None
-            v = d.verdict
-            case = CaseResult(truth=truth, seed=seed, params=params, predicted=v.name or UNEXPLAINED,
-                              best=v.best, gap_before=v.gap_before, gap_after=v.gap_after, shrink=v.shrink,
-                              best_shrink=d.candidates[0].shrink if d.candidates else 0.0,
-                              noise_floor=d.noise_floor, seconds=time.perf_counter() - t0,
-                              rank_of_truth=ranks[0] if ranks else None, oracle_gap_after=oracle,
-                              nuisance_gap=d.nuisance_gap, draws=draws,
-                              signature_gap=sig if truth != NULL else None, klass=klass,
-                              explained=bool(v.explained), kind=v.kind,
-                              steps=[(st.name, st.candidate_kind if st.explained else st.kind, tuple(st.parts))
-                               for st in v.steps],
-                              truth_parts=parts, explained_fraction=v.explained_fraction)
+            oracle = _oracle_gap(effect, lab.params, lab.val, d) if klass == "a" and effect else None
+            case = _case_result(klass, seed, lab, d, oracle, time.perf_counter() - t0)
             out.cases.append(case)
             if on_case is not None:
                 on_case(case)
