@@ -31,6 +31,7 @@ from rclpy.task import Future
 from std_msgs.msg import String
 
 from thor_twin import pipeline
+from thor_twin.io import bag as bagio
 from thor_twin.errors import ConfigError, ThorTwinError, TransportError
 from thor_twin.paths import config_file
 
@@ -627,10 +628,7 @@ class StreamBuffers:
         return min((c.count for c in self.checks.values()), default=0)
 
     def rows(self, topic: str):
-        import numpy as np
-
-        msgs = self.raw.get(topic, [])
-        return np.frombuffer(b"".join(msgs), dtype=np.uint8).reshape(len(msgs), -1)
+        return bagio.cdr_rows(self.raw.get(topic, []))
 
 
 def stream_topics(include_input: bool = True) -> dict[str, str]:

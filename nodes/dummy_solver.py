@@ -14,13 +14,13 @@ import json
 import sys
 from typing import TYPE_CHECKING
 
-import numpy as np
 from std_msgs.msg import Float64MultiArray, MultiArrayDimension
 from visualization_msgs.msg import MarkerArray
 
 from thor_twin import pipeline
 from thor_twin.channels import load_channel_map
 from thor_twin.errors import ConfigError, TransportError
+from thor_twin.io.bag import cdr_rows
 
 from ._common import LabNode, Param, message_class, run
 from ._markers import segment_markers
@@ -110,7 +110,7 @@ class DummySolver(LabNode):
             self.advance()
 
     def advance(self):
-        rows = np.frombuffer(b"".join(self.pending), dtype=np.uint8).reshape(len(self.pending), -1)
+        rows = cdr_rows(self.pending)
         self.pending = []
         cols = self.codec.decode(rows)
         first = self.done_samples

@@ -267,6 +267,11 @@ class Layout:
         return m
 
 
+def cdr_rows(messages) -> np.ndarray:
+    """(n, L) uint8 rows of n CDR messages of one length L (what ``Layout.decode`` reads)."""
+    return np.frombuffer(b"".join(messages), dtype=np.uint8).reshape(len(messages), -1)
+
+
 def _find_once(data: bytes, needle: bytes) -> int | None:
     i = data.find(needle)
     if i < 0 or data.find(needle, i + 1) >= 0:
@@ -439,8 +444,7 @@ def _serialized_samples(plan: TopicPlan, record: TestRecord, stamps: np.ndarray)
         return bytes(ts.serialize_cdr(m, m.__msgtype__))
 
     if layout is None:  # no fixed layout: serialise each sample (slow, never met with the map)
-        rows = [full(i) for i in range(n)]
-        return np.frombuffer(b"".join(rows), dtype=np.uint8).reshape(n, -1), msg
+        return cdr_rows([full(i) for i in range(n)]), msg
     buf = layout.encode(stamps, values)
     for i in {0, n - 1}:  # the filled bytes must be what typestore (and rclpy) would write
         if buf[i].tobytes() != full(i):
@@ -640,7 +644,7 @@ def _decode_topic(bt: BagTopic, refs: list[FieldRef], path: Path) -> tuple[np.nd
     layout = message_layout(first, refs, joint_index)
     lengths = {len(r) for r in bt.raw}
     if layout is not None and len(lengths) == 1 and min(lengths) >= len(layout.template):
-        buf = np.frombuffer(b"".join(bt.raw), dtype=np.uint8).reshape(n, -1)
+        buf = cdr_rows(bt.raw)
         mask = np.ones(buf.shape[1], dtype=bool)  # trailing bytes (Fast CDR) are checked too
         mask[:len(layout.template)] = layout.mask()
         varying = np.flatnonzero(mask & np.any(buf != buf[0], axis=0))
