@@ -30,6 +30,11 @@ def test_column_constants_are_the_positions_of_their_names():
                 assert getattr(L, f"{prefix}_{name.upper()}") == i, (fam, name)
         # int and float column names of a family do not share a constant
         assert not {f"{prefix}_{n.upper()}" for n in int_cols} & {f"{prefix}_{n.upper()}" for n in flt_cols}
+        # state columns: within the family's state width, each name at its position
+        s_prefix, s_cols = L.STATE_COLUMNS[fam]
+        assert len(s_cols) <= L.FAMILY_COLUMNS[fam][2], fam
+        for i, name in enumerate(s_cols):
+            assert getattr(L, f"{s_prefix}_{name.upper()}") == i, (fam, name)
 
 
 def test_codes_keep_their_values():

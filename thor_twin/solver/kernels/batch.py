@@ -10,7 +10,7 @@ Arrays carry the variant as their leading axis (structure of arrays across varia
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "85c5f63e583db037"
+SOURCES_STAMP = "2f1f9e1756ab6767"
 
 from numba import njit, prange
 

@@ -11,7 +11,7 @@ element is conservative up to its damping and hysteresis.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "85c5f63e583db037"
+SOURCES_STAMP = "2f1f9e1756ab6767"
 
 import math
 
@@ -22,7 +22,9 @@ from .rigid import apply_force, point_offset, store_load
 from .layout import (BEAM_BETA0, BEAM_BODY_A, BEAM_BODY_B, BEAM_C_AXIAL, BEAM_C_BEND,
                      BEAM_C_SHEAR, BEAM_K_BEND, BEAM_K_COMPRESSION, BEAM_K_SHEAR, BEAM_K_TENSION,
                      BEAM_LAX, BEAM_LAZ, BEAM_LBX, BEAM_LBZ, BEAM_LENGTH0, BEAM_LOAD,
-                     BEAM_LOAD_SCALE, BEAM_PHIA0, BEAM_PHIB0, BEAM_STIFFNESS_SCALE, BEAM_UNLOAD,
+                     BEAM_LOAD_SCALE, BEAM_PHIA0, BEAM_PHIB0, BEAM_STIFFNESS_SCALE, BEAM_S_D,
+                     BEAM_S_KAPPA, BEAM_S_KAPPA_MAX, BEAM_S_MB_DIS, BEAM_S_MB_EL, BEAM_S_MP_DIS,
+                     BEAM_S_MP_EL, BEAM_S_N_DIS, BEAM_S_N_EL, BEAM_S_PSI, BEAM_UNLOAD,
                      BEAM_UNLOAD_SCALE, ENERGY_DAMPING, ENERGY_INTERNAL)
 
 
@@ -54,22 +56,22 @@ def beam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energy
         if ints[e, BEAM_LOAD] >= 0:
             mb_el = sc * hysteretic(cx, cy, cs, ints[e, BEAM_LOAD], ints[e, BEAM_UNLOAD],
                                     flts[e, BEAM_LOAD_SCALE], flts[e, BEAM_UNLOAD_SCALE],
-                                    kappa, st[e], 0)
+                                    kappa, st[e], BEAM_S_KAPPA_MAX)
         else:
             mb_el = sc * flts[e, BEAM_K_BEND] * kappa
         mp_el = sc * flts[e, BEAM_K_SHEAR] * psi
         if first:
-            st[e, 2] = d
-            st[e, 3] = kappa
-            st[e, 4] = psi
-        n_d = flts[e, BEAM_C_AXIAL] * (d - st[e, 2]) / dt
-        mb_d = flts[e, BEAM_C_BEND] * (kappa - st[e, 3]) / dt
-        mp_d = flts[e, BEAM_C_SHEAR] * (psi - st[e, 4]) / dt
+            st[e, BEAM_S_D] = d
+            st[e, BEAM_S_KAPPA] = kappa
+            st[e, BEAM_S_PSI] = psi
+        n_d = flts[e, BEAM_C_AXIAL] * (d - st[e, BEAM_S_D]) / dt
+        mb_d = flts[e, BEAM_C_BEND] * (kappa - st[e, BEAM_S_KAPPA]) / dt
+        mp_d = flts[e, BEAM_C_SHEAR] * (psi - st[e, BEAM_S_PSI]) / dt
         # state: 0-1 bending envelope, 2-4 deformations (d, kappa, psi), 5-7 elastic, 8-10
         # viscous loads
-        wn, wnd = mode_work(st, e, 2, 5, 8, d, n_el, n_d)
-        wb, wbd = mode_work(st, e, 3, 6, 9, kappa, mb_el, mb_d)
-        wp, wpd = mode_work(st, e, 4, 7, 10, psi, mp_el, mp_d)
+        wn, wnd = mode_work(st, e, BEAM_S_D, BEAM_S_N_EL, BEAM_S_N_DIS, d, n_el, n_d)
+        wb, wbd = mode_work(st, e, BEAM_S_KAPPA, BEAM_S_MB_EL, BEAM_S_MB_DIS, kappa, mb_el, mb_d)
+        wp, wpd = mode_work(st, e, BEAM_S_PSI, BEAM_S_MP_EL, BEAM_S_MP_DIS, psi, mp_el, mp_d)
         if not first:
             energy[ENERGY_INTERNAL] += wn + wb + wp
             energy[ENERGY_DAMPING] += wnd + wbd + wpd

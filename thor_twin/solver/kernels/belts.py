@@ -13,7 +13,7 @@ summed turning angle of the path. Mode 1 (the static seating solve) pulls with t
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "85c5f63e583db037"
+SOURCES_STAMP = "2f1f9e1756ab6767"
 
 import math
 
@@ -23,7 +23,7 @@ from .curves import account_work, hysteretic
 from .rigid import apply_force, point_offset, store_load
 from .layout import (BELT_DAMPING, BELT_LENGTH0, BELT_LOAD, BELT_LOAD_SCALE, BELT_MODE,
                      BELT_MODE_PRETENSION, BELT_PRETENSION, BELT_STIFFNESS, BELT_UNLOAD,
-                     BELT_UNLOAD_SCALE, BELT_V_EPS, BELT_WRAP_FRICTION)
+                     BELT_UNLOAD_SCALE, BELT_V_EPS, BELT_WRAP_FRICTION, DISCRETE_D, DISCRETE_DMAX)
 
 
 @njit(cache=True, _nrt=False)
@@ -59,14 +59,14 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
                 if ints[e, BELT_LOAD] >= 0:
                     t_el = max(hysteretic(cx, cy, cs, ints[e, BELT_LOAD], ints[e, BELT_UNLOAD],
                                           flts[e, BELT_LOAD_SCALE],
-                                          flts[e, BELT_UNLOAD_SCALE], d, st[e], 0), 0.0)
+                                          flts[e, BELT_UNLOAD_SCALE], d, st[e], DISCRETE_DMAX), 0.0)
                 else:
                     t_el = flts[e, BELT_STIFFNESS] * d
             else:
                 t_el = 0.0
             if first:
-                st[e, 2] = d
-            rate = (d - st[e, 2]) / dt
+                st[e, DISCRETE_D] = d
+            rate = (d - st[e, DISCRETE_D]) / dt
             t_dis = 0.0
             if d > 0.0:
                 t_dis = flts[e, BELT_DAMPING] * rate

@@ -10,7 +10,7 @@ through deformation. Contact energy (penalty storage, damping and friction) goes
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "85c5f63e583db037"
+SOURCES_STAMP = "2f1f9e1756ab6767"
 
 import math
 
@@ -19,7 +19,9 @@ from numba import njit
 from .rigid import apply_force, point_offset, store_load, to_body
 from .layout import (CONTACT_BODY_A, CONTACT_BODY_S, CONTACT_DAMPING, CONTACT_K_TANGENTIAL,
                      CONTACT_LAX, CONTACT_LAZ, CONTACT_MU, CONTACT_NX, CONTACT_NZ, CONTACT_P0X,
-                     CONTACT_P0Z, CONTACT_RADIUS, CONTACT_STIFFNESS, ENERGY_CONTACT)
+                     CONTACT_P0Z, CONTACT_RADIUS, CONTACT_STIFFNESS, CONTACT_S_ANCHOR,
+                     CONTACT_S_FN_DIS, CONTACT_S_FN_EL, CONTACT_S_FT, CONTACT_S_IN_CONTACT,
+                     CONTACT_S_P, CONTACT_S_TAU, ENERGY_CONTACT)
 
 
 @njit(cache=True, inline="always")
@@ -75,11 +77,11 @@ def contact_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         # slip coordinate of the material point in contact (centre + rolling)
         tau = lx * nz - lz * nx + flts[e, CONTACT_RADIUS] * (q[a, 2] - q[s, 2])
         if first:
-            st[e, 0] = p
-            st[e, 5] = tau
-            st[e, 3] = tau
+            st[e, CONTACT_S_P] = p
+            st[e, CONTACT_S_TAU] = tau
+            st[e, CONTACT_S_ANCHOR] = tau
         pp = max(p, 0.0)
-        pp_prev = max(st[e, 0], 0.0)
+        pp_prev = max(st[e, CONTACT_S_P], 0.0)
         if p > 0.0:
             fn_el = flts[e, CONTACT_STIFFNESS] * p
             fn_d = flts[e, CONTACT_DAMPING] * (pp - pp_prev) / dt
@@ -89,19 +91,20 @@ def contact_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
             fn_el = 0.0
             fn_d = 0.0
         fn = fn_el + fn_d
-        if st[e, 6] == 0.0 or p <= 0.0:
-            st[e, 3] = tau  # (re)gain contact: friction starts unloaded
-        ft = elastic_slip(st[e], 3, tau, fn, flts[e, CONTACT_MU], flts[e, CONTACT_K_TANGENTIAL])
+        if st[e, CONTACT_S_IN_CONTACT] == 0.0 or p <= 0.0:
+            st[e, CONTACT_S_ANCHOR] = tau  # (re)gain contact: friction starts unloaded
+        ft = elastic_slip(st[e], CONTACT_S_ANCHOR, tau, fn, flts[e, CONTACT_MU],
+                          flts[e, CONTACT_K_TANGENTIAL])
         if not first:
-            energy[ENERGY_CONTACT] += (0.5 * (st[e, 1] + fn_el) * (pp - pp_prev)
-                          + 0.5 * (st[e, 2] + fn_d) * (pp - pp_prev)
-                          - 0.5 * (st[e, 4] + ft) * (tau - st[e, 5]))
-        st[e, 0] = p
-        st[e, 1] = fn_el
-        st[e, 2] = fn_d
-        st[e, 4] = ft
-        st[e, 5] = tau
-        st[e, 6] = 1.0 if p > 0.0 else 0.0
+            energy[ENERGY_CONTACT] += (0.5 * (st[e, CONTACT_S_FN_EL] + fn_el) * (pp - pp_prev)
+                                       + 0.5 * (st[e, CONTACT_S_FN_DIS] + fn_d) * (pp - pp_prev)
+                                       - 0.5 * (st[e, CONTACT_S_FT] + ft) * (tau - st[e, CONTACT_S_TAU]))
+        st[e, CONTACT_S_P] = p
+        st[e, CONTACT_S_FN_EL] = fn_el
+        st[e, CONTACT_S_FN_DIS] = fn_d
+        st[e, CONTACT_S_FT] = ft
+        st[e, CONTACT_S_TAU] = tau
+        st[e, CONTACT_S_IN_CONTACT] = 1.0 if p > 0.0 else 0.0
         if not (math.isfinite(fn) and math.isfinite(ft)) and bad < 0:
             bad = e
         if fn != 0.0 or ft != 0.0:

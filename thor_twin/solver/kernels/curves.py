@@ -7,8 +7,13 @@ plain arrays.
 """
 from __future__ import annotations
 
+# hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
+SOURCES_STAMP = "2f1f9e1756ab6767"
+
 import numpy as np
 from numba import njit
+
+from .layout import DISCRETE_D, DISCRETE_F_DIS, DISCRETE_F_EL, ENERGY_DAMPING, ENERGY_INTERNAL
 
 
 @njit(cache=True, inline="always", _nrt=False)
@@ -171,10 +176,10 @@ def mode_work(st, e, jd, jel, jdis, d, f_el, f_dis):
 
 @njit(cache=True, inline="always", _nrt=False)
 def account_work(st, e, d, f_el, f_dis, energy, count):
-    """Discrete elements with state row (…, d, f_el, f_dis) in columns 2-4: add the trapezoidal
-    work of the elastic and dissipative parts since the last step (when ``count``) to
-    energy[0] / energy[1], then store the new state."""
-    w_el, w_dis = mode_work(st, e, 2, 3, 4, d, f_el, f_dis)
+    """Discrete elements (state columns layout.DISCRETE_*: d, f_el, f_dis): add the trapezoidal
+    work of the elastic and dissipative parts since the last step (when ``count``) to the
+    internal / damping energy, then store the new state."""
+    w_el, w_dis = mode_work(st, e, DISCRETE_D, DISCRETE_F_EL, DISCRETE_F_DIS, d, f_el, f_dis)
     if count:
-        energy[0] += w_el
-        energy[1] += w_dis
+        energy[ENERGY_INTERNAL] += w_el
+        energy[ENERGY_DAMPING] += w_dis

@@ -17,7 +17,7 @@ friction -> energy[2].
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "85c5f63e583db037"
+SOURCES_STAMP = "2f1f9e1756ab6767"
 
 import math
 
@@ -31,8 +31,10 @@ from .layout import (ENERGY_CONTACT, ENERGY_DAMPING, ENERGY_INTERNAL, FOAM_AREA,
                      FOAM_BODY_S, FOAM_BOTTOM_STIFFNESS, FOAM_EPS_BOTTOM, FOAM_HU,
                      FOAM_HYST_FRACTION, FOAM_HYST_RATE_REF, FOAM_K_TANGENTIAL, FOAM_LAX,
                      FOAM_LAZ, FOAM_MU, FOAM_NX, FOAM_NZ, FOAM_P0X, FOAM_P0Z, FOAM_QS_SCALE,
-                     FOAM_RATE_SCALE, FOAM_RATE_TAU, FOAM_SHAPE, FOAM_SURFACE_KIND, FOAM_TABLE,
-                     FOAM_THICKNESS, FOAM_VISC_COEFF, FOAM_VISC_EXPONENT, SURFACE_MESH)
+                     FOAM_RATE_SCALE, FOAM_RATE_TAU, FOAM_SHAPE, FOAM_SURFACE_KIND, FOAM_S_ANCHOR,
+                     FOAM_S_C, FOAM_S_EPS_MAX, FOAM_S_FT, FOAM_S_F_DIS, FOAM_S_F_EL,
+                     FOAM_S_IN_CONTACT, FOAM_S_RATE, FOAM_S_TAU, FOAM_TABLE, FOAM_THICKNESS,
+                     FOAM_VISC_COEFF, FOAM_VISC_EXPONENT, SURFACE_MESH)
 
 
 @njit(cache=True, _nrt=False)
@@ -69,27 +71,27 @@ def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, table, flt, st, c,
     area = flt[FOAM_AREA]
     tab_first = rt_start[table]
     if first:
-        st[2] = c
-        st[3] = 0.0
+        st[FOAM_S_C] = c
+        st[FOAM_S_RATE] = 0.0
     eps = c / h0
-    raw_rate = (c - st[2]) / (h0 * dt)
+    raw_rate = (c - st[FOAM_S_C]) / (h0 * dt)
     alpha = dt / (flt[FOAM_RATE_TAU] + dt)
-    rate = st[3] + alpha * (raw_rate - st[3])
-    st[3] = rate
+    rate = st[FOAM_S_RATE] + alpha * (raw_rate - st[FOAM_S_RATE])
+    st[FOAM_S_RATE] = rate
     f_el = 0.0
     f_dis = 0.0
     if eps > 0.0:
         cid0 = rt_cid[tab_first]
         qs0 = curve_eval(cx, cy, cs, cid0, eps)
         sig0 = flt[FOAM_QS_SCALE] * qs0
-        if eps >= st[0]:
-            st[0] = eps
+        if eps >= st[FOAM_S_EPS_MAX]:
+            st[FOAM_S_EPS_MAX] = eps
             sig = foam_stress_loading(cx, cy, cs, rt_start, rt_lograte, rt_cid, table, eps, qs0,
                                       rate, flt[FOAM_QS_SCALE], flt[FOAM_RATE_SCALE])
         else:
             w0 = curve_integral(cx, cy, cw, cs, cid0, 0.0)
             w = curve_integral(cx, cy, cw, cs, cid0, eps) - w0
-            wm = curve_integral(cx, cy, cw, cs, cid0, st[0]) - w0
+            wm = curve_integral(cx, cy, cw, cs, cid0, st[FOAM_S_EPS_MAX]) - w0
             ratio = w / wm if wm > 0.0 else 1.0
             ratio = min(max(ratio, 0.0), 1.0)
             sig = sig0 * (1.0 - (1.0 - flt[FOAM_HU]) * (1.0 - ratio ** flt[FOAM_SHAPE]))
@@ -105,13 +107,13 @@ def foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, table, flt, st, c,
         if f_el + f_dis < 0.0:
             f_dis = -f_el
     cp = max(c, 0.0)
-    cp_prev = max(st[2], 0.0)
+    cp_prev = max(st[FOAM_S_C], 0.0)
     if not first:
-        energy[ENERGY_INTERNAL] += 0.5 * (st[4] + f_el) * (cp - cp_prev)
-        energy[ENERGY_DAMPING] += 0.5 * (st[9] + f_dis) * (cp - cp_prev)
-    st[2] = c
-    st[4] = f_el
-    st[9] = f_dis
+        energy[ENERGY_INTERNAL] += 0.5 * (st[FOAM_S_F_EL] + f_el) * (cp - cp_prev)
+        energy[ENERGY_DAMPING] += 0.5 * (st[FOAM_S_F_DIS] + f_dis) * (cp - cp_prev)
+    st[FOAM_S_C] = c
+    st[FOAM_S_F_EL] = f_el
+    st[FOAM_S_F_DIS] = f_dis
     return f_el, f_dis
 
 
@@ -160,19 +162,20 @@ def foam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cw, cs, rt_start, rt_
             c = h0 - g
             tau = lx * nz - lz * nx
             if first:
-                st[e, 7] = tau
-                st[e, 5] = tau
+                st[e, FOAM_S_TAU] = tau
+                st[e, FOAM_S_ANCHOR] = tau
             f_el, f_dis = foam_normal(cx, cy, cw, cs, rt_start, rt_lograte, rt_cid, ints[e, FOAM_TABLE],
                                       flts[e], st[e], c, dt, first, energy)
             fn = f_el + f_dis
-            if st[e, 8] == 0.0 or c <= 0.0:
-                st[e, 5] = tau
-            ft = elastic_slip(st[e], 5, tau, fn, flts[e, FOAM_MU], flts[e, FOAM_K_TANGENTIAL])
+            if st[e, FOAM_S_IN_CONTACT] == 0.0 or c <= 0.0:
+                st[e, FOAM_S_ANCHOR] = tau
+            ft = elastic_slip(st[e], FOAM_S_ANCHOR, tau, fn, flts[e, FOAM_MU],
+                              flts[e, FOAM_K_TANGENTIAL])
             if not first:
-                energy[ENERGY_CONTACT] -= 0.5 * (st[e, 6] + ft) * (tau - st[e, 7])
-            st[e, 6] = ft
-            st[e, 7] = tau
-            st[e, 8] = 1.0 if c > 0.0 else 0.0
+                energy[ENERGY_CONTACT] -= 0.5 * (st[e, FOAM_S_FT] + ft) * (tau - st[e, FOAM_S_TAU])
+            st[e, FOAM_S_FT] = ft
+            st[e, FOAM_S_TAU] = tau
+            st[e, FOAM_S_IN_CONTACT] = 1.0 if c > 0.0 else 0.0
             if fn != 0.0 or ft != 0.0:
                 fx, fz = apply_pair(q, f, tc, ts, a, s, px, pz, fn, ft, nx, nz)
             else:

@@ -12,7 +12,7 @@ of their tables, then BODY for a diverged body).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "85c5f63e583db037"
+SOURCES_STAMP = "2f1f9e1756ab6767"
 
 import math
 

@@ -6,9 +6,10 @@ without boxing; a dict or a class of arrays would not compile into the time loop
 it by the index constants here; numba folds module-level ints into the compiled code as
 literals, so naming an index changes nothing in the machine code or the outputs. Every family
 has four tables: ``*_INTS`` (int64, one row per element: bodies, curve ids, modes),
-``*_FLTS`` (float64, the ``*_F`` columns), ``*_STATE`` (float64, the element's history, reset by
-the static solve) and ``*_OUT`` (float64, the ``OUT_*`` columns: the load the element puts on
-its body ``b``, which the output history records and the load cells sum).
+``*_FLTS`` (float64, the ``*_F`` columns), ``*_STATE`` (float64, the element's history, the
+``*_S`` columns, zeroed by the static solve) and ``*_OUT`` (float64, the ``OUT_*`` columns: the
+load the element puts on its body ``b``, which the output history records and the load cells
+sum).
 
 This module is a leaf (no imports from the solver), so that every kernel module and the Python
 side can import it.
@@ -173,6 +174,42 @@ MESH_NODE0, MESH_NODE1, MESH_NODE2, MESH_NODE3, MESH_LOAD, MESH_LOAD_HIGH_RATE =
  MESH_BX1, MESH_BZ1, MESH_BX2, MESH_BZ2, MESH_BX3, MESH_BZ3, MESH_VOLUME, MESH_QS_SCALE,
  MESH_RATE_SCALE, MESH_HU, MESH_SHAPE, MESH_MODULUS, MESH_HOURGLASS, MESH_DAMPING_TIME,
  MESH_RATE_TAU, MESH_GX0, MESH_GX1, MESH_GX2, MESH_GX3) = range(29)
+
+# ------------------------------------------------------------------ element state columns
+# (the *_STATE tables: each element's history, zeroed by the static solve)
+# discrete elements (axial, rotational, belt): the loading envelope of curves.hysteretic
+# (largest / smallest deformation so far) and curves.account_work's last deformation and forces
+DISCRETE_S = ("dmax", "dmin", "d", "f_el", "f_dis")
+DISCRETE_DMAX, DISCRETE_DMIN, DISCRETE_D, DISCRETE_F_EL, DISCRETE_F_DIS = range(5)
+# bushings: last deformations (x, z in body a's frame, rotation), elastic and viscous loads
+BUSH_S = ("dlx", "dlz", "dth", "fx_el", "fz_el", "m_el", "fx_dis", "fz_dis", "m_dis")
+(BUSH_S_DLX, BUSH_S_DLZ, BUSH_S_DTH, BUSH_S_FX_EL, BUSH_S_FZ_EL, BUSH_S_M_EL, BUSH_S_FX_DIS,
+ BUSH_S_FZ_DIS, BUSH_S_M_DIS) = range(9)
+# beams: bending envelope, last axial / bending / shear deformations, their elastic and viscous loads
+BEAM_S = ("kappa_max", "kappa_min", "d", "kappa", "psi", "n_el", "mb_el", "mp_el", "n_dis",
+          "mb_dis", "mp_dis")
+(BEAM_S_KAPPA_MAX, BEAM_S_KAPPA_MIN, BEAM_S_D, BEAM_S_KAPPA, BEAM_S_PSI, BEAM_S_N_EL, BEAM_S_MB_EL,
+ BEAM_S_MP_EL, BEAM_S_N_DIS, BEAM_S_MB_DIS, BEAM_S_MP_DIS) = range(11)
+# foam layers: largest strain, last compression, filtered strain rate, elastic force, friction
+# anchor, friction force, tangential position, in contact (0 / 1), dissipative force
+FOAM_S = ("eps_max", "unused", "c", "rate", "f_el", "anchor", "ft", "tau", "in_contact", "f_dis")
+(FOAM_S_EPS_MAX, FOAM_S_UNUSED, FOAM_S_C, FOAM_S_RATE, FOAM_S_F_EL, FOAM_S_ANCHOR, FOAM_S_FT, FOAM_S_TAU,
+ FOAM_S_IN_CONTACT, FOAM_S_F_DIS) = range(10)
+# penalty contacts: last penetration, elastic and damping normal force, friction anchor,
+# friction force, tangential position, in contact (0 / 1)
+CONTACT_S = ("p", "fn_el", "fn_dis", "anchor", "ft", "tau", "in_contact")
+(CONTACT_S_P, CONTACT_S_FN_EL, CONTACT_S_FN_DIS, CONTACT_S_ANCHOR, CONTACT_S_FT, CONTACT_S_TAU,
+ CONTACT_S_IN_CONTACT) = range(7)
+# foam quads: largest compression, filtered rate, last principal strains, hourglass mode
+# (x, z), its viscous force (x, z), last principal stresses
+MESH_S = ("emax", "rate", "e1", "e2", "hx", "hz", "unused", "dhx", "dhz", "t1", "t2")
+(MESH_S_EMAX, MESH_S_RATE, MESH_S_E1, MESH_S_E2, MESH_S_HX, MESH_S_HZ, MESH_S_UNUSED, MESH_S_DHX,
+ MESH_S_DHZ, MESH_S_T1, MESH_S_T2) = range(11)
+# per family: (constant prefix, state column names)
+STATE_COLUMNS = {Family.AXIAL: ("DISCRETE", DISCRETE_S), Family.ROTATIONAL: ("DISCRETE", DISCRETE_S),
+                 Family.BUSHING: ("BUSH_S", BUSH_S), Family.BEAM: ("BEAM_S", BEAM_S),
+                 Family.FOAM: ("FOAM_S", FOAM_S), Family.CONTACT: ("CONTACT_S", CONTACT_S),
+                 Family.BELT: ("DISCRETE", DISCRETE_S), Family.MESH: ("MESH_S", MESH_S)}
 
 # state widths (columns of the *_STATE tables)
 STATE_W = 10        # axial, rotational, bushing, contact, belt

@@ -16,7 +16,7 @@ see docs/MODEL.md (meshed cushion).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "85c5f63e583db037"
+SOURCES_STAMP = "2f1f9e1756ab6767"
 
 import math
 
@@ -28,7 +28,9 @@ from .layout import (ENERGY_DAMPING, ENERGY_INTERNAL, MESH_BX0, MESH_BX1, MESH_B
                      MESH_GX1, MESH_GX2, MESH_GX3, MESH_HOURGLASS, MESH_HU, MESH_LOAD,
                      MESH_LOAD_HIGH_RATE, MESH_MODULUS, MESH_NODE0, MESH_NODE1, MESH_NODE2,
                      MESH_NODE3, MESH_OUT_DET, MESH_QS_SCALE, MESH_RATE_SCALE, MESH_RATE_TAU,
-                     MESH_SHAPE, MESH_VOLUME, OUT_FX, OUT_FZ, OUT_SCALAR, OUT_X, OUT_Z)
+                     MESH_SHAPE, MESH_S_DHX, MESH_S_DHZ, MESH_S_E1, MESH_S_E2, MESH_S_EMAX,
+                     MESH_S_HX, MESH_S_HZ, MESH_S_RATE, MESH_S_T1, MESH_S_T2, MESH_VOLUME, OUT_FX,
+                     OUT_FZ, OUT_SCALAR, OUT_X, OUT_Z)
 
 
 @njit(cache=True, inline="always")
@@ -193,15 +195,15 @@ def mesh_forces(q, f, quads, flts, st, out, cx, cy, cs, dt, first, energy):
         e2 = l2 - 1.0
         comp = max(-e1, -e2, 0.0)
         if first:
-            st[e, 2] = e1
-            st[e, 3] = e2
-            st[e, 0] = max(st[e, 0], comp)
-            st[e, 1] = 0.0
-        raw_rate = (comp - max(-st[e, 2], -st[e, 3], 0.0)) / dt
+            st[e, MESH_S_E1] = e1
+            st[e, MESH_S_E2] = e2
+            st[e, MESH_S_EMAX] = max(st[e, MESH_S_EMAX], comp)
+            st[e, MESH_S_RATE] = 0.0
+        raw_rate = (comp - max(-st[e, MESH_S_E1], -st[e, MESH_S_E2], 0.0)) / dt
         alpha = dt / (flts[e, MESH_RATE_TAU] + dt)
-        rate = st[e, 1] + alpha * (raw_rate - st[e, 1])
-        st[e, 1] = rate
-        emax = st[e, 0]
+        rate = st[e, MESH_S_RATE] + alpha * (raw_rate - st[e, MESH_S_RATE])
+        st[e, MESH_S_RATE] = rate
+        emax = st[e, MESH_S_EMAX]
         loading = comp >= emax
         t1 = _foam_biot(cx, cy, cs, cid_qs, cid_rate, 2.0, e1, rate, emax, loading,
                         flts[e, MESH_QS_SCALE], flts[e, MESH_RATE_SCALE], flts[e, MESH_HU],
@@ -210,7 +212,7 @@ def mesh_forces(q, f, quads, flts, st, out, cx, cy, cs, dt, first, energy):
                         flts[e, MESH_QS_SCALE], flts[e, MESH_RATE_SCALE], flts[e, MESH_HU],
                         flts[e, MESH_SHAPE], flts[e, MESH_MODULUS])
         if comp > emax:
-            st[e, 0] = comp
+            st[e, MESH_S_EMAX] = comp
         # T in the reference-aligned frame, then P = R T
         t11 = t1 * ca * ca + t2 * sa * sa
         t22 = t1 * sa * sa + t2 * ca * ca
@@ -227,26 +229,26 @@ def mesh_forces(q, f, quads, flts, st, out, cx, cy, cs, dt, first, energy):
               + flts[e, MESH_GX3] * q[n3, 1])
         khg = flts[e, MESH_HOURGLASS]
         if first:
-            st[e, 4] = hx
-            st[e, 5] = hz
+            st[e, MESH_S_HX] = hx
+            st[e, MESH_S_HZ] = hz
         chg = khg * flts[e, MESH_DAMPING_TIME]
-        dhx = chg * (hx - st[e, 4]) / dt
-        dhz = chg * (hz - st[e, 5]) / dt
+        dhx = chg * (hx - st[e, MESH_S_HX]) / dt
+        dhz = chg * (hz - st[e, MESH_S_HZ]) / dt
         if not first:
-            energy[ENERGY_INTERNAL] += (0.5 * (st[e, 9] + t1) * (e1 - st[e, 2])
-                          + 0.5 * (st[e, 10] + t2) * (e2 - st[e, 3])) * vol
-            energy[ENERGY_INTERNAL] += khg * (0.5 * (hx + st[e, 4]) * (hx - st[e, 4])
-                                + 0.5 * (hz + st[e, 5]) * (hz - st[e, 5]))
-            energy[ENERGY_DAMPING] += (0.5 * (st[e, 7] + dhx) * (hx - st[e, 4])
-                          + 0.5 * (st[e, 8] + dhz) * (hz - st[e, 5]))
-        st[e, 2] = e1
-        st[e, 3] = e2
-        st[e, 4] = hx
-        st[e, 5] = hz
-        st[e, 7] = dhx
-        st[e, 8] = dhz
-        st[e, 9] = t1
-        st[e, 10] = t2
+            energy[ENERGY_INTERNAL] += (0.5 * (st[e, MESH_S_T1] + t1) * (e1 - st[e, MESH_S_E1])
+                          + 0.5 * (st[e, MESH_S_T2] + t2) * (e2 - st[e, MESH_S_E2])) * vol
+            energy[ENERGY_INTERNAL] += khg * (0.5 * (hx + st[e, MESH_S_HX]) * (hx - st[e, MESH_S_HX])
+                                + 0.5 * (hz + st[e, MESH_S_HZ]) * (hz - st[e, MESH_S_HZ]))
+            energy[ENERGY_DAMPING] += (0.5 * (st[e, MESH_S_DHX] + dhx) * (hx - st[e, MESH_S_HX])
+                          + 0.5 * (st[e, MESH_S_DHZ] + dhz) * (hz - st[e, MESH_S_HZ]))
+        st[e, MESH_S_E1] = e1
+        st[e, MESH_S_E2] = e2
+        st[e, MESH_S_HX] = hx
+        st[e, MESH_S_HZ] = hz
+        st[e, MESH_S_DHX] = dhx
+        st[e, MESH_S_DHZ] = dhz
+        st[e, MESH_S_T1] = t1
+        st[e, MESH_S_T2] = t2
         fhx = khg * hx + dhx
         fhz = khg * hz + dhz
         for i in range(4):

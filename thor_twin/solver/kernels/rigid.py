@@ -8,7 +8,7 @@ Body kinds (layout.BodyKind): FREE (integrated), PRESCRIBED (moved by the rig in
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "85c5f63e583db037"
+SOURCES_STAMP = "2f1f9e1756ab6767"
 
 import math
 

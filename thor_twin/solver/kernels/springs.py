@@ -14,7 +14,7 @@ in the sled frame — load cells are sums of these.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "85c5f63e583db037"
+SOURCES_STAMP = "2f1f9e1756ab6767"
 
 import math
 
@@ -26,10 +26,12 @@ from .layout import (AXIAL_BODY_A, AXIAL_BODY_B, AXIAL_DAMPING, AXIAL_LAX, AXIAL
                      AXIAL_LBZ, AXIAL_LENGTH0, AXIAL_LOAD, AXIAL_LOAD_SCALE, AXIAL_STOP_HI,
                      AXIAL_STOP_LO, AXIAL_STOP_STIFFNESS, AXIAL_UNLOAD, AXIAL_UNLOAD_SCALE,
                      BUSH_BODY_A, BUSH_BODY_B, BUSH_CR, BUSH_CX, BUSH_CZ, BUSH_KR, BUSH_KX,
-                     BUSH_KZ, BUSH_LAX, BUSH_LAZ, BUSH_LBX, BUSH_LBZ, BUSH_THETA0, ENERGY_DAMPING,
-                     ENERGY_INTERNAL, ROT_BODY_A, ROT_BODY_B, ROT_DAMPING, ROT_LOAD,
-                     ROT_LOAD_SCALE, ROT_STOP_HI, ROT_STOP_LO, ROT_STOP_STIFFNESS, ROT_THETA0,
-                     ROT_UNLOAD, ROT_UNLOAD_SCALE)
+                     BUSH_KZ, BUSH_LAX, BUSH_LAZ, BUSH_LBX, BUSH_LBZ, BUSH_S_DLX, BUSH_S_DLZ,
+                     BUSH_S_DTH, BUSH_S_FX_DIS, BUSH_S_FX_EL, BUSH_S_FZ_DIS, BUSH_S_FZ_EL,
+                     BUSH_S_M_DIS, BUSH_S_M_EL, BUSH_THETA0, DISCRETE_D, DISCRETE_DMAX,
+                     ENERGY_DAMPING, ENERGY_INTERNAL, ROT_BODY_A, ROT_BODY_B, ROT_DAMPING,
+                     ROT_LOAD, ROT_LOAD_SCALE, ROT_STOP_HI, ROT_STOP_LO, ROT_STOP_STIFFNESS,
+                     ROT_THETA0, ROT_UNLOAD, ROT_UNLOAD_SCALE)
 
 
 @njit(cache=True, inline="always")
@@ -63,11 +65,12 @@ def axial_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energ
             ux, uz = dx / length, dz / length
         d = length - flts[e, AXIAL_LENGTH0]
         fel = hysteretic(cx, cy, cs, ints[e, AXIAL_LOAD], ints[e, AXIAL_UNLOAD],
-                         flts[e, AXIAL_LOAD_SCALE], flts[e, AXIAL_UNLOAD_SCALE], d, st[e], 0)
+                         flts[e, AXIAL_LOAD_SCALE], flts[e, AXIAL_UNLOAD_SCALE], d, st[e],
+                         DISCRETE_DMAX)
         fel += _stop(d, flts[e, AXIAL_STOP_LO], flts[e, AXIAL_STOP_HI], flts[e, AXIAL_STOP_STIFFNESS])
         if first:
-            st[e, 2] = d
-        rate = (d - st[e, 2]) / dt
+            st[e, DISCRETE_D] = d
+        rate = (d - st[e, DISCRETE_D]) / dt
         fd = flts[e, AXIAL_DAMPING] * rate
         account_work(st, e, d, fel, fd, energy, not first)
         force = fel + fd
@@ -88,11 +91,12 @@ def rotational_forces(q, f, ints, flts, st, out, cx, cy, cs, dt, first, energy):
         b = ints[e, ROT_BODY_B]
         d = q[b, 2] - q[a, 2] - flts[e, ROT_THETA0]
         mel = hysteretic(cx, cy, cs, ints[e, ROT_LOAD], ints[e, ROT_UNLOAD],
-                         flts[e, ROT_LOAD_SCALE], flts[e, ROT_UNLOAD_SCALE], d, st[e], 0)
+                         flts[e, ROT_LOAD_SCALE], flts[e, ROT_UNLOAD_SCALE], d, st[e],
+                         DISCRETE_DMAX)
         mel += _stop(d, flts[e, ROT_STOP_LO], flts[e, ROT_STOP_HI], flts[e, ROT_STOP_STIFFNESS])
         if first:
-            st[e, 2] = d
-        md = flts[e, ROT_DAMPING] * (d - st[e, 2]) / dt
+            st[e, DISCRETE_D] = d
+        md = flts[e, ROT_DAMPING] * (d - st[e, DISCRETE_D]) / dt
         account_work(st, e, d, mel, md, energy, not first)
         m = mel + md
         if not math.isfinite(m) and bad < 0:
@@ -121,19 +125,19 @@ def bushing_forces(q, f, tc, ts, ints, flts, st, out, dt, first, energy):
         dth = q[b, 2] - q[a, 2] - flts[e, BUSH_THETA0]
         kx, kz, kr = flts[e, BUSH_KX], flts[e, BUSH_KZ], flts[e, BUSH_KR]
         if first:
-            st[e, 0] = dlx
-            st[e, 1] = dlz
-            st[e, 2] = dth
+            st[e, BUSH_S_DLX] = dlx
+            st[e, BUSH_S_DLZ] = dlz
+            st[e, BUSH_S_DTH] = dth
         fx_el = kx * dlx
         fz_el = kz * dlz
         m_el = kr * dth
-        fdx = flts[e, BUSH_CX] * (dlx - st[e, 0]) / dt
-        fdz = flts[e, BUSH_CZ] * (dlz - st[e, 1]) / dt
-        mdr = flts[e, BUSH_CR] * (dth - st[e, 2]) / dt
+        fdx = flts[e, BUSH_CX] * (dlx - st[e, BUSH_S_DLX]) / dt
+        fdz = flts[e, BUSH_CZ] * (dlz - st[e, BUSH_S_DLZ]) / dt
+        mdr = flts[e, BUSH_CR] * (dth - st[e, BUSH_S_DTH]) / dt
         # state: 0-2 deformations (dlx, dlz, dth), 3-5 elastic, 6-8 viscous loads
-        wx, wdx = mode_work(st, e, 0, 3, 6, dlx, fx_el, fdx)
-        wz, wdz = mode_work(st, e, 1, 4, 7, dlz, fz_el, fdz)
-        wr, wdr = mode_work(st, e, 2, 5, 8, dth, m_el, mdr)
+        wx, wdx = mode_work(st, e, BUSH_S_DLX, BUSH_S_FX_EL, BUSH_S_FX_DIS, dlx, fx_el, fdx)
+        wz, wdz = mode_work(st, e, BUSH_S_DLZ, BUSH_S_FZ_EL, BUSH_S_FZ_DIS, dlz, fz_el, fdz)
+        wr, wdr = mode_work(st, e, BUSH_S_DTH, BUSH_S_M_EL, BUSH_S_M_DIS, dth, m_el, mdr)
         if not first:
             energy[ENERGY_INTERNAL] += wx + wz + wr
             energy[ENERGY_DAMPING] += wdx + wdz + wdr
