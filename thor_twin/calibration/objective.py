@@ -21,6 +21,7 @@ import numpy as np
 
 from ..errors import ConfigError, InputDataError, UnknownNameError
 from ..metrics import check_metric
+from ..pulses import spec_of_record
 from .campaign import Campaign, canonical_json, config_hash, record_digest
 from .space import (ParameterSpace, apply_test_changes, merge_effects, solver_catalog,
                     split_values)
@@ -130,23 +131,6 @@ def _summarise(name: str, rating, weight: float) -> TestScore:
 # The replay objective
 
 
-def record_test_spec(record):
-    """The TestSpec a record was made on: metadata ``test_spec`` (dict) or ``test`` (name)."""
-    from ..pulses import get_test
-
-    meta = record.metadata or {}
-    spec = meta.get("test_spec")
-    if isinstance(spec, dict) and spec:
-        d = dict(spec)
-        d.setdefault("name", meta.get("test") or record.name)
-        return get_test(d)
-    name = meta.get("test")
-    if name:
-        return get_test(name)
-    raise InputDataError(f"test {record.name}: its metadata names no test ('test' or 'test_spec'), "
-                         "so the twin cannot replay it")
-
-
 def input_channel_codes(record) -> set[str]:
     """The record's rig-input codes: metadata ``input_channels`` plus its sled channels (and,
     on the head-neck rig, the prescribed T1 motion)."""
@@ -169,14 +153,14 @@ def rated_channels(record, candidate=None, channel_map=None) -> list[str]:
     and ``kinematics`` of the channel map, or not in the map at all (imported) — never the rig
     input nor the twin's internal channels, and only those the twin produces when
     ``candidate`` is given."""
-    from ..channels import ChannelCode, load_channel_map
+    from ..channels import load_channel_map
 
     cmap = channel_map if channel_map is not None else load_channel_map()
-    groups = {ChannelCode.parse(s.code).match_key: s.group for s in cmap}
     inputs = input_channel_codes(record)
     codes = []
     for code in record.channels:
-        if code in inputs or groups.get(ChannelCode.parse(code).match_key, "daq") not in _MEASURED_GROUPS:
+        spec = cmap.find(code)
+        if code in inputs or (spec.group if spec is not None else "daq") not in _MEASURED_GROUPS:
             continue
         if candidate is not None and candidate.find(code) is None:
             continue
@@ -211,7 +195,7 @@ class ReplayObjective:
         if dup:
             raise ConfigError(f"test given more than once: {', '.join(dup)}")
         self.records = records
-        self.specs = [record_test_spec(r) for r in records]
+        self.specs = [spec_of_record(r) for r in records]
         for r in records:
             r.check_finite()
             if not input_channel_codes(r):

@@ -22,9 +22,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..errors import ConfigError, UnknownNameError
+from ..pulses import spec_of_record
 from .campaign import Campaign
 from .intervals import IDENTIFIABLE_WIDTH, fit_intervals
-from .objective import OPTIMIZERS, FitResult, ObjectiveResult, ReplayObjective, fit, record_test_spec
+from .objective import OPTIMIZERS, FitResult, ObjectiveResult, ReplayObjective, fit
 from .space import ParameterSpace, space_from_args
 
 STAGE_KEYS = ("name", "tests", "params", "budget", "optimizer", "sigma0", "popsize")
@@ -175,7 +176,7 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
             raise ConfigError("calibrate needs a parameter space or stages")
         stages = [Stage("calibration", names, space, budget, optimizer, sigma0)]
     by_name = {r.name: r for r in records}
-    specs = [record_test_spec(r) for r in records]
+    specs = [spec_of_record(r) for r in records]
     full = union_space(stages).with_test_nominals(*specs)
     for st in stages:
         st.space = ParameterSpace([next(q for q in full if q.name == p.name) for p in st.space])

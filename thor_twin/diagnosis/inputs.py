@@ -12,11 +12,9 @@ import numpy as np
 from ..channels import ChannelCode, load_channel_map
 from ..errors import ChannelError, ConfigError, InputDataError
 from ..pulses import SLED_X, SLED_Z, TestSpec, get_test
+from ..rig_inputs import SLED_AXES, T1_MOTION
 from ..testdata import TestRecord
 
-# Prescribed T1 motion that drives the head-neck (nbdl) rig (matched on any object type / filter).
-T1_MOTION = ("11SPIN0100THDSX0", "11SPIN0100THDSZ0", "11SPIN0100THANY0")
-SLED = (SLED_X, SLED_Z)
 # Channel-map groups a test can be rated on (the rig input and model-only sensors are not).
 RATED_GROUPS = ("daq", "kinematics")
 
@@ -67,7 +65,7 @@ def input_keys(record: TestRecord) -> list[str]:
                                "metadata are not among its channels")
         return [ChannelCode.parse(c).match_key for c in declared]
     rig = _rig_of(record)
-    wanted = T1_MOTION if rig == "nbdl" else SLED
+    wanted = T1_MOTION if rig == "nbdl" else SLED_AXES
     keys = [ChannelCode.parse(c).match_key for c in wanted if record.find(c) is not None]
     if not keys:
         what = ("T1 motion 11SPIN0100??DSX?/DSZ?/ANY?" if rig == "nbdl"

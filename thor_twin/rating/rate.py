@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..channels import FILTER_LETTER_TO_CFC, ChannelCode, load_channel_map
+from ..channels import FILTER_LETTER_TO_CFC, load_channel_map
 from ..errors import ChannelError, InputDataError, UnitError
 from ..metrics import check_metric
 from ..signals import cfc_filter, feasible_cfc
@@ -74,19 +74,11 @@ class TestRating:
                 "channels": {c: r.to_dict() for c, r in self.channels.items()}}
 
 
-def _spec_for(channel_map, code):
-    key = ChannelCode.parse(code).match_key
-    for spec in channel_map:
-        if spec.parsed.match_key == key:
-            return spec
-    return None
-
-
 def _select(reference, candidate, channels, channel_map):
     pairs, unmatched = [], []
     if channels is None:
         for code, ch in reference.channels.items():
-            spec = _spec_for(channel_map, code)
+            spec = channel_map.find(code)
             if spec is not None and spec.group == "input":
                 continue
             other = candidate.find(code)
@@ -105,7 +97,7 @@ def _select(reference, candidate, channels, channel_map):
             other = candidate.find(code)
             if other is None:
                 raise ChannelError(f"rating: candidate {candidate.name} has no channel {code}")
-            pairs.append((ch, other, _spec_for(channel_map, code)))
+            pairs.append((ch, other, channel_map.find(code)))
     return pairs, unmatched
 
 

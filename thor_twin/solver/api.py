@@ -15,6 +15,7 @@ from ..channels import ChannelCode
 from ..errors import (ConfigError, InputDataError, InstabilityError, SimulationError,
                       UnknownNameError, did_you_mean)
 from ..pulses import MAX_PEAK_G, SLED_X, SLED_Z, TestSpec, get_test, sled_input
+from ..rig_inputs import T1_MOTION, T1_MOTION_KEYS
 from ..units import G0
 from .effects import EFFECTS, SENSOR_LAYER, resolve_effects
 from .kernels import integrator as integ
@@ -26,8 +27,6 @@ from .prepared import PreparedModel, model_key, prepare
 
 # the nbdl rig's input, the T1 motion: match keys (any object type and filter class) and the
 # codes the twin reports them under
-T1_INPUT = ("11SPIN0100??DSX?", "11SPIN0100??DSZ?", "11SPIN0100??ANY?")
-T1_CODES = tuple(key[:10] + "TH" + key[12:15] + "0" for key in T1_INPUT)
 # the lab's nuisance (lab=True), all assumed - calibrate: part-to-part scatter of a physical
 # dummy (relative standard deviation), posture set-up scatter (deg) and trigger jitter (s)
 LAB_SCATTER = {"neck.puck_stiffness_scale": 0.03, "oc_joint.stiffness_scale": 0.03,
@@ -234,7 +233,7 @@ class SolverSession:
     def input_codes(self) -> list:
         """The rig input channels ``step`` needs: the sled channels, or for the nbdl rig the T1
         motion (sled channels optional there)."""
-        return list(T1_CODES) if self.asm.rig == "nbdl" else [SLED_X, SLED_Z]
+        return list(T1_MOTION) if self.asm.rig == "nbdl" else [SLED_X, SLED_Z]
 
     @property
     def channel_codes(self) -> list:
@@ -272,7 +271,7 @@ class SolverSession:
             for c in block:
                 keys.setdefault(ChannelCode.parse(c).match_key, c)
             vals = []
-            for key in T1_INPUT:
+            for key in T1_MOTION_KEYS:
                 if key not in keys:
                     raise InputDataError(f"nbdl rig: the input lacks the T1 channel {key} "
                                          f"(has {', '.join(sorted(block)) or 'nothing'})")
@@ -420,7 +419,7 @@ class SolverSession:
             "synthetic": synthetic, "effects": self.effects, "params": self.params,
             "seed": self.seed, "config_hash": self.config_hash(spec_dict),
             "input_channels": [c for c in channels if c.startswith("10SLED")] if asm.rig != "nbdl"
-            else list(T1_CODES) + self._nbdl_sled,
+            else list(T1_MOTION) + self._nbdl_sled,
             "test_spec": spec_dict, "output_rate_hz": self.output_rate,
             "dt_s": self.dt, "dt_stable_s": self.prepared.dt_stable,
             "dt_limiting_element": self.prepared.dt_limiting,
@@ -487,7 +486,7 @@ def _input_block(spec: TestSpec, t: np.ndarray, input, rate: float, trigger_s: f
     if spec.rig == "nbdl":
         from scipy.interpolate import CubicSpline
 
-        for key, code in zip(T1_INPUT, T1_CODES):
+        for key, code in zip(T1_MOTION_KEYS, T1_MOTION):
             src = keys.get(key)
             if src is None:
                 raise InputDataError(f"nbdl rig: the input lacks the T1 channel {key} "
