@@ -25,8 +25,6 @@ from .outputs import (ROTATION_SIGN, body_tracks, channel_units, channels_from_h
                       new_reference, produced_codes)
 from .prepared import PreparedModel, model_key, prepare
 
-# the nbdl rig's input, the T1 motion: match keys (any object type and filter class) and the
-# codes the twin reports them under
 # the lab's nuisance (lab=True), all assumed - calibrate: part-to-part scatter of a physical
 # dummy (relative standard deviation), posture set-up scatter (deg) and trigger jitter (s)
 LAB_SCATTER = {"neck.puck_stiffness_scale": 0.03, "oc_joint.stiffness_scale": 0.03,
