@@ -110,14 +110,21 @@ def element_time_steps(asm: Assembly) -> dict[str, float]:
         bodies = bl_body[bl_start[e]:bl_start[e + 1]]
         im = max(_inv_m(asm, int(x)) for x in bodies)
         out[f"belt {name}"] = _dt(2.0 * k, im, lf[e, L.BELT_DAMPING])
-    mq, mf = t[L.MESH_INTS], t[L.MESH_FLTS]
-    if len(fam["mesh"].names):
-        share = np.zeros(len(asm.kind))
-        for e in range(mq.shape[0]):
-            share[mq[e, L.MESH_NODE0:L.MESH_NODE3 + 1]] += 1.0
-    for e, name in enumerate(fam["mesh"].names):
-        out[f"mesh {name}"] = _mesh_dt(asm, mq[e], mf[e], share)
+    out.update(_mesh_steps(asm))
     return out
+
+
+def _mesh_steps(asm: Assembly) -> dict[str, float]:
+    """Stable steps of the foam quads (:func:`_mesh_dt`), each node's mass shared between the
+    quads that hold it."""
+    mq, mf = asm.tables[L.MESH_INTS], asm.tables[L.MESH_FLTS]
+    names = asm.families["mesh"].names
+    if not names:
+        return {}
+    share = np.zeros(len(asm.kind))
+    for e in range(mq.shape[0]):
+        share[mq[e, L.MESH_NODE0:L.MESH_NODE3 + 1]] += 1.0
+    return {f"mesh {name}": _mesh_dt(asm, mq[e], mf[e], share) for e, name in enumerate(names)}
 
 
 def _mesh_dt(asm: Assembly, ints, flts, share) -> float:
