@@ -87,6 +87,17 @@ def test_design_errors():
         design(ISHIGAMI, "morris", 64)
 
 
+def test_design_model_contract():
+    """run_design takes a DesignModel (outputs, evaluate) and caches only a CachedDesignModel."""
+    from thor_twin.calibration.sensitivity import CachedDesignModel, DesignModel, OutputModel
+
+    assert isinstance(Ishigami(), DesignModel) and not isinstance(Ishigami(), CachedDesignModel)
+    model = OutputModel("hia_6g_40ms", ParameterSpace([Parameter("neck.puck_stiffness_scale", 0.8, 1.2)]), ["HIC15"])
+    assert isinstance(model, CachedDesignModel)
+    with pytest.raises(ConfigError, match="needs a model with outputs and evaluate.*not a function"):
+        run_design(lambda v: v, ISHIGAMI, "lhs", 20, campaign=Campaign(workers=1))
+
+
 def test_outputs_parse():
     assert parse_outputs(["hic15", "HIC36", "bc", "lumbar", "Nij", "peak:11LUSP0000THFOZ0"]) == \
         ["HIC15", "HIC36", "BC", "lumbar_load", "Nij", "peak:11LUSP0000THFOZ0"]

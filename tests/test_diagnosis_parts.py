@@ -162,10 +162,3 @@ def test_no_input_channel_is_an_error():
     nb = _record("n", inputs_=False, meta={"rig": "nbdl"})
     with pytest.raises(ChannelError, match="T1 motion"):
         inputs.input_keys(nb)
-
-
-def test_test_spec_of_takes_the_record_duration():
-    spec = inputs.test_spec_of(_record("a"))
-    assert spec.rig == "hia" and spec.duration_s == pytest.approx(0.2)
-    with pytest.raises(ConfigError, match="names no test spec"):
-        inputs.test_spec_of(_record("a", meta={"rig": "hia"}))

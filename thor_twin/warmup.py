@@ -128,12 +128,12 @@ def _ratings(state: dict, first: str):
     def run():
         import numpy as np
 
-        from .rating import rate_tests
+        from .rating import METRICS, rate_tests
 
         base, lab = state[first].to_record(), state["lab"].to_record()
         # channels still at rest this early (all zero) have no rating: rate the moving ones
         moving = [c for c in base.codes if np.ptp(base.values(c)) > 0 and c in lab.codes]
-        for metric in ("iso18571", "cora"):
+        for metric in METRICS:
             rate_tests(base, lab, metric=metric, channels=moving)
     return run
 

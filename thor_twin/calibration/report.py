@@ -27,11 +27,12 @@ def _rated_signal(record, code, cfc):
 
 
 def _channel_info(code):
-    """(CFC class, readable name) of a code from its filter letter or the channel map."""
+    """(CFC class, readable name) of a code from its filter letter or the channel map (its exact
+    code, else the first entry with its match key)."""
     from ..channels import ChannelCode, load_channel_map
 
     parsed = ChannelCode.parse(code)
-    spec = next((s for s in load_channel_map() if s.parsed.match_key == parsed.match_key), None)
+    spec = load_channel_map().find(code)
     return parsed.cfc or (spec.cfc if spec is not None else None), (spec.name if spec is not None else code)
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 
@@ -57,6 +58,24 @@ def parse_outputs(names) -> list[str]:
     if len(set(out)) != len(out):
         raise ConfigError(f"output given more than once: {', '.join(names)}")
     return out
+
+
+@runtime_checkable
+class DesignModel(Protocol):
+    """What :func:`run_design` evaluates at every point of a design: ``outputs`` (their names)
+    and ``evaluate(values) -> {output: value}``; it must pickle for a parallel campaign."""
+
+    outputs: list[str]
+
+    def evaluate(self, values: dict[str, float]) -> dict[str, float]: ...
+
+
+@runtime_checkable
+class CachedDesignModel(DesignModel, Protocol):
+    """A :class:`DesignModel` whose evaluations a campaign's cache can hold: ``point_key(values)``
+    is the cache key of one (:class:`OutputModel` is one)."""
+
+    def point_key(self, values: dict[str, float]) -> str: ...
 
 
 class OutputModel:
@@ -322,8 +341,11 @@ def run_sensitivity(test, space: ParameterSpace, outputs, method: str = "sobol",
 def run_design(model, space: ParameterSpace, method: str, n: int, seed: int = 0,
                campaign: Campaign | None = None, second_order: bool = False,
                name: str = "") -> SensitivityResult:
-    """Evaluate ``model`` (``.outputs``, ``.evaluate(values) -> {output: value}``, optionally
-    ``.point_key``) at the nominal point and a design, and analyse it."""
+    """Evaluate ``model`` (a :class:`DesignModel`; cached when it is a :class:`CachedDesignModel`
+    and the campaign has a cache) at the nominal point and a design, and analyse it."""
+    if not isinstance(model, DesignModel):
+        raise ConfigError(f"a sensitivity study needs a model with outputs and evaluate(values), "
+                          f"not a {type(model).__name__}")
     if method not in METHODS:
         raise UnknownNameError(f"unknown method {method!r} (known: {', '.join(METHODS)})")
     x = design(space, method, n, seed=seed, second_order=second_order)
@@ -333,7 +355,7 @@ def run_design(model, space: ParameterSpace, method: str, n: int, seed: int = 0,
     campaign = campaign or Campaign(desc="sensitivity")
     try:
         keys = ([model.point_key(p) for p in points]
-                if campaign.cache is not None and hasattr(model, "point_key") else None)
+                if campaign.cache is not None and isinstance(model, CachedDesignModel) else None)
         rows = campaign.map(_outputs_job, points, context=model, keys=keys,
                             desc=f"sensitivity {method} {name}")
     finally:

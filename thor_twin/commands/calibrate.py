@@ -128,9 +128,10 @@ def run_calibrate(args) -> int:
     records, aliases = _read_bags(args.tests, "calibration")
     validation, _ = _read_bags(args.validation, "validation")
     if args.stages:
-        stages = load_stages(args.stages, list(aliases), args.budget, args.optimizer)
-        for st in stages:
-            st.tests = list(dict.fromkeys(aliases[t] for t in st.tests))
+        from dataclasses import replace
+
+        stages = [replace(st, tests=list(dict.fromkeys(aliases[t] for t in st.tests)))  # bag paths -> test names
+                  for st in load_stages(args.stages, list(aliases), args.budget, args.optimizer)]
         space = None
     else:
         stages = None

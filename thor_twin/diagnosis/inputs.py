@@ -10,8 +10,8 @@ import hashlib
 import numpy as np
 
 from ..channels import ChannelCode, load_channel_map
-from ..errors import ChannelError, ConfigError, InputDataError
-from ..pulses import SLED_X, SLED_Z, TestSpec, get_test
+from ..errors import ChannelError, InputDataError
+from ..pulses import SLED_X, SLED_Z
 from ..rig_inputs import SLED_AXES, T1_MOTION
 from ..testdata import TestRecord
 
@@ -80,24 +80,6 @@ def _rig_of(record: TestRecord) -> str | None:
     if isinstance(spec, dict) and spec.get("rig"):
         return spec["rig"]
     return record.metadata.get("rig")
-
-
-def test_spec_of(record: TestRecord) -> TestSpec:
-    """The test spec the twin replays for a record: its ``test_spec`` metadata, else its matrix
-    ``test`` name; the duration is the record's own."""
-    meta = record.metadata
-    spec = None
-    if isinstance(meta.get("test_spec"), dict):
-        spec = get_test(dict(meta["test_spec"]))
-    elif isinstance(meta.get("test_spec"), TestSpec):
-        spec = meta["test_spec"]
-    elif meta.get("test"):
-        spec = get_test(meta["test"])
-    if spec is None:
-        raise ConfigError(f"test {record.name}: its metadata names no test spec ('test_spec') or "
-                          "matrix test ('test'), so the twin does not know the rig to replay it on")
-    duration = float(record.t[-1] - record.t[0] + record.dt)
-    return spec.with_(duration_s=min(duration, 5.0))
 
 
 def rated_keys(record: TestRecord, channel_map=None) -> set[str]:
