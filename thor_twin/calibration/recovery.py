@@ -48,15 +48,14 @@ def lab_record(test: str, params: dict, noise: bool = False, seed: int = 0, name
 
 
 def _with_sensor_noise(rec, seed: int):
-    from ..channels import ChannelCode, load_channel_map
+    from ..channels import load_channel_map
     from ..instrumentation import SensorConfig
 
     cmap = load_channel_map()
     config = SensorConfig.lab(seed)
     rng = np.random.default_rng(seed)
-    by_key = {ChannelCode.parse(s.code).match_key: s for s in cmap}
     for code, ch in rec.channels.items():
-        spec = by_key.get(ChannelCode.parse(code).match_key)
+        spec = cmap.find(code)
         if spec is None or spec.group == "input":
             continue
         rms = config.model_for(spec.code, cmap).noise_rms
