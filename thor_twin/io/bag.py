@@ -452,6 +452,39 @@ def _serialized_samples(plan: TopicPlan, record: TestRecord, stamps: np.ndarray)
     return buf, msg
 
 
+def _extra_messages(writer, extra_topics: dict) -> list[tuple]:
+    """One connection per extra topic (its QoS kind given, else latched for /rating, /test and
+    /tf_static, else sensor); their messages as (log time, order, connection, CDR), by time."""
+    ts = typestore()
+    extras = []
+    for topic, spec in extra_topics.items():
+        msgtype, messages = spec[0], spec[1]
+        kind = spec[2] if len(spec) > 2 else (
+            "latched" if topic.startswith(("/rating", "/test", "/tf_static")) else "sensor")
+        conn = writer.add_connection(topic, msgtype, typestore=ts, offered_qos_profiles=[qos_profile(kind)])
+        for log_time, msg in messages:
+            data = msg if isinstance(msg, (bytes, bytearray, memoryview)) else ts.serialize_cdr(msg, msgtype)
+            extras.append((int(log_time), len(extras), conn, data))
+    extras.sort(key=lambda e: e[:2])
+    return extras
+
+
+def _write_interleaved(writer, stamps: np.ndarray, conns: list, arrays: list[np.ndarray], extras: list[tuple]):
+    """Sample i of every channel topic (``arrays[k][i]`` on ``conns[k]``) at ``stamps[i]``, the
+    extra messages merged in by log time, as a live recording interleaves them."""
+    write = writer.write
+    j = 0
+    for i in range(stamps.size):
+        ts_i = int(stamps[i])
+        while j < len(extras) and extras[j][0] <= ts_i:
+            write(extras[j][2], extras[j][0], extras[j][3])
+            j += 1
+        for conn, arr in zip(conns, arrays):
+            write(conn, ts_i, arr[i].data)
+    for log_time, _, conn, data in extras[j:]:
+        write(conn, log_time, data)
+
+
 def write_test_bag(path, record: TestRecord, extra_topics=None, overwrite: bool = False,
                    compression: str | None = "zstd", channel_map: ChannelMap | None = None) -> Path:
     """Write ``record`` as a rosbag2 (v9, MCAP) directory at ``path``; return the path.
@@ -497,29 +530,8 @@ def write_test_bag(path, record: TestRecord, extra_topics=None, overwrite: bool 
             writer.write(meta_conn, int(stamps[0]), ts.serialize_cdr(meta_msg, STRING_TYPE))
             conns = [writer.add_connection(p.topic, p.msgtype, typestore=ts, offered_qos_profiles=[sensor])
                      for _, p in bodies]
-            extras = []   # (log time, order, connection, CDR): merged into the samples by time
-            for topic, spec in (extra_topics or {}).items():
-                msgtype, messages = spec[0], spec[1]
-                kind = spec[2] if len(spec) > 2 else (
-                    "latched" if topic.startswith(("/rating", "/test", "/tf_static")) else "sensor")
-                conn = writer.add_connection(topic, msgtype, typestore=ts,
-                                             offered_qos_profiles=[qos_profile(kind)])
-                for log_time, msg in messages:
-                    data = msg if isinstance(msg, (bytes, bytearray, memoryview)) else ts.serialize_cdr(msg, msgtype)
-                    extras.append((int(log_time), len(extras), conn, data))
-            extras.sort(key=lambda e: e[:2])
-            arrays = [b[0] for b, _ in bodies]
-            write = writer.write
-            j = 0
-            for i in range(stamps.size):  # interleaved in time, as a live recording is
-                ts_i = int(stamps[i])
-                while j < len(extras) and extras[j][0] <= ts_i:
-                    write(extras[j][2], extras[j][0], extras[j][3])
-                    j += 1
-                for conn, arr in zip(conns, arrays):
-                    write(conn, ts_i, arr[i].data)
-            for log_time, _, conn, data in extras[j:]:
-                write(conn, log_time, data)
+            extras = _extra_messages(writer, extra_topics or {})
+            _write_interleaved(writer, stamps, conns, [b[0] for b, _ in bodies], extras)
         except BaseException:
             writer.abort()
             raise
