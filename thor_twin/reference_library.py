@@ -77,6 +77,38 @@ def _model_hash() -> str | None:
         return None
 
 
+def _lab_bag(folder: Path, name: str, simulate, effects: dict, model_hash: str | None,
+             compression: str | None, marker_rate: float) -> dict:
+    """Simulate the matrix test ``name`` in the lab configuration, write its bag into ``folder``
+    and return its manifest entry."""
+    from .pulses import get_test
+
+    spec = get_test(name)
+    seed = reference_seed(name)
+    result = simulate(name, effects=effects, lab=True, seed=seed)
+    record = result.to_record(name=f"{name}_lab")
+    meta = record.metadata
+    # the solver's hash covers model, test, effects, params, lab, seed, rate and step
+    chash = meta.get("config_hash") or config_hash(spec.to_dict(), effects, seed, model_hash)
+    for key, value in (("test", name), ("rig", spec.rig), ("source", "lab"), ("effects", effects),
+                       ("seed", seed), ("test_spec", spec.to_dict())):
+        meta.setdefault(key, value)
+    meta.update({"synthetic": True, "lab": True, "config_hash": chash, "library": "bags/reference"})
+    bag = folder / record.name
+    display = None
+    if getattr(result, "geometry", None) is not None and getattr(result, "bodies", None):
+        from .display import display_topics
+
+        display = display_topics(result.geometry, result.bodies, record.t, marker_rate)
+    write_test_bag(bag, record, extra_topics=display, compression=compression)
+    size = sum(p.stat().st_size for p in bag.iterdir())
+    return {"bag": record.name, "test": name, "rig": spec.rig, "pulse": spec.to_dict()["pulse"],
+            "duration_s": spec.duration_s, "config_hash": chash, "model_hash": model_hash,
+            "effects": meta["effects"], "sensors": "lab", "seed": meta["seed"], "synthetic": True,
+            "channels": len(record.codes), "samples": int(record.t.size),
+            "rate_hz": round(record.rate_hz, 6), "bytes": size}
+
+
 def build_reference(out=None, tests=None, overwrite: bool = False, simulate=None, effects=None,
                     max_bytes: int = MAX_BYTES, compression: str | None = "zstd",
                     marker_rate: float = REFERENCE_MARKER_RATE_HZ) -> tuple[Path, dict]:
@@ -86,7 +118,6 @@ def build_reference(out=None, tests=None, overwrite: bool = False, simulate=None
     :func:`thor_twin.display.display_topics` take them."""
     from .paths import reference_dir
     from .progress import progress
-    from .pulses import get_test
 
     if simulate is None:
         from .solver import simulate
@@ -99,30 +130,7 @@ def build_reference(out=None, tests=None, overwrite: bool = False, simulate=None
     entries = []
     with atomic_dir(out, overwrite=overwrite) as tmp:
         for name in progress(tests, total=len(tests), desc="reference library", unit="test"):
-            spec = get_test(name)
-            seed = reference_seed(name)
-            result = simulate(name, effects=effects, lab=True, seed=seed)
-            record = result.to_record(name=f"{name}_lab")
-            meta = record.metadata
-            # the solver's hash covers model, test, effects, params, lab, seed, rate and step
-            chash = meta.get("config_hash") or config_hash(spec.to_dict(), effects, seed, model_hash)
-            for key, value in (("test", name), ("rig", spec.rig), ("source", "lab"), ("effects", effects),
-                               ("seed", seed), ("test_spec", spec.to_dict())):
-                meta.setdefault(key, value)
-            meta.update({"synthetic": True, "lab": True, "config_hash": chash, "library": "bags/reference"})
-            bag = tmp / record.name
-            display = None
-            if getattr(result, "geometry", None) is not None and getattr(result, "bodies", None):
-                from .display import display_topics
-
-                display = display_topics(result.geometry, result.bodies, record.t, marker_rate)
-            write_test_bag(bag, record, extra_topics=display, compression=compression)
-            size = sum(p.stat().st_size for p in bag.iterdir())
-            entries.append({"bag": record.name, "test": name, "rig": spec.rig, "pulse": spec.to_dict()["pulse"],
-                            "duration_s": spec.duration_s, "config_hash": chash, "model_hash": model_hash,
-                            "effects": meta["effects"], "sensors": "lab", "seed": meta["seed"], "synthetic": True,
-                            "channels": len(record.codes), "samples": int(record.t.size),
-                            "rate_hz": round(record.rate_hz, 6), "bytes": size})
+            entries.append(_lab_bag(tmp, name, simulate, effects, model_hash, compression, marker_rate))
         total = sum(e["bytes"] for e in entries)
         if total > max_bytes:
             raise OutputError(f"reference library would be {total / 1e6:.2f} MB, above the {max_bytes / 1e6:.0f} MB "
