@@ -243,21 +243,7 @@ def read_isomme(folder, name: str | None = None) -> TestRecord:
         channel_files = [p for p in channel_files if p.stem.lower() == stem]
     if not channel_files:
         raise FileFormatError(f"{folder}: no channel files (<test>.001 ...)")
-    listed: dict[int, str] = {}
-    if chn is not None:
-        for key, value in chn.fields.items():
-            m = re.fullmatch(r"Name of channel (\d+)", key)
-            if m:
-                code = value.split()[0] if value.split() else ""
-                try:
-                    ChannelCode.parse(code)
-                except ChannelError as exc:
-                    raise ChannelError(f"{chn.where(key)}: unknown channel code {code!r} ({exc})") from None
-                listed[int(m.group(1))] = code
-        declared = chn.number("Number of channels", required=False)
-        if declared is not None and int(declared) != len(listed):
-            raise FileFormatError(f"{chn.where('Number of channels')}: declares {int(declared)} channels, "
-                                  f"lists {len(listed)}")
+    listed = _listed_channels(chn) if chn is not None else {}
     channels = [read_channel_file(p) for p in channel_files]
     for cf in channels:
         # the file number normally is the list index; reduced test folders (the real sample's
@@ -285,6 +271,25 @@ def read_isomme(folder, name: str | None = None) -> TestRecord:
     for cf in channels:
         record.add(cf.code, cf.values, cf.si_unit)
     return record
+
+
+def _listed_channels(chn: HeaderFile) -> dict[int, str]:
+    """Channel number -> code of a channel list (.chn), each code checked, the count as declared."""
+    listed: dict[int, str] = {}
+    for key, value in chn.fields.items():
+        m = re.fullmatch(r"Name of channel (\d+)", key)
+        if m:
+            code = value.split()[0] if value.split() else ""
+            try:
+                ChannelCode.parse(code)
+            except ChannelError as exc:
+                raise ChannelError(f"{chn.where(key)}: unknown channel code {code!r} ({exc})") from None
+            listed[int(m.group(1))] = code
+    declared = chn.number("Number of channels", required=False)
+    if declared is not None and int(declared) != len(listed):
+        raise FileFormatError(f"{chn.where('Number of channels')}: declares {int(declared)} channels, "
+                              f"lists {len(listed)}")
+    return listed
 
 
 def _zip_members(archive: Path, zf: zipfile.ZipFile) -> list[zipfile.ZipInfo]:
