@@ -36,6 +36,8 @@ def test_cli_rates_twin_against_family(volunteers, tmp_path, capsys):
         assert key in doc
     for code, ch in doc["channels"].items():
         assert ch["twin_code"] == code.replace("HM", "TH")
+        # the NBDL head accelerations are in the sled axes: the twin's is turned into them
+        assert ch["axes"] == ("sled" if code == "11HEAD0000HMACX0" else "body")
         assert 0.0 <= ch["iso18571"] <= 1.0 and 0.0 <= ch["cora"] <= 1.0
         assert len(ch["iso18571_runs"]) == 7 and set(ch["biofidelity_runs"]) <= {0.0, 5.0, 10.0}
         assert ch["iso18571"] == pytest.approx(np.mean(ch["iso18571_runs"]))

@@ -32,6 +32,8 @@ import numpy as np
 
 from .channels import ChannelCode, load_channel_map
 from .errors import ChannelError, ConfigError, FileFormatError, InputDataError
+from .io.nbdl import HEAD_ACCEL_CODES as NBDL_HEAD_ACCEL_CODES
+from .io.nbdl import HEAD_ACCEL_FRAME as NBDL_HEAD_ACCEL_FRAME
 from .io.nbdl import INPUT_CODES as NBDL_INPUT_CODES
 from .testdata import TestRecord
 
@@ -156,11 +158,74 @@ def simulate_twin(record: TestRecord, test: str | None = None, effects=None, par
                     input=record)
 
 
-def twin_channel(sim, code: str, t_grid: np.ndarray, channel_map=None):
+# Axes a volunteer acceleration channel can be given in: "body" (the axes of the body it is fixed
+# in, as a THOR accelerometer and the twin's channels) or "sled" (the laboratory / sled axes).
+ACCEL_FRAMES = ("body", "sled")
+# twin body whose angle turns a location's body-axes accelerometer into the sled axes
+ACCEL_BODY = {"HEAD": "head"}
+
+
+def reference_frame(record: TestRecord, code: str) -> str:
+    """The axes ``record``'s channel ``code`` is given in: its ``accel_frames`` metadata
+    (``thor-twin import-nbdl`` writes it), else for NBDL runs imported before it did, the NBDL
+    head accelerations' frame (:data:`thor_twin.io.nbdl.HEAD_ACCEL_FRAME`), else ``"body"``."""
+    frames = record.metadata.get("accel_frames") or {}
+    key = _key(code)
+    for c, frame in frames.items():
+        if _key(c) == key:
+            if frame not in ACCEL_FRAMES:
+                raise ConfigError(f"{record.name}: accel_frames[{c}] = {frame!r}; known {', '.join(ACCEL_FRAMES)}")
+            return frame
+    if record.metadata.get("source") == "nbdl" and key in {_key(c) for c in NBDL_HEAD_ACCEL_CODES}:
+        return NBDL_HEAD_ACCEL_FRAME
+    return "body"
+
+
+def sled_axes_acceleration(sim, twin_code: str) -> np.ndarray:
+    """The twin's body-axes accelerometer channel ``twin_code`` (ACX or ACZ, zeroed at t0, as a
+    THOR's) as an accelerometer in the sled axes zeroed at t0 reads it (J211, m/s^2).
+
+    With ``phi`` the body's angle in the sled frame (``sim.bodies``; x forward, z up) and ``s0``
+    the specific force at t0 (at rest on the sled: minus the field, i.e. the sled acceleration
+    minus gravity), the body-axes reading is ``m_b = R(phi)^T s - R(phi0)^T s0``, so
+    ``s - s0 = R(phi) (m_b + R(phi0)^T s0) - s0``: the zero offset moves with the body (the 1 g
+    of gravity turns with the head), which a plain rotation of the zeroed channels would miss."""
+    from .units import G0
+
+    c = ChannelCode.parse(twin_code)
+    if c.dimension != "AC" or c.direction not in ("X", "Z"):
+        raise ChannelError(f"{twin_code}: sled axes only for an x / z acceleration channel")
+    body = ACCEL_BODY.get(c.main_location)
+    stem = twin_code[:12]
+    if body is None or body not in sim.bodies:
+        raise ChannelError(f"{twin_code}: no twin body angle to turn it into the sled axes "
+                           f"(known: {', '.join(ACCEL_BODY)})")
+    if stem + "ACX0" not in sim.channels or stem + "ACZ0" not in sim.channels:
+        raise ChannelError(f"{twin_code}: the twin lacks {stem}ACX0 / ACZ0")
+    bx = np.asarray(sim.channels[stem + "ACX0"], dtype=np.float64)
+    bz = -np.asarray(sim.channels[stem + "ACZ0"], dtype=np.float64)   # J211 z down -> z up
+    phi = np.asarray(sim.bodies[body][:, 2], dtype=np.float64)
+    if phi.shape != bx.shape:
+        raise ChannelError(f"{twin_code}: body track {body} has {phi.size} samples, the channel {bx.size}")
+    ax0 = float(sim.channels["10SLED000000ACX0"][0]) if "10SLED000000ACX0" in sim.channels else 0.0
+    az0 = float(sim.channels["10SLED000000ACZ0"][0]) if "10SLED000000ACZ0" in sim.channels else 0.0
+    s0x, s0z = ax0, G0 - az0                                          # z up
+    c0, n0 = np.cos(phi[0]), np.sin(phi[0])
+    fx, fz = bx + (c0 * s0x + n0 * s0z), bz + (c0 * s0z - n0 * s0x)   # + R(phi0)^T s0
+    cp, sp = np.cos(phi), np.sin(phi)
+    sx, sz = cp * fx - sp * fz - s0x, sp * fx + cp * fz - s0z         # R(phi) (...) - s0
+    return sx if c.direction == "X" else -sz
+
+
+def twin_channel(sim, code: str, t_grid: np.ndarray, channel_map=None, frame: str = "body"):
     """(values on ``t_grid``, twin code, CFC) of the twin channel matching ``code``: filtered with
-    the channel map's CFC class at the twin's rate, then linearly interpolated."""
+    the channel map's CFC class at the twin's rate, then linearly interpolated. ``frame="sled"``
+    turns a body-axes acceleration into the sled axes first (:func:`sled_axes_acceleration`), for
+    a reference given in the sled axes (:func:`reference_frame`)."""
     from .signals import cfc_filter
 
+    if frame not in ACCEL_FRAMES:
+        raise ConfigError(f"frame {frame!r}: known {', '.join(ACCEL_FRAMES)}")
     cmap = channel_map or load_channel_map()
     key = _key(code)
     hits = [c for c in sim.channels if _key(c) == key]
@@ -169,7 +234,7 @@ def twin_channel(sim, code: str, t_grid: np.ndarray, channel_map=None):
     twin_code = hits[0]
     spec = cmap.get(twin_code) if twin_code in cmap else None
     cfc = spec.cfc if spec is not None else None
-    y = sim.channels[twin_code]
+    y = sim.channels[twin_code] if frame == "body" else sled_axes_acceleration(sim, twin_code)
     if cfc:
         y = cfc_filter(y, float(sim.t[1] - sim.t[0]), cfc)
     t_twin = sim.t + float(sim.metadata.get("t0", 0.0))
@@ -211,6 +276,7 @@ class ChannelBiofidelity:
     biofidelity: list = field(default_factory=list)  # ISO 9790 rating (0/5/10) per twin run
     paired_iso18571: list = field(default_factory=list)  # float per run, against its own volunteer
     weight: float = 0.0
+    frame: str = "body"   # axes the twin's channel was rated in (reference_frame)
 
     @property
     def iso18571_score(self) -> float:
@@ -236,6 +302,7 @@ class ChannelBiofidelity:
         peak_t = int(np.argmax(np.abs(twin_mean)))
         return {
             "twin_code": self.twin_code, "unit": self.unit, "twin_cfc": self.cfc, "weight": self.weight,
+            "axes": self.frame,
             "iso18571": self.iso18571_score, "iso18571_grade": grade(self.iso18571_score),
             "iso18571_components": self.mean_components(self.iso18571),
             "cora": self.cora_score, "cora_components": self.mean_components(self.cora),
@@ -409,15 +476,19 @@ def rate_biofidelity(volunteers, channels=None, k: float = CORRIDOR_K, effects=N
         sd = cor.sd_on_grid()
         twin_rows = []
         cb = None
+        frame = reference_frame(family.records[0], code)
         for rec, sim in zip(family.records, sims):
-            y, twin_code, cfc = twin_channel(sim, code, cor.t, cmap)
+            if reference_frame(rec, code) != frame:
+                raise ConfigError(f"{code}: run {rec.name} is in the {reference_frame(rec, code)} axes, "
+                                  f"{family.records[0].name} in the {frame} axes")
+            y, twin_code, cfc = twin_channel(sim, code, cor.t, cmap, frame=frame)
             twin_rows.append(y)
             if cb is None:
                 cb = ChannelBiofidelity(code, twin_code, family.records[0].find(code).unit, cfc, cor,
-                                        np.empty(0), weight=weights[code])
+                                        np.empty(0), weight=weights[code], frame=frame)
             cb.iso18571.append(iso18571(cor.t, cor.average, y, name=code))
             cb.cora.append(cora(cor.t, cor.average, y, reference_std=sd, name=code))
-            own, _, _ = twin_channel(sim, code, rec.t, cmap)
+            own, _, _ = twin_channel(sim, code, rec.t, cmap, frame=frame)
             cb.paired_iso18571.append(float(iso18571(rec.t, rec.find(code).values, own, name=code).total))
         cb.twin = np.array(twin_rows)
         out[code] = cb

@@ -58,6 +58,14 @@ DECLARED_UNITS: dict[str, tuple[str, str]] = {
 INPUT_CODES = ("11SPIN0100HMDSX0", "11SPIN0100HMDSZ0", "11SPIN0100HMANY0")
 SLED_CODES = ("10SLED000000ACX0", "10SLED000000ACZ0")
 T1_ACCEL_CODES = ("11SPIN0100HMACX0", "11SPIN0100HMACZ0")
+# The axes of the head accelerations (Head_XAccel, Head_ZAccel): the sled (laboratory) axes, as the
+# T1 ones. Neither the files nor ARCGen's scripts and readme state it; the data decide it
+# (head_accel_axes_check, docs/NBDL_WORKED_EXAMPLE.md section 0): the head point's inertial
+# acceleration from the given displacements and the derived sled pulse, a_sled + d2[DSX, DSZ]/dt2,
+# matches the measured head accelerations better in the sled axes than turned into the head axes
+# by the given head angle, in x and z of all 7 runs (z correlation 0.38-0.75 against 0.08-0.23).
+HEAD_ACCEL_CODES = ("11HEAD0000HMACX0", "11HEAD0000HMACZ0")
+HEAD_ACCEL_FRAME = "sled"
 # smoothing of the derived sled pulse: SAE J211 CFC 60 (the class J211 gives sled acceleration
 # for integration / kinematics) on displacements and accelerations alike, before differentiating
 SLED_CFC = 60
@@ -189,6 +197,49 @@ def derive_sled_acceleration(t: np.ndarray, channels: dict, cfc: float = SLED_CF
     return ax - d2x, az - d2z
 
 
+HEAD_AXES_WINDOW_S = (0.05, 0.25)
+HEAD_CODES = ("11HEAD0000HMDSX0", "11HEAD0000HMDSZ0", "11HEAD0000HMANY0")
+
+
+def head_accel_axes_check(record: TestRecord, cfc: float = SLED_CFC,
+                          window_s: tuple[float, float] = HEAD_AXES_WINDOW_S) -> dict:
+    """Which axes a run's head accelerations are in, from its own kinematics: the head point's
+    inertial acceleration in the sled axes is ``A = a_sled + d2[DSX, DSZ]/dt2`` (displacements
+    relative to the sled, ``a_sled`` the derived sled pulse). An accelerometer zeroed at t0 reads
+
+    * in the sled axes: ``A - A(t0)`` (gravity constant, removed with the offset);
+    * in the head axes: ``R(theta)^T (A - g) - R(theta0)^T (A(t0) - g)`` (J211 rotation by the
+      given head angle; gravity turns with the head).
+
+    Returns ``{"sled": {...}, "head": {...}}`` with, per hypothesis, the rms residual [g] and the
+    correlation of measured and predicted x and z over ``window_s`` (all channels CFC ``cfc``
+    first, second derivatives by central differences)."""
+    from ..signals import cfc_filter
+
+    need = HEAD_ACCEL_CODES + HEAD_CODES + SLED_CODES
+    missing = [c for c in need if record.find(c) is None]
+    if missing:
+        raise ChannelError(f"{record.name}: the head axes check needs {', '.join(missing)}")
+    t = record.t
+    dt = record.dt
+    f = {c: cfc_filter(np.asarray(record.find(c).values, dtype=np.float64), dt, cfc, name=c) for c in need}
+    mx, mz = (f[c] - f[c][0] for c in HEAD_ACCEL_CODES)
+    ax = f[SLED_CODES[0]] + np.gradient(np.gradient(f[HEAD_CODES[0]], dt), dt)
+    az = f[SLED_CODES[1]] + np.gradient(np.gradient(f[HEAD_CODES[1]], dt), dt)
+    th = f[HEAD_CODES[2]]
+    c, s = np.cos(th), np.sin(th)
+    hx = c * ax - s * (az - G0)          # head axes: body x = (cos, -sin), body z = (sin, cos)
+    hz = s * ax + c * (az - G0)
+    w = (t >= window_s[0]) & (t <= window_s[1])
+    out = {}
+    for name, (px, pz) in (("sled", (ax - ax[0], az - az[0])), ("head", (hx - hx[0], hz - hz[0]))):
+        out[name] = {"rms_x_g": float(np.sqrt(np.mean((mx[w] - px[w]) ** 2)) / G0),
+                     "rms_z_g": float(np.sqrt(np.mean((mz[w] - pz[w]) ** 2)) / G0),
+                     "corr_x": float(np.corrcoef(mx[w], px[w])[0, 1]),
+                     "corr_z": float(np.corrcoef(mz[w], pz[w])[0, 1])}
+    return out
+
+
 def read_nbdl(folder, units: dict[str, str] | None = None, sled_peak_g: float = 15.0) -> list[TestRecord]:
     """All runs of an NBDL folder as TestRecords (one per run, SI, sorted by run number).
 
@@ -266,6 +317,8 @@ def read_nbdl(folder, units: dict[str, str] | None = None, sled_peak_g: float = 
                 "units_declared": {DECLARED_UNITS[n][0]: declared[n] for n in found},
                 "arcgen_channels": {DECLARED_UNITS[n][0]: n for n in found},
                 "sled_peak_g": sled_peak_g,
+                "accel_frames": {**{c: "sled" for c in T1_ACCEL_CODES},
+                                 **{c: HEAD_ACCEL_FRAME for c in HEAD_ACCEL_CODES}},
                 "filter": "as processed by the data's authors (not stated); filter class 0 in the codes",
                 "polarity": "SAE J211 (converted from the distributed x fwd / z up / flexion-positive frame: "
                             "z and y-rotation channels negated)"}
