@@ -93,6 +93,7 @@ class Objective:
     against it, equal channel weights) without its CORA and paired ratings."""
 
     def __init__(self, fam):
+        from thor_twin.biofidelity import reference_frame
         from thor_twin.channels import load_channel_map
 
         self.fam = fam
@@ -100,6 +101,8 @@ class Objective:
         # the corridors exactly as rate_biofidelity builds them (its method and k)
         self.corridors = {c: ch.corridor for c, ch in rate(fam).channels.items()}
         self.codes = list(self.corridors)
+        # the axes each volunteer channel is given in (head accelerations: the sled axes)
+        self.frames = {c: reference_frame(fam.records[0], c) for c in self.codes}
 
     def __call__(self, params):
         from thor_twin.biofidelity import simulate_twin, twin_channel
@@ -109,7 +112,8 @@ class Objective:
         iso, bio = [], []
         for rec in self.fam.records:
             sim = simulate_twin(rec, params=params)
-            ys = {c: twin_channel(sim, c, self.corridors[c].t, self.cmap)[0] for c in self.codes}
+            ys = {c: twin_channel(sim, c, self.corridors[c].t, self.cmap, frame=self.frames[c])[0]
+                  for c in self.codes}
             iso.append(np.mean([iso18571(self.corridors[c].t, self.corridors[c].average, ys[c]).total
                                 for c in self.codes]))
             res = iso9790(self.corridors, {c: (self.corridors[c].t, ys[c]) for c in self.codes},
@@ -239,33 +243,30 @@ def cmd_pendulum(args):
 
 
 def cmd_head_frame(args):
-    """ISO/TS 18571 of the twin's head x / z acceleration against the family as the twin reports
-    them (head axes, as a THOR accelerometer) and rotated into the sled axes by the twin's own head
-    angle (J211 rotation about +y): which axes the volunteers' head accelerations are in."""
-    from thor_twin.biofidelity import simulate_twin
+    """ISO/TS 18571 of the twin's head x / z acceleration against the family in the head axes (as
+    the twin reports them, a THOR accelerometer) and in the sled axes (``twin_channel(...,
+    frame="sled")``: turned by the twin's head angle, the zero offset turning with it), CFC as the
+    rating filters: the twin's side of the question which axes the volunteers' head accelerations
+    are in (the data's side: thor_twin.io.nbdl.head_accel_axes_check)."""
+    from thor_twin.biofidelity import simulate_twin, twin_channel
+    from thor_twin.channels import load_channel_map
     from thor_twin.rating import iso18571
-    from thor_twin.signals import cfc_filter
 
     use_model(args.model)
     params = json.loads(Path(args.params).read_text())["best"]["params"] if args.params else None
     fam = family(args.volunteers, CALIBRATION_RUNS if args.runs == "calibration" else VALIDATION_RUNS)
     cors = Objective(fam).corridors
+    cmap = load_channel_map()
     scores = {}
     for rec in fam.records:
         sim = simulate_twin(rec, params=params)
-        dt = float(sim.t[1] - sim.t[0])
-        t = sim.t + float(sim.metadata.get("t0", 0.0))
-        bx, bz = sim.channels["11HEAD0000THACX0"], sim.channels["11HEAD0000THACZ0"]
-        th = sim.channels["11HEAD0000THANY0"]
-        c, s_ = np.cos(th), np.sin(th)
-        frames = {"head axes": (bx, bz), "sled axes": (c * bx + s_ * bz, -s_ * bx + c * bz)}
-        for frame, (ax, az) in frames.items():
-            for code, y in (("11HEAD0000HMACX0", ax), ("11HEAD0000HMACZ0", az)):
+        for frame in ("body", "sled"):
+            for code in ("11HEAD0000HMACX0", "11HEAD0000HMACZ0"):
                 cor = cors[code]
-                yf = np.interp(cor.t, t, cfc_filter(y, dt, 180))
-                scores.setdefault((frame, code), []).append(iso18571(cor.t, cor.average, yf).total)
+                y = twin_channel(sim, code, cor.t, cmap, frame=frame)[0]
+                scores.setdefault((frame, code), []).append(iso18571(cor.t, cor.average, y).total)
     for (frame, code), v in scores.items():
-        print(f"{frame:9s} {code}: ISO/TS 18571 {np.mean(v):.3f}")
+        print(f"{frame:5s} axes {code}: ISO/TS 18571 {np.mean(v):.3f}")
 
 
 MATRIX_CHANNELS = ("11HEAD0000THACX0", "11HEAD0000THACZ0", "11HEAD0000THANY0", "11NECKUP00THMOY0",
