@@ -118,3 +118,28 @@ def test_calibrated_head_neck_on_the_validation_runs():
     assert res.twin_metadata["energy_balance_error_max"] < 0.01
     rot = res.channels["11HEAD0000HMANY0"].twin.mean(axis=0)
     assert rot.min() < np.radians(-60) and rot[-1] < np.radians(35)
+
+
+def _step_flips(y, floor=1.0):
+    """Fraction of steps at which the step-to-step change of ``y`` reverses (both changes > floor)."""
+    d = np.diff(y)
+    return float(np.mean((d[1:] * d[:-1] < 0) & (np.abs(d[1:]) > floor) & (np.abs(d[:-1]) > floor)))
+
+
+def test_cable_friction_does_not_chatter_near_rest():
+    """The neck cables' guide friction is a stick-slip state (belt kernel, ``slip_eps`` = the model
+    file's ``neck.cable_friction_slip``): in the neck pendulum, recorded at every solver step, the
+    rear cable tension no longer reverses its change from one step to the next while the head
+    comes to rest (the earlier ``tanh(rate / 0.01 m/s)`` law flipped the friction sign every step
+    there, the tension alternating ~320 / 730 N), and the energy balance still closes < 1 %."""
+    dt = simulate("neck_pendulum_flexion", duration=0.01).metadata["dt_s"]
+    r = simulate("neck_pendulum_flexion", duration=0.3, output_rate=round(1.0 / dt))
+    assert load_model().parts["neck"]["cable_friction"] > 0.0
+    assert r.energy_balance_error < 0.01
+    rear = r.channels["11NECKSR00THFOZ0"]
+    # the rear cable taut through the flexion turnaround (the old law: 96 reversals at 74.9-79.6 ms,
+    # 6 % of these steps, up to 209 N from one step to the next; now none, <= 2.8 N)
+    taut = rear[(r.t > 0.02) & (r.t < 0.1) & (rear > 100.0)]
+    assert taut.size > 500
+    assert _step_flips(taut) < 0.01
+    assert np.max(np.abs(np.diff(taut))) < 20.0

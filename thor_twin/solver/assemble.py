@@ -153,7 +153,7 @@ def build(model: Model, rig: str, posture: dict, seat: dict, pretension: float,
         path.append((b["head"], bld.pt(tower)))
         bld.belt(f"neck_spring_{side}", path, 0.0, nk["cable_damping"], load=cable_curve,
                  unload=cable_unload, wrap_friction=nk["cable_friction"], pretension=nk["cable_preload"],
-                 meta={"cable": side, "stop_length": stop_len})
+                 friction_slip=nk["cable_friction_slip"], meta={"cable": side, "stop_length": stop_len})
     if rig == "nbdl" and p["chin_contact"]["head_neck_rig"]:
         # the head-neck rig's (prescribed) thorax carries the upper chest the chin meets in deep
         # flexion, as on the seated rigs; switched on in the model file (chin_contact.head_neck_rig)

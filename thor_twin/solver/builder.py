@@ -241,12 +241,15 @@ class Builder:
                          dict(meta or {}, part=part))
 
     def belt(self, name, path, stiffness, damping, load=-1, unload=-1, wrap_friction=0.0,
-             pretension=0.0, slack=0.0, meta=None):
+             pretension=0.0, slack=0.0, friction_slip=1e-3, meta=None):
+        """``friction_slip``: the cable slip over which the guide friction develops (m, > 0)."""
+        if not friction_slip > 0.0:
+            raise ValueError(f"belt {name}: friction_slip {friction_slip!r} m must be > 0")
         pts = [(b, *self.local(b, p)) for b, p in path]
         length = path_length(path)
         self.belt_pts.append(pts)
         return self._add("belt", name, [load, unload, 0],
-                         [length, stiffness, damping, 1.0, 1.0, wrap_friction, 0.01, pretension],
+                         [length, stiffness, damping, 1.0, 1.0, wrap_friction, friction_slip, pretension],
                          BELT_F, dict(meta or {}, slack=slack, pretension=pretension,
                                       length_design=length))
 

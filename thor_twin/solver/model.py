@@ -27,7 +27,7 @@ KIND_SCHEMA = {
               "damping", "stop", "stop_stiffness"),
     "neck": ("puck_axial_stiffness", "puck_bending_stiffness", "puck_shear_factor",
              "puck_damping_ratio", "puck_stiffness_scale", "cable_curve", "cable_stop_stiffness",
-             "cable_preload", "cable_offset", "cable_damping", "cable_friction",
+             "cable_preload", "cable_offset", "cable_damping", "cable_friction", "cable_friction_slip",
              "puck_bending_curve", "puck_unloading_curve", "puck_unloading_scale",
              "cable_unloading_curve"),
     "mount": ("stiffness", "rotational_stiffness", "damping_ratio"),

@@ -10,7 +10,7 @@ Arrays carry the variant as their leading axis (structure of arrays across varia
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "11c56b25354187ec"
 
 from numba import njit, prange
 

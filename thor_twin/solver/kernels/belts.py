@@ -6,14 +6,17 @@ through its vertebrae).
 Tension from the elongation ``d = L - L0`` of the path: linear ``k d`` (webbing) or a
 loading/unloading curve (the neck cable springs), never compressive; slack is a longer L0.
 Viscous damping acts only while taut. ``wrap_friction`` adds capstan-like friction in the
-guides: the tension is multiplied by ``1 + mu * wrap * tanh(rate / v_eps)`` with ``wrap`` the
-summed turning angle of the path. Mode 1 (the static seating solve) pulls with the constant
+guides: the tension is multiplied by ``1 + mu * wrap * psi`` with ``wrap`` the summed turning
+angle of the path and ``psi`` a stick-slip state (elasto-plastic Coulomb friction): it follows the
+cable's slip through the guides, ``psi += dL / slip_eps``, clipped to +/-1 (sliding). A function of
+the slip, not of the sign of a near-zero rate: no sign flip from step to step near rest (the
+earlier ``tanh(rate / 0.01 m/s)`` made a stiff damper the explicit step overshot). Mode 1 (the static seating solve) pulls with the constant
 ``pretension`` instead. Elastic energy -> energy[0], damping and friction -> energy[1].
 """
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "11c56b25354187ec"
 
 import math
 
@@ -23,7 +26,7 @@ from .curves import account_work, hysteretic
 from .rigid import apply_force, point_offset, store_load
 
 BELT_F = ("length0", "stiffness", "damping", "load_scale", "unload_scale", "wrap_friction",
-          "v_eps", "pretension")
+          "slip_eps", "pretension")
 
 
 @njit(cache=True, _nrt=False)
@@ -31,7 +34,7 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
                 energy, wx, wz):
     """ints: (load curve or -1 for linear, unload curve, mode). ``wx``, ``wz``: scratch arrays
     at least as long as the longest path. State: 0 dmax, 1 dmin, 2 d_prev, 3 Tel_prev,
-    4 Tdis_prev."""
+    4 Tdis_prev, 5 psi (friction state, -1..1)."""
     bad = -1
     for e in range(ints.shape[0]):
         p0 = pt_start[e]
@@ -65,12 +68,14 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
                 t_el = 0.0
             if first:
                 st[e, 2] = d
+                st[e, 5] = 0.0
             rate = (d - st[e, 2]) / dt
+            st[e, 5] = min(max(st[e, 5] + (d - st[e, 2]) / flts[e, 6], -1.0), 1.0)
             t_dis = 0.0
             if d > 0.0:
                 t_dis = flts[e, 2] * rate
                 if flts[e, 5] > 0.0:
-                    t_dis += t_el * flts[e, 5] * wrap * math.tanh(rate / flts[e, 6])
+                    t_dis += t_el * flts[e, 5] * wrap * st[e, 5]
                 if t_el + t_dis < 0.0:
                     t_dis = -t_el
         account_work(st, e, d, t_el, t_dis, energy, not first and ints[e, 2] != 1)

@@ -12,7 +12,7 @@ Family codes used in status reports: 0 axial spring, 1 rotational spring, 2 bush
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "6eb3c39b340c1723"
+SOURCES_STAMP = "11c56b25354187ec"
 
 import math
 
