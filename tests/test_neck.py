@@ -104,8 +104,10 @@ def test_chin_chest_contact_on_the_head_neck_rig(tmp_path, monkeypatch):
 @pytest.mark.slow
 def test_calibrated_head_neck_on_the_validation_runs():
     """The model file's head-neck (calibrated on NBDL runs 1635, 1637, 1639, 1644) on the runs the
-    calibration never saw: ISO/TS 18571 0.482 when measured (0.399 before issue 13), and the head
-    no longer springs far back into extension (twin mean at 299 ms +17 deg, before +79 deg)."""
+    calibration never saw: ISO/TS 18571 0.536 when measured with the head accelerations in the
+    sled axes, as the volunteers' are (0.482 in the twin's head axes; 0.399 before issue 13), head z
+    acceleration 0.549, and the head no longer springs far back into extension (twin mean at
+    299 ms +17 deg, before +79 deg)."""
     from conftest import shared_data
     from thor_twin.biofidelity import T1_INPUT, VolunteerFamily, rate_biofidelity
     from thor_twin.io.nbdl import read_nbdl
@@ -114,7 +116,8 @@ def test_calibrated_head_neck_on_the_validation_runs():
     runs = [r for r in read_nbdl(folder) if r.metadata["run"] in ("1636", "1638", "1641")]
     fam = VolunteerFamily(folder, {}, runs, list(runs[0].codes), [runs[0].find(c).code for c in T1_INPUT])
     res = rate_biofidelity(fam, progress_desc=None)
-    assert res.iso18571_total > 0.46
+    assert res.iso18571_total > 0.51
+    assert res.channels["11HEAD0000HMACZ0"].iso18571_score > 0.45
     assert res.twin_metadata["energy_balance_error_max"] < 0.01
     rot = res.channels["11HEAD0000HMANY0"].twin.mean(axis=0)
     assert rot.min() < np.radians(-60) and rot[-1] < np.radians(35)
