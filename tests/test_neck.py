@@ -33,18 +33,18 @@ def _pendulum(tmp_path, monkeypatch, name, **neck):
 def test_linear_puck_curve_equals_the_linear_puck(tmp_path, monkeypatch):
     """A loading curve that is the linear puck stiffness (240 N*m/rad), without unloading curve,
     gives the linear elastic puck's response (to round-off: the curve is evaluated by
-    interpolation, the linear puck by a product). Without cable friction: its stick-slip turns
-    round-off into differences of ~1 % of the lower neck moment."""
+    interpolation, the linear puck by a product), with the model file's cable friction on: its
+    stick-slip state keeps round-off round-off (measured 2e-13 of the lower neck moment; the
+    earlier tanh(rate / 0.01 m/s) law turned it into 8.7e-3)."""
     kb = load_model().parts["neck"]["puck_bending_stiffness"]
+    assert kb > 0 and load_model().parts["neck"]["cable_friction"] > 0
     lin = _pendulum(tmp_path, monkeypatch, "lin", puck_bending_curve=[], puck_unloading_curve=[],
-                    cable_unloading_curve=[], puck_bending_stiffness=240.0, cable_friction=0.0)
-    assert kb > 0
+                    cable_unloading_curve=[], puck_bending_stiffness=240.0)
     curve = _pendulum(tmp_path, monkeypatch, "curve", puck_bending_curve=LINEAR_PUCK,
-                      puck_unloading_curve=[], cable_unloading_curve=[], puck_bending_stiffness=240.0,
-                      cable_friction=0.0)
+                      puck_unloading_curve=[], cable_unloading_curve=[], puck_bending_stiffness=240.0)
     for code in ("11HEAD0000THANY0", "11NECKUP00THMOY0", "11NECKLO00THMOY0"):
         ref = lin.channels[code]
-        np.testing.assert_allclose(curve.channels[code], ref, rtol=0, atol=1e-4 * np.max(np.abs(ref)))
+        np.testing.assert_allclose(curve.channels[code], ref, rtol=0, atol=1e-8 * np.max(np.abs(ref)))
 
 
 def test_puck_hysteresis_keeps_energy_and_damps_the_rebound(tmp_path, monkeypatch):
