@@ -14,8 +14,8 @@ lab_effects:
 - belt_slack
 - sensor_mount_resonance
 sensors: thor_twin.instrumentation.SensorConfig.lab(seed)
-model_hash: b632bf0b17d02b82
-total_bytes: 29653942
+model_hash: 442a10b48e406ad6
+total_bytes: 29651192
 max_bytes: 32000000
 bags:
 - bag: hia_6g_40ms_lab
@@ -28,8 +28,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 2b7ff36c2da76a78
-  model_hash: b632bf0b17d02b82
+  config_hash: 64dafeeb118b38be
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -57,7 +57,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1174186
+  bytes: 1173987
 - bag: hia_6g_70ms_lab
   test: hia_6g_70ms
   rig: hia
@@ -68,8 +68,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: bc1bd8da6def4573
-  model_hash: b632bf0b17d02b82
+  config_hash: 63d07e8236be7967
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -97,7 +97,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1429460
+  bytes: 1428660
 - bag: hia_6g_100ms_lab
   test: hia_6g_100ms
   rig: hia
@@ -108,8 +108,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 7f4634d24f3044a2
-  model_hash: b632bf0b17d02b82
+  config_hash: 3edf4e8cf888bb0d
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -137,7 +137,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1763170
+  bytes: 1760939
 - bag: hia_8g_40ms_lab
   test: hia_8g_40ms
   rig: hia
@@ -148,8 +148,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: af1b773ca23d0965
-  model_hash: b632bf0b17d02b82
+  config_hash: a38d3771e37c735a
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -177,7 +177,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1179343
+  bytes: 1179745
 - bag: hia_8g_70ms_lab
   test: hia_8g_70ms
   rig: hia
@@ -188,8 +188,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 72ef75a9daf20a29
-  model_hash: b632bf0b17d02b82
+  config_hash: 232ec0683b9c033f
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -217,7 +217,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1441277
+  bytes: 1441033
 - bag: hia_8g_100ms_lab
   test: hia_8g_100ms
   rig: hia
@@ -228,8 +228,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 6b71e81c2b6f7b48
-  model_hash: b632bf0b17d02b82
+  config_hash: e7afa2ae89974572
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -257,7 +257,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1774599
+  bytes: 1773542
 - bag: hia_10g_40ms_lab
   test: hia_10g_40ms
   rig: hia
@@ -268,8 +268,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: b138332398b91155
-  model_hash: b632bf0b17d02b82
+  config_hash: eedadf842ea64caf
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -297,7 +297,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1185350
+  bytes: 1184770
 - bag: hia_10g_70ms_lab
   test: hia_10g_70ms
   rig: hia
@@ -308,8 +308,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: fa824d6f7455e470
-  model_hash: b632bf0b17d02b82
+  config_hash: 10f235843ae81702
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -337,7 +337,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1442591
+  bytes: 1444012
 - bag: hia_10g_100ms_lab
   test: hia_10g_100ms
   rig: hia
@@ -348,8 +348,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 8f1e280b2c51c57a
-  model_hash: b632bf0b17d02b82
+  config_hash: cc4058ce900711a5
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -377,7 +377,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1786780
+  bytes: 1786718
 - bag: vdt_6g_40ms_lab
   test: vdt_6g_40ms
   rig: vdt
@@ -388,8 +388,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 52433399981c047c
-  model_hash: b632bf0b17d02b82
+  config_hash: 0447f46e481da692
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -417,7 +417,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1153107
+  bytes: 1153192
 - bag: vdt_6g_70ms_lab
   test: vdt_6g_70ms
   rig: vdt
@@ -428,8 +428,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 30e03efe94209007
-  model_hash: b632bf0b17d02b82
+  config_hash: 33dc05786bd87f3b
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -457,7 +457,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1400850
+  bytes: 1398816
 - bag: vdt_6g_100ms_lab
   test: vdt_6g_100ms
   rig: vdt
@@ -468,8 +468,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: b34e7802854898a5
-  model_hash: b632bf0b17d02b82
+  config_hash: 4d472e07d143982e
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -497,7 +497,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1716302
+  bytes: 1715013
 - bag: vdt_8g_40ms_lab
   test: vdt_8g_40ms
   rig: vdt
@@ -508,8 +508,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 1affe0ef810253cc
-  model_hash: b632bf0b17d02b82
+  config_hash: 1ed9c2ee14ef0d73
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -537,7 +537,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1174203
+  bytes: 1174440
 - bag: vdt_8g_70ms_lab
   test: vdt_8g_70ms
   rig: vdt
@@ -548,8 +548,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 49945385fac809d0
-  model_hash: b632bf0b17d02b82
+  config_hash: 864da7a01bb36a73
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -577,7 +577,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1411621
+  bytes: 1411049
 - bag: vdt_8g_100ms_lab
   test: vdt_8g_100ms
   rig: vdt
@@ -588,8 +588,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 33c7e2bc225e90e6
-  model_hash: b632bf0b17d02b82
+  config_hash: 844fe9e257099428
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -617,7 +617,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1726817
+  bytes: 1728255
 - bag: vdt_10g_40ms_lab
   test: vdt_10g_40ms
   rig: vdt
@@ -628,8 +628,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 5444afba033798c1
-  model_hash: b632bf0b17d02b82
+  config_hash: d9d23abbfe9feb6f
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -657,7 +657,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1179957
+  bytes: 1181092
 - bag: vdt_10g_70ms_lab
   test: vdt_10g_70ms
   rig: vdt
@@ -668,8 +668,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 6fac5c76e5f90c98
-  model_hash: b632bf0b17d02b82
+  config_hash: 65fa717d45139ae0
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -697,7 +697,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1429983
+  bytes: 1430538
 - bag: vdt_10g_100ms_lab
   test: vdt_10g_100ms
   rig: vdt
@@ -708,8 +708,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 3f684dc3e31a3f8e
-  model_hash: b632bf0b17d02b82
+  config_hash: 3708f2ca15da3934
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -737,7 +737,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1732744
+  bytes: 1734170
 - bag: drop_trapezoid_a_lab
   test: drop_trapezoid_a
   rig: drop_tower
@@ -750,8 +750,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 03d73eea38b6690c
-  model_hash: b632bf0b17d02b82
+  config_hash: 19658c388a9709f8
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -779,7 +779,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1176115
+  bytes: 1176613
 - bag: drop_trapezoid_b_lab
   test: drop_trapezoid_b
   rig: drop_tower
@@ -792,8 +792,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 98860b4bfdcdbf15
-  model_hash: b632bf0b17d02b82
+  config_hash: 9edc63a70a9cb6b5
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -821,7 +821,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1193575
+  bytes: 1193495
 - bag: drop_halfsine_orion_lab
   test: drop_halfsine_orion
   rig: drop_tower
@@ -832,8 +832,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 511037d73741d0a8
-  model_hash: b632bf0b17d02b82
+  config_hash: 70492c5ca1d6c5a3
+  model_hash: 442a10b48e406ad6
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -861,4 +861,4 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1181912
+  bytes: 1181113
