@@ -20,6 +20,9 @@ Frame: the distributed curves use x forward, z up and rotation about y positive 
 head drops, head rotation +86 deg in flexion). They are converted on import to SAE J211
 (x forward, y right, z down; rotations right-hand about +y, so extension positive): z channels
 and y-rotation channels change sign (:func:`j211_sign`). The twin records the same convention.
+The accelerations (head and T1) are in the sled axes, not in the body axes of a THOR's
+accelerometers: each run's metadata says so (``accel_frames``) and the rating turns the twin's
+into them (:data:`HEAD_ACCEL_FRAME`, :func:`head_accel_axes_check`).
 """
 from __future__ import annotations
 
