@@ -33,18 +33,18 @@ def _pendulum(tmp_path, monkeypatch, name, **neck):
 def test_linear_puck_curve_equals_the_linear_puck(tmp_path, monkeypatch):
     """A loading curve that is the linear puck stiffness (240 N*m/rad), without unloading curve,
     gives the linear elastic puck's response (to round-off: the curve is evaluated by
-    interpolation, the linear puck by a product). Without cable friction: its stick-slip turns
-    round-off into differences of ~1 % of the lower neck moment."""
+    interpolation, the linear puck by a product), with the model file's cable friction on: its
+    stick-slip state keeps round-off round-off (measured 2e-13 of the lower neck moment; the
+    earlier tanh(rate / 0.01 m/s) law turned it into 8.7e-3)."""
     kb = load_model().parts["neck"]["puck_bending_stiffness"]
+    assert kb > 0 and load_model().parts["neck"]["cable_friction"] > 0
     lin = _pendulum(tmp_path, monkeypatch, "lin", puck_bending_curve=[], puck_unloading_curve=[],
-                    cable_unloading_curve=[], puck_bending_stiffness=240.0, cable_friction=0.0)
-    assert kb > 0
+                    cable_unloading_curve=[], puck_bending_stiffness=240.0)
     curve = _pendulum(tmp_path, monkeypatch, "curve", puck_bending_curve=LINEAR_PUCK,
-                      puck_unloading_curve=[], cable_unloading_curve=[], puck_bending_stiffness=240.0,
-                      cable_friction=0.0)
+                      puck_unloading_curve=[], cable_unloading_curve=[], puck_bending_stiffness=240.0)
     for code in ("11HEAD0000THANY0", "11NECKUP00THMOY0", "11NECKLO00THMOY0"):
         ref = lin.channels[code]
-        np.testing.assert_allclose(curve.channels[code], ref, rtol=0, atol=1e-4 * np.max(np.abs(ref)))
+        np.testing.assert_allclose(curve.channels[code], ref, rtol=0, atol=1e-8 * np.max(np.abs(ref)))
 
 
 def test_puck_hysteresis_keeps_energy_and_damps_the_rebound(tmp_path, monkeypatch):
@@ -104,8 +104,10 @@ def test_chin_chest_contact_on_the_head_neck_rig(tmp_path, monkeypatch):
 @pytest.mark.slow
 def test_calibrated_head_neck_on_the_validation_runs():
     """The model file's head-neck (calibrated on NBDL runs 1635, 1637, 1639, 1644) on the runs the
-    calibration never saw: ISO/TS 18571 0.482 when measured (0.399 before issue 13), and the head
-    no longer springs far back into extension (twin mean at 299 ms +17 deg, before +79 deg)."""
+    calibration never saw: ISO/TS 18571 0.536 when measured with the head accelerations in the
+    sled axes, as the volunteers' are (0.482 in the twin's head axes; 0.399 before issue 13), head z
+    acceleration 0.549, and the head no longer springs far back into extension (twin mean at
+    299 ms +17 deg, before +79 deg)."""
     from conftest import shared_data
     from thor_twin.biofidelity import T1_INPUT, VolunteerFamily, rate_biofidelity
     from thor_twin.io.nbdl import read_nbdl
@@ -114,7 +116,33 @@ def test_calibrated_head_neck_on_the_validation_runs():
     runs = [r for r in read_nbdl(folder) if r.metadata["run"] in ("1636", "1638", "1641")]
     fam = VolunteerFamily(folder, {}, runs, list(runs[0].codes), [runs[0].find(c).code for c in T1_INPUT])
     res = rate_biofidelity(fam, progress_desc=None)
-    assert res.iso18571_total > 0.46
+    assert res.iso18571_total > 0.51
+    assert res.channels["11HEAD0000HMACZ0"].iso18571_score > 0.45
     assert res.twin_metadata["energy_balance_error_max"] < 0.01
     rot = res.channels["11HEAD0000HMANY0"].twin.mean(axis=0)
     assert rot.min() < np.radians(-60) and rot[-1] < np.radians(35)
+
+
+def _step_flips(y, floor=1.0):
+    """Fraction of steps at which the step-to-step change of ``y`` reverses (both changes > floor)."""
+    d = np.diff(y)
+    return float(np.mean((d[1:] * d[:-1] < 0) & (np.abs(d[1:]) > floor) & (np.abs(d[:-1]) > floor)))
+
+
+def test_cable_friction_does_not_chatter_near_rest():
+    """The neck cables' guide friction is a stick-slip state (belt kernel, ``slip_eps`` = the model
+    file's ``neck.cable_friction_slip``): in the neck pendulum, recorded at every solver step, the
+    rear cable tension no longer reverses its change from one step to the next while the head
+    comes to rest (the earlier ``tanh(rate / 0.01 m/s)`` law flipped the friction sign every step
+    there, the tension alternating ~320 / 730 N), and the energy balance still closes < 1 %."""
+    dt = simulate("neck_pendulum_flexion", duration=0.01).metadata["dt_s"]
+    r = simulate("neck_pendulum_flexion", duration=0.3, output_rate=round(1.0 / dt))
+    assert load_model().parts["neck"]["cable_friction"] > 0.0
+    assert r.energy_balance_error < 0.01
+    rear = r.channels["11NECKSR00THFOZ0"]
+    # the rear cable taut through the flexion turnaround (the old law: 96 reversals at 74.9-79.6 ms,
+    # 6 % of these steps, up to 209 N from one step to the next; now none, <= 2.8 N)
+    taut = rear[(r.t > 0.02) & (r.t < 0.1) & (rear > 100.0)]
+    assert taut.size > 500
+    assert _step_flips(taut) < 0.01
+    assert np.max(np.abs(np.diff(taut))) < 20.0

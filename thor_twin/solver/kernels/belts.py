@@ -6,14 +6,17 @@ through its vertebrae).
 Tension from the elongation ``d = L - L0`` of the path: linear ``k d`` (webbing) or a
 loading/unloading curve (the neck cable springs), never compressive; slack is a longer L0.
 Viscous damping acts only while taut. ``wrap_friction`` adds capstan-like friction in the
-guides: the tension is multiplied by ``1 + mu * wrap * tanh(rate / v_eps)`` with ``wrap`` the
-summed turning angle of the path. Mode 1 (the static seating solve) pulls with the constant
+guides: the tension is multiplied by ``1 + mu * wrap * psi`` with ``wrap`` the summed turning
+angle of the path and ``psi`` a stick-slip state (elasto-plastic Coulomb friction): it follows the
+cable's slip through the guides, ``psi += dL / slip_eps``, clipped to +/-1 (sliding). A function of
+the slip, not of the sign of a near-zero rate: no sign flip from step to step near rest (the
+earlier ``tanh(rate / 0.01 m/s)`` made a stiff damper the explicit step overshot). Mode 1 (the static seating solve) pulls with the constant
 ``pretension`` instead. Elastic energy -> energy[0], damping and friction -> energy[1].
 """
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "2f1f9e1756ab6767"
+SOURCES_STAMP = "a9acefc783b01afe"
 
 import math
 
@@ -22,8 +25,8 @@ from numba import njit
 from .curves import account_work, hysteretic
 from .rigid import apply_force, point_offset, store_load
 from .layout import (BELT_DAMPING, BELT_LENGTH0, BELT_LOAD, BELT_LOAD_SCALE, BELT_MODE,
-                     BELT_MODE_PRETENSION, BELT_PRETENSION, BELT_STIFFNESS, BELT_UNLOAD,
-                     BELT_UNLOAD_SCALE, BELT_V_EPS, BELT_WRAP_FRICTION, DISCRETE_D, DISCRETE_DMAX)
+                     BELT_MODE_PRETENSION, BELT_PRETENSION, BELT_S_PSI, BELT_SLIP_EPS, BELT_STIFFNESS,
+                     BELT_UNLOAD, BELT_UNLOAD_SCALE, BELT_WRAP_FRICTION, DISCRETE_D, DISCRETE_DMAX)
 
 
 @njit(cache=True, _nrt=False)
@@ -31,7 +34,7 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
                 energy, wx, wz):
     """ints: (load curve or -1 for linear, unload curve, mode). ``wx``, ``wz``: scratch arrays
     at least as long as the longest path. State: 0 dmax, 1 dmin, 2 d_prev, 3 Tel_prev,
-    4 Tdis_prev."""
+    4 Tdis_prev, 5 psi (friction state, -1..1)."""
     bad = -1
     for e in range(ints.shape[0]):
         p0 = pt_start[e]
@@ -66,13 +69,16 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
                 t_el = 0.0
             if first:
                 st[e, DISCRETE_D] = d
+                st[e, BELT_S_PSI] = 0.0
             rate = (d - st[e, DISCRETE_D]) / dt
+            # stick-slip friction state: follows the slip through the guides, +/-1 once sliding
+            psi = st[e, BELT_S_PSI] + (d - st[e, DISCRETE_D]) / flts[e, BELT_SLIP_EPS]
+            st[e, BELT_S_PSI] = min(max(psi, -1.0), 1.0)
             t_dis = 0.0
             if d > 0.0:
                 t_dis = flts[e, BELT_DAMPING] * rate
                 if flts[e, BELT_WRAP_FRICTION] > 0.0:
-                    t_dis += (t_el * flts[e, BELT_WRAP_FRICTION] * wrap
-                              * math.tanh(rate / flts[e, BELT_V_EPS]))
+                    t_dis += t_el * flts[e, BELT_WRAP_FRICTION] * wrap * st[e, BELT_S_PSI]
                 if t_el + t_dis < 0.0:
                     t_dis = -t_el
         account_work(st, e, d, t_el, t_dis, energy,

@@ -158,10 +158,10 @@ CONTACT_BODY_A, CONTACT_BODY_S = range(2)
 # belts and neck cables (belts.belt_forces)
 BELT_I = ("load", "unload", "mode")
 BELT_F = ("length0", "stiffness", "damping", "load_scale", "unload_scale", "wrap_friction",
-          "v_eps", "pretension")
+          "slip_eps", "pretension")
 BELT_LOAD, BELT_UNLOAD, BELT_MODE = range(3)
 (BELT_LENGTH0, BELT_STIFFNESS, BELT_DAMPING, BELT_LOAD_SCALE, BELT_UNLOAD_SCALE,
- BELT_WRAP_FRICTION, BELT_V_EPS, BELT_PRETENSION) = range(8)
+ BELT_WRAP_FRICTION, BELT_SLIP_EPS, BELT_PRETENSION) = range(8)
 # belt modes: the time loop's law, or a constant pull of the pretension (static solve)
 BELT_MODE_RUN, BELT_MODE_PRETENSION = 0, 1
 # foam mesh quads (mesh.mesh_forces)
@@ -181,6 +181,9 @@ MESH_NODE0, MESH_NODE1, MESH_NODE2, MESH_NODE3, MESH_LOAD, MESH_LOAD_HIGH_RATE =
 # (largest / smallest deformation so far) and curves.account_work's last deformation and forces
 DISCRETE_S = ("dmax", "dmin", "d", "f_el", "f_dis")
 DISCRETE_DMAX, DISCRETE_DMIN, DISCRETE_D, DISCRETE_F_EL, DISCRETE_F_DIS = range(5)
+# belts: the discrete columns, then the guide friction's stick-slip state psi (-1..1)
+BELT_S = DISCRETE_S + ("psi",)
+BELT_S_DMAX, BELT_S_DMIN, BELT_S_D, BELT_S_F_EL, BELT_S_F_DIS, BELT_S_PSI = range(6)
 # bushings: last deformations (x, z in body a's frame, rotation), elastic and viscous loads
 BUSH_S = ("dlx", "dlz", "dth", "fx_el", "fz_el", "m_el", "fx_dis", "fz_dis", "m_dis")
 (BUSH_S_DLX, BUSH_S_DLZ, BUSH_S_DTH, BUSH_S_FX_EL, BUSH_S_FZ_EL, BUSH_S_M_EL, BUSH_S_FX_DIS,
@@ -209,7 +212,7 @@ MESH_S = ("emax", "rate", "e1", "e2", "hx", "hz", "unused", "dhx", "dhz", "t1", 
 STATE_COLUMNS = {Family.AXIAL: ("DISCRETE", DISCRETE_S), Family.ROTATIONAL: ("DISCRETE", DISCRETE_S),
                  Family.BUSHING: ("BUSH_S", BUSH_S), Family.BEAM: ("BEAM_S", BEAM_S),
                  Family.FOAM: ("FOAM_S", FOAM_S), Family.CONTACT: ("CONTACT_S", CONTACT_S),
-                 Family.BELT: ("DISCRETE", DISCRETE_S), Family.MESH: ("MESH_S", MESH_S)}
+                 Family.BELT: ("BELT_S", BELT_S), Family.MESH: ("MESH_S", MESH_S)}
 
 # state widths (columns of the *_STATE tables)
 STATE_W = 10        # axial, rotational, bushing, contact, belt

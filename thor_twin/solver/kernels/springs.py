@@ -14,7 +14,7 @@ in the sled frame — load cells are sums of these.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "2f1f9e1756ab6767"
+SOURCES_STAMP = "a9acefc783b01afe"
 
 import math
 
