@@ -24,6 +24,8 @@ writes g, mm, deg (the customary units of crash-test data) instead, to within fl
 """
 from __future__ import annotations
 
+import dataclasses
+
 import json
 import math
 import re
@@ -338,7 +340,7 @@ def _read_zip(archive: Path, name: str | None) -> TestRecord:
         except (FileFormatError, ChannelError, UnitError, SampleRateError) as exc:
             raise type(exc)(str(exc).replace(str(folder), where)) from None
         if record.name == Path(tmp).name:  # test at the archive's top, without a test number
-            record.name = archive.stem
+            record = dataclasses.replace(record, name=archive.stem)
     info = record.metadata.setdefault("isomme", {})
     info["folder"] = where
     info["container"] = str(archive)
