@@ -78,3 +78,33 @@ def test_twin_channel_frame_and_bad_names():
         twin_channel(sim, "11HEAD0000HMAAY0", grid, frame="sled")
     with pytest.raises(ChannelError, match="no twin body angle"):
         sled_axes_acceleration(sim, "11SPIN0100THACX0")
+
+
+def test_calibration_and_diagnosis_rate_the_head_in_the_reference_axes(runs):
+    """The replay objective (calibrate, diagnose) turns the twin's head accelerations into the axes
+    the volunteers' are given in, as thor-twin biofidelity does; the rest of the twin record, and a
+    reference in the body axes (every lab or synthetic test), are left as they are."""
+    from thor_twin.calibration.objective import ReplayObjective, in_reference_axes
+    from thor_twin.pulses import spec_of_record
+
+    rec = runs[0]
+    twin = ReplayObjective([rec]).replay_one({}, 0)
+    sim = simulate(spec_of_record(rec), duration=rec.duration_s, output_rate=rec.rate_hz, input=rec)
+    plain = sim.to_record(name="plain")
+    turned = [c for c in plain.codes if twin.metadata.get("accel_frames", {}).get(c) == "sled"]
+    assert sorted(ChannelCode_key(c) for c in turned) == ["HEAD:AC:X", "HEAD:AC:Z"], turned
+    for code in plain.codes:
+        if code in turned:
+            assert np.array_equal(twin.values(code), sled_axes_acceleration(sim, code)), code
+            assert not np.allclose(twin.values(code), plain.values(code)), code
+        else:
+            assert np.array_equal(twin.values(code), plain.values(code)), code
+    body_ref = plain  # a twin record as reference: no accel_frames, not an NBDL run
+    assert in_reference_axes(plain, sim, body_ref) is plain
+
+
+def ChannelCode_key(code):
+    from thor_twin.channels import ChannelCode
+
+    c = ChannelCode.parse(code)
+    return f"{c.main_location}:{c.dimension}:{c.direction}"

@@ -22,6 +22,7 @@ import numpy as np
 from ..errors import ConfigError, InputDataError, UnknownNameError
 from ..metrics import check_metric
 from ..pulses import spec_of_record
+from ..testdata import TestRecord
 from .campaign import Campaign, canonical_json, config_hash, record_digest
 from .space import (ParameterSpace, apply_test_changes, merge_effects, solver_catalog,
                     split_values)
@@ -30,6 +31,38 @@ OPTIMIZERS = ("cmaes", "de")
 # Codes that carry the rig input rather than the dummy's response (never rated).
 _INPUT_REGIONS = ("SLED",)  # main locations
 _MEASURED_GROUPS = ("daq", "kinematics")
+
+
+# ---------------------------------------------------------------------------------------------
+# Twin records rated in the reference's axes
+
+
+def in_reference_axes(twin: TestRecord, sim, reference: TestRecord) -> TestRecord:
+    """``twin`` with every acceleration channel that ``reference`` gives in the sled axes (its
+    ``accel_frames`` metadata; the NBDL volunteers' head accelerations) turned from the twin's
+    body axes into the sled axes, as ``thor-twin biofidelity`` rates them
+    (:func:`thor_twin.biofidelity.sled_axes_acceleration`); ``twin`` itself when there is none
+    (every synthetic or lab test: body-axes accelerometers on both sides). The reference's rig
+    inputs are not rated and are left as they are."""
+    from ..biofidelity import ACCEL_BODY, reference_frame, sled_axes_acceleration
+
+    inputs = set(reference.metadata.get("input_channels") or [])
+    turned = {}
+    for code in reference.codes:
+        if code in inputs or reference_frame(reference, code) != "sled":
+            continue
+        ch = twin.find(code)
+        # the twin's accelerometers on a body of its own (the head); the T1 one sits on the
+        # prescribed T1 of the head-neck rig, whose motion is the input: left as biofidelity leaves it
+        if ch is not None and ch.parsed.main_location in ACCEL_BODY:
+            turned[ch.code] = (sled_axes_acceleration(sim, ch.code), ch.unit)
+    if not turned:
+        return twin
+    out = TestRecord(twin.name, twin.t, channels=dict(twin.channels), metadata=dict(twin.metadata))
+    for code, (values, unit) in turned.items():
+        out.add(code, values, unit)
+    out.metadata["accel_frames"] = {**out.metadata.get("accel_frames", {}), **{c: "sled" for c in turned}}
+    return out
 
 
 # ---------------------------------------------------------------------------------------------
@@ -275,7 +308,7 @@ class ReplayObjective:
         spec, effects, params = self.configuration(values, index)
         result = simulate(spec, effects=effects or None, params=params or None, duration=record.duration_s,
                           output_rate=record.rate_hz, seed=self.seed, input=record)
-        return result.to_record(name=f"{record.name}@twin")
+        return in_reference_axes(result.to_record(name=f"{record.name}@twin"), result, record)
 
     def replay(self, values: dict | None = None) -> dict:
         """{test name: twin TestRecord} at ``values``."""
