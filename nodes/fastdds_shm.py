@@ -48,10 +48,11 @@ def _locked(path: str) -> bool:
 
 
 def _remove(path: str, removed: list[str]) -> None:
+    """Remove ``path`` if it is there and ours to remove (another user's is left as it is)."""
     try:
         os.remove(path)
         removed.append(path)
-    except FileNotFoundError:
+    except OSError:
         pass
 
 
@@ -82,10 +83,7 @@ def clean_stale(directory: str = SHM_DIR) -> CleanReport:
         else:
             continue
         for path in targets:
-            try:
-                _remove(path, removed)
-            except OSError:  # not ours to remove: leave it
-                pass
+            _remove(path, removed)
     return CleanReport(removed=removed, segments_in_use=segments, ports_in_use=ports)
 
 

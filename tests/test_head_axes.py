@@ -9,6 +9,7 @@ import pytest
 
 from conftest import shared_data
 from thor_twin.biofidelity import reference_frame, sled_axes_acceleration, twin_channel
+from thor_twin.channels import ChannelCode
 from thor_twin.errors import ChannelError, ConfigError
 from thor_twin.io.nbdl import HEAD_ACCEL_FRAME, head_accel_axes_check, read_nbdl
 from thor_twin.pulses import SLED_X, SLED_Z
@@ -92,7 +93,8 @@ def test_calibration_and_diagnosis_rate_the_head_in_the_reference_axes(runs):
     sim = simulate(spec_of_record(rec), duration=rec.duration_s, output_rate=rec.rate_hz, input=rec)
     plain = sim.to_record(name="plain")
     turned = [c for c in plain.codes if twin.metadata.get("accel_frames", {}).get(c) == "sled"]
-    assert sorted(ChannelCode_key(c) for c in turned) == ["HEAD:AC:X", "HEAD:AC:Z"], turned
+    parsed = sorted((p.main_location, p.dimension, p.direction) for p in map(ChannelCode.parse, turned))
+    assert parsed == [("HEAD", "AC", "X"), ("HEAD", "AC", "Z")], turned
     for code in plain.codes:
         if code in turned:
             assert np.array_equal(twin.values(code), sled_axes_acceleration(sim, code)), code
@@ -102,9 +104,3 @@ def test_calibration_and_diagnosis_rate_the_head_in_the_reference_axes(runs):
     body_ref = plain  # a twin record as reference: no accel_frames, not an NBDL run
     assert in_reference_axes(plain, sim, body_ref) is plain
 
-
-def ChannelCode_key(code):
-    from thor_twin.channels import ChannelCode
-
-    c = ChannelCode.parse(code)
-    return f"{c.main_location}:{c.dimension}:{c.direction}"
