@@ -146,3 +146,65 @@ def test_cable_friction_does_not_chatter_near_rest():
     assert taut.size > 500
     assert _step_flips(taut) < 0.01
     assert np.max(np.abs(np.diff(taut))) < 20.0
+
+
+def _every_step(name, tmp_path, monkeypatch, duration=0.15, **neck):
+    """The neck pendulum with some neck values changed, recorded at every solver step."""
+    _variant(tmp_path, monkeypatch, name, neck=neck)
+    dt = simulate("neck_pendulum_flexion", duration=0.01).metadata["dt_s"]
+    return simulate("neck_pendulum_flexion", duration=duration, output_rate=round(1.0 / dt))
+
+
+def test_cable_damping_engages_with_the_stretch(tmp_path, monkeypatch):
+    """neck.cable_damping_engage: the cable damping builds up over the first stretch (Hunt-Crossley),
+    so a slack cable going taut at speed no longer jumps to damping x rate in one solver step
+    (NBDL run 1635: 0 -> 1.1 kN in 0.2 ms with the plain dashpot); the energy balance closes."""
+    common = dict(cable_damping=1000.0)
+    plain = _every_step("dash", tmp_path, monkeypatch, cable_damping_engage=0.0, **common)
+    eng = _every_step("eng", tmp_path, monkeypatch, cable_damping_engage=0.005, **common)
+    for r in (plain, eng):
+        assert r.energy_balance_error < 0.01
+    jump = {k: float(np.max(np.abs(np.diff(r.channels["11NECKSR00THFOZ0"]))))
+            for k, r in (("plain", plain), ("eng", eng))}
+    assert jump["plain"] > 50.0
+    assert jump["eng"] < 0.5 * jump["plain"]
+
+
+def test_relaxing_puck_branch_dissipates_and_closes_the_energy(tmp_path, monkeypatch):
+    """neck.puck_relaxation_stiffness / _time: a Maxwell bending branch per puck (standard linear
+    solid). Stiff at the rate of the pendulum it limits the flexion, its work is partly dissipated
+    (not given back as a rebound), and the energy balance closes; with a relaxation time far
+    shorter than the event it is a damper only and the flexion returns towards the one without it."""
+    off = _pendulum(tmp_path, monkeypatch, "rel0", puck_relaxation_stiffness=0.0)
+    on = _pendulum(tmp_path, monkeypatch, "rel", puck_relaxation_stiffness=400.0, puck_relaxation_time=0.05)
+    fast = _pendulum(tmp_path, monkeypatch, "relf", puck_relaxation_stiffness=400.0,
+                     puck_relaxation_time=0.005)
+    for r in (off, on, fast):
+        assert r.energy_balance_error < 0.01
+    peak = {k: float(np.min(r.channels["11HEAD0000THANY0"])) for k, r in (("off", off), ("on", on),
+                                                                          ("fast", fast))}
+    assert peak["on"] > peak["off"] + np.radians(3)       # less flexion (J211: flexion negative)
+    assert abs(peak["fast"] - peak["off"]) < abs(peak["on"] - peak["off"])
+    assert on.energy["damping"][-1] > off.energy["damping"][-1] + 1.0
+
+
+def test_front_and_rear_cable_force_scales_act_apart(tmp_path, monkeypatch):
+    """neck.cable_front_scale / cable_rear_scale scale each spring-cable's loading and unloading
+    curve (Putnam calibrated the front and the rear spring separately): a weaker rear spring
+    carries less in the pendulum's flexion, lets the head flex further and gives back less of
+    the rebound; the front-spring scale acts on the front spring."""
+    # the springs alone (no preload, damping, guide friction): their force is the scaled curve
+    common = dict(cable_preload=0.0, cable_damping=0.0, cable_friction=0.0)
+    ref = _pendulum(tmp_path, monkeypatch, "s11", cable_front_scale=1.0, cable_rear_scale=1.0, **common)
+    rear = _pendulum(tmp_path, monkeypatch, "s1r", cable_front_scale=1.0, cable_rear_scale=0.2, **common)
+    front = _pendulum(tmp_path, monkeypatch, "s2f", cable_front_scale=0.2, cable_rear_scale=1.0, **common)
+    for r in (ref, rear, front):
+        assert r.energy_balance_error < 0.01
+    sr = {k: float(r.channels["11NECKSR00THFOZ0"].max()) for k, r in (("ref", ref), ("rear", rear))}
+    assert sr["ref"] > 100.0 and sr["rear"] < 0.5 * sr["ref"]
+    assert rear.channels["11HEAD0000THANY0"].min() < ref.channels["11HEAD0000THANY0"].min() - np.radians(2)
+    # the front spring's scale acts on the front spring: its tension falls, the rear one's peak
+    # (flexion) stays within a few per cent
+    sf = {k: float(r.channels["11NECKSF00THFOZ0"].max()) for k, r in (("ref", ref), ("front", front))}
+    assert sf["ref"] > 20.0 and sf["front"] < 0.5 * sf["ref"]
+    assert abs(float(front.channels["11NECKSR00THFOZ0"].max()) / sr["ref"] - 1.0) < 0.1

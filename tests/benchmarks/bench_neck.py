@@ -48,6 +48,11 @@ CALIBRATED = {
     "neck.cable_friction": "lin",
     "neck.cable_damping": "lin",
     "chin_contact.stiffness": "log",
+    "neck.cable_damping_engage": "lin",     # Hunt-Crossley engagement of the cable damping
+    "neck.puck_relaxation_stiffness": "lin",  # relaxing (Maxwell) bending branch of the pucks
+    "neck.puck_relaxation_time": "log",
+    "neck.cable_front_scale": "log",        # front / rear spring force levels (Putnam: calibrated apart)
+    "neck.cable_rear_scale": "log",
 }
 ISO9790_WEIGHT = 0.1
 
@@ -179,6 +184,7 @@ def cmd_calibrate(args):
             iso, bio = objective(params)
         except Exception as exc:  # a diverged candidate is a bad point, not the end of the search
             print("  failed:", type(exc).__name__, str(exc)[:120], flush=True)
+            print("    at", {n: round(to_unit(n, v, specs[n]), 3) for n, v in params.items()}, flush=True)
             return 10.0
         j = (1.0 - iso) + ISO9790_WEIGHT * (1.0 - bio / 10.0)
         history.append((j, iso, bio, params))

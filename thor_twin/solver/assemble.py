@@ -178,7 +178,8 @@ def _neck(bld: Builder, p: dict, bodies: Bodies, effects: dict) -> None:
         c_sh = 2 * zeta * math.sqrt(kb * nk["puck_shear_factor"] * sc * ib)
         bld.beam(f"neck_puck_{i + 1}", b[na], b[nb_], pa, pb, kax, kax, kb,
                  kb * nk["puck_shear_factor"], c_ax, c_b, c_sh, load=puck_load, unload=puck_unload,
-                 unload_scale=nk["puck_unloading_scale"], scale=sc)
+                 unload_scale=nk["puck_unloading_scale"], scale=sc,
+                 k_relax=nk["puck_relaxation_stiffness"], tau_relax=nk["puck_relaxation_time"])
 
 
 def _oc_joint_and_cables(bld: Builder, p: dict, bodies: Bodies, rig: str, effects: dict) -> None:
@@ -209,9 +210,14 @@ def _oc_joint_and_cables(bld: Builder, p: dict, bodies: Bodies, rig: str, effect
     for side, sgn, tower in (("front", 1.0, "head_spring_front"), ("rear", -1.0, "head_spring_rear")):
         path = [(b[n], tuple(np.add(p[n]["cg"], sgn * off * front))) for n in NECK_CHAIN[:-1]]
         path.append((b["head"], bld.pt(tower)))
+        # each spring's force level (loading and unloading curve alike): Putnam calibrated the
+        # front and the rear spring separately
+        force_scale = nk[f"cable_{side}_scale"]
         bld.belt(f"neck_spring_{side}", path, 0.0, nk["cable_damping"], load=cable_curve,
+                 load_scale=force_scale, unload_scale=force_scale,
                  unload=cable_unload, wrap_friction=nk["cable_friction"], pretension=nk["cable_preload"],
-                 friction_slip=nk["cable_friction_slip"], meta={"cable": side, "stop_length": stop_len})
+                 friction_slip=nk["cable_friction_slip"], damping_engage=nk["cable_damping_engage"],
+                 meta={"cable": side, "stop_length": stop_len})
     if rig == "nbdl" and p["chin_contact"]["head_neck_rig"]:
         # the head-neck rig's (prescribed) thorax carries the upper chest the chin meets in deep
         # flexion, as on the seated rigs; switched on in the model file (chin_contact.head_neck_rig)

@@ -205,7 +205,13 @@ class Builder:
                          [la[0], la[1], lb[0], lb[1], kx, kz, cx, cz, kr, cr, theta0], BUSH_F, meta)
 
     def beam(self, name, a, b, pa, pb, k_t, k_c, k_bend, k_shear, c_ax, c_b, c_sh,
-             load=-1, unload=-1, load_scale=1.0, unload_scale=1.0, scale=1.0, meta=None):
+             load=-1, unload=-1, load_scale=1.0, unload_scale=1.0, scale=1.0, k_relax=0.0,
+             tau_relax=1.0, meta=None):
+        """``k_relax`` / ``tau_relax``: the relaxing (Maxwell) bending branch's stiffness
+        (N*m/rad, before ``scale``; 0: none) and relaxation time (s, > 0)."""
+        if not (k_relax >= 0.0 and tau_relax > 0.0):
+            raise ValueError(f"beam {name}: k_relax {k_relax!r} must be >= 0 and tau_relax "
+                             f"{tau_relax!r} s > 0")
         la = self.local(a, pa)
         lb = self.local(b, pb)
         length0 = math.hypot(pb[0] - pa[0], pb[1] - pa[1])
@@ -213,7 +219,7 @@ class Builder:
         return self._add("beam", name, [a, b, load, unload],
                          [la[0], la[1], lb[0], lb[1], length0, beta0, self.q0[a][2], self.q0[b][2],
                           k_t, k_c, k_bend, k_shear, c_ax, c_b, c_sh, load_scale, unload_scale,
-                          scale], BEAM_F, meta)
+                          scale, k_relax, tau_relax], BEAM_F, meta)
 
     def foam(self, name, a, s, bone, surf_point, normal, part, surface_kind=L.SURFACE_PLANE,
              meta=None, extra=None):
@@ -247,15 +253,25 @@ class Builder:
                          dict(meta or {}, part=part))
 
     def belt(self, name, path, stiffness, damping, load=-1, unload=-1, wrap_friction=0.0,
-             pretension=0.0, slack=0.0, friction_slip=1e-3, meta=None):
-        """``friction_slip``: the cable slip over which the guide friction develops (m, > 0)."""
+             pretension=0.0, slack=0.0, friction_slip=1e-3, damping_engage=0.0, load_scale=1.0,
+             unload_scale=1.0, meta=None):
+        """``friction_slip``: the cable slip over which the guide friction develops (m, > 0);
+        ``damping_engage``: the stretch over which the damping builds up from 0 (m, >= 0; 0: a
+        plain dashpot from the first stretch); ``load_scale`` / ``unload_scale``: force scales of
+        the loading / unloading curves (> 0)."""
+        if not (load_scale > 0.0 and unload_scale > 0.0):
+            raise ValueError(f"belt {name}: load_scale {load_scale!r} and unload_scale "
+                             f"{unload_scale!r} must be > 0")
         if not friction_slip > 0.0:
             raise ValueError(f"belt {name}: friction_slip {friction_slip!r} m must be > 0")
+        if not damping_engage >= 0.0:
+            raise ValueError(f"belt {name}: damping_engage {damping_engage!r} m must be >= 0")
         pts = [(b, *self.local(b, p)) for b, p in path]
         length = path_length(path)
         self.belt_pts.append(pts)
         return self._add("belt", name, [load, unload, 0],
-                         [length, stiffness, damping, 1.0, 1.0, wrap_friction, friction_slip, pretension],
+                         [length, stiffness, damping, load_scale, unload_scale, wrap_friction, friction_slip, pretension,
+                          damping_engage],
                          BELT_F, dict(meta or {}, slack=slack, pretension=pretension,
                                       length_design=length))
 

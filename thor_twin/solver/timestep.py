@@ -79,7 +79,7 @@ def element_time_steps(asm: Assembly) -> dict[str, float]:
         k_lat = sc * ef[e, L.BEAM_K_SHEAR] / (length * length)
         kb = sc * (max(_slope_max(asm, ei[e, L.BEAM_LOAD]) * ef[e, L.BEAM_LOAD_SCALE],
                        _slope_max(asm, ei[e, L.BEAM_UNLOAD]) * ef[e, L.BEAM_UNLOAD_SCALE])
-                   if ei[e, L.BEAM_LOAD] >= 0 else ef[e, L.BEAM_K_BEND])
+                   if ei[e, L.BEAM_LOAD] >= 0 else ef[e, L.BEAM_K_BEND]) + sc * ef[e, L.BEAM_K_RELAX]
         imr = sum(float(asm.inv_mass[x, 2]) for x in (a, b) if asm.kind[x] == L.FREE)
         out[f"beam {name} (axial)"] = _dt(k_ax, im, ef[e, L.BEAM_C_AXIAL])
         out[f"beam {name} (shear)"] = _dt(k_lat, im, ef[e, L.BEAM_C_SHEAR] / (length * length))

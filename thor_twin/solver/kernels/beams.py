@@ -11,7 +11,7 @@ element is conservative up to its damping and hysteresis.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "a9acefc783b01afe"
+SOURCES_STAMP = "4185c5787e957fcf"
 
 import math
 
@@ -19,7 +19,7 @@ from numba import njit
 
 from .curves import hysteretic, mode_work
 from .rigid import apply_force, point_offset, store_load
-from .layout import (BEAM_BETA0, BEAM_BODY_A, BEAM_BODY_B, BEAM_C_AXIAL, BEAM_C_BEND,
+from .layout import (BEAM_K_RELAX, BEAM_S_MB_RELAX, BEAM_TAU_RELAX, BEAM_BETA0, BEAM_BODY_A, BEAM_BODY_B, BEAM_C_AXIAL, BEAM_C_BEND,
                      BEAM_C_SHEAR, BEAM_K_BEND, BEAM_K_COMPRESSION, BEAM_K_SHEAR, BEAM_K_TENSION,
                      BEAM_LAX, BEAM_LAZ, BEAM_LBX, BEAM_LBZ, BEAM_LENGTH0, BEAM_LOAD,
                      BEAM_LOAD_SCALE, BEAM_PHIA0, BEAM_PHIB0, BEAM_STIFFNESS_SCALE, BEAM_S_D,
@@ -64,6 +64,26 @@ def beam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energy
             st[e, BEAM_S_D] = d
             st[e, BEAM_S_KAPPA] = kappa
             st[e, BEAM_S_PSI] = psi
+        # relaxing bending branch (Maxwell arm of a standard linear solid, rubber): its moment
+        # follows the bending rate with stiffness k_relax and relaxes with tau_relax; exact over
+        # a step at constant rate. Zero at the start (the seated state is relaxed). Its stored
+        # energy m^2 / 2k is internal, the rest of its work dissipated.
+        w_rel = 0.0
+        w_rel_d = 0.0
+        mb_rel = 0.0
+        if flts[e, BEAM_K_RELAX] > 0.0:
+            if first:
+                st[e, BEAM_S_MB_RELAX] = 0.0
+            else:
+                k_rel = sc * flts[e, BEAM_K_RELAX]
+                tau = flts[e, BEAM_TAU_RELAX]
+                decay = math.exp(-dt / tau)
+                m_old = st[e, BEAM_S_MB_RELAX]
+                dk = kappa - st[e, BEAM_S_KAPPA]
+                mb_rel = m_old * decay + k_rel * tau * (1.0 - decay) * dk / dt
+                st[e, BEAM_S_MB_RELAX] = mb_rel
+                w_rel = (mb_rel * mb_rel - m_old * m_old) / (2.0 * k_rel)
+                w_rel_d = 0.5 * (m_old + mb_rel) * dk - w_rel
         n_d = flts[e, BEAM_C_AXIAL] * (d - st[e, BEAM_S_D]) / dt
         mb_d = flts[e, BEAM_C_BEND] * (kappa - st[e, BEAM_S_KAPPA]) / dt
         mp_d = flts[e, BEAM_C_SHEAR] * (psi - st[e, BEAM_S_PSI]) / dt
@@ -74,9 +94,10 @@ def beam_forces(q, f, tc, ts, ints, flts, st, out, cx, cy, cs, dt, first, energy
         wp, wpd = mode_work(st, e, BEAM_S_PSI, BEAM_S_MP_EL, BEAM_S_MP_DIS, psi, mp_el, mp_d)
         if not first:
             energy[ENERGY_INTERNAL] += wn + wb + wp
-            energy[ENERGY_DAMPING] += wnd + wbd + wpd
+            energy[ENERGY_DAMPING] += wnd + wbd + wpd + w_rel_d
+            energy[ENERGY_INTERNAL] += w_rel
         n = n_el + n_d
-        mb = mb_el + mb_d
+        mb = mb_el + mb_d + mb_rel
         mp = mp_el + mp_d
         # -dV/dx: axial along the chord, the shear mode through the chord angle
         gx = -dz / l2

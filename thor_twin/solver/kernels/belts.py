@@ -16,7 +16,7 @@ earlier ``tanh(rate / 0.01 m/s)`` made a stiff damper the explicit step overshot
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "a9acefc783b01afe"
+SOURCES_STAMP = "4185c5787e957fcf"
 
 import math
 
@@ -24,7 +24,7 @@ from numba import njit
 
 from .curves import account_work, hysteretic
 from .rigid import apply_force, point_offset, store_load
-from .layout import (BELT_DAMPING, BELT_LENGTH0, BELT_LOAD, BELT_LOAD_SCALE, BELT_MODE,
+from .layout import (BELT_DAMPING, BELT_DAMPING_ENGAGE, BELT_LENGTH0, BELT_LOAD, BELT_LOAD_SCALE, BELT_MODE,
                      BELT_MODE_PRETENSION, BELT_PRETENSION, BELT_S_PSI, BELT_SLIP_EPS, BELT_STIFFNESS,
                      BELT_UNLOAD, BELT_UNLOAD_SCALE, BELT_WRAP_FRICTION, DISCRETE_D, DISCRETE_DMAX)
 
@@ -76,7 +76,14 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
             st[e, BELT_S_PSI] = min(max(psi, -1.0), 1.0)
             t_dis = 0.0
             if d > 0.0:
-                t_dis = flts[e, BELT_DAMPING] * rate
+                # damping engages with the stretch over its first damping_engage (Hunt-Crossley:
+                # damping in proportion to the deformation), so that a slack cable going taut at
+                # speed takes up its load through its spring, not in one step of c * rate;
+                # damping_engage 0: the full damping from the first stretch (a plain dashpot)
+                c_d = flts[e, BELT_DAMPING]
+                if d < flts[e, BELT_DAMPING_ENGAGE]:
+                    c_d *= d / flts[e, BELT_DAMPING_ENGAGE]
+                t_dis = c_d * rate
                 if flts[e, BELT_WRAP_FRICTION] > 0.0:
                     t_dis += t_el * flts[e, BELT_WRAP_FRICTION] * wrap * st[e, BELT_S_PSI]
                 if t_el + t_dis < 0.0:

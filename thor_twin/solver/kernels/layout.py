@@ -131,11 +131,12 @@ BUSH_BODY_A, BUSH_BODY_B = range(2)
 BEAM_I = ("body_a", "body_b", "load", "unload")
 BEAM_F = ("lax", "laz", "lbx", "lbz", "length0", "beta0", "phia0", "phib0", "k_tension",
           "k_compression", "k_bend", "k_shear", "c_axial", "c_bend", "c_shear", "load_scale",
-          "unload_scale", "stiffness_scale")
+          "unload_scale", "stiffness_scale", "k_relax", "tau_relax")
 BEAM_BODY_A, BEAM_BODY_B, BEAM_LOAD, BEAM_UNLOAD = range(4)
 (BEAM_LAX, BEAM_LAZ, BEAM_LBX, BEAM_LBZ, BEAM_LENGTH0, BEAM_BETA0, BEAM_PHIA0, BEAM_PHIB0,
  BEAM_K_TENSION, BEAM_K_COMPRESSION, BEAM_K_BEND, BEAM_K_SHEAR, BEAM_C_AXIAL, BEAM_C_BEND,
- BEAM_C_SHEAR, BEAM_LOAD_SCALE, BEAM_UNLOAD_SCALE, BEAM_STIFFNESS_SCALE) = range(18)
+ BEAM_C_SHEAR, BEAM_LOAD_SCALE, BEAM_UNLOAD_SCALE, BEAM_STIFFNESS_SCALE, BEAM_K_RELAX,
+ BEAM_TAU_RELAX) = range(20)
 # foam layers (foam.foam_forces)
 FOAM_I = ("body_a", "body_s", "table", "surface_kind")
 FOAM_F = ("lax", "laz", "p0x", "p0z", "nx", "nz", "thickness", "area", "qs_scale", "rate_scale",
@@ -158,10 +159,10 @@ CONTACT_BODY_A, CONTACT_BODY_S = range(2)
 # belts and neck cables (belts.belt_forces)
 BELT_I = ("load", "unload", "mode")
 BELT_F = ("length0", "stiffness", "damping", "load_scale", "unload_scale", "wrap_friction",
-          "slip_eps", "pretension")
+          "slip_eps", "pretension", "damping_engage")
 BELT_LOAD, BELT_UNLOAD, BELT_MODE = range(3)
 (BELT_LENGTH0, BELT_STIFFNESS, BELT_DAMPING, BELT_LOAD_SCALE, BELT_UNLOAD_SCALE,
- BELT_WRAP_FRICTION, BELT_SLIP_EPS, BELT_PRETENSION) = range(8)
+ BELT_WRAP_FRICTION, BELT_SLIP_EPS, BELT_PRETENSION, BELT_DAMPING_ENGAGE) = range(9)
 # belt modes: the time loop's law, or a constant pull of the pretension (static solve)
 BELT_MODE_RUN, BELT_MODE_PRETENSION = 0, 1
 # foam mesh quads (mesh.mesh_forces)
@@ -190,9 +191,9 @@ BUSH_S = ("dlx", "dlz", "dth", "fx_el", "fz_el", "m_el", "fx_dis", "fz_dis", "m_
  BUSH_S_FZ_DIS, BUSH_S_M_DIS) = range(9)
 # beams: bending envelope, last axial / bending / shear deformations, their elastic and viscous loads
 BEAM_S = ("kappa_max", "kappa_min", "d", "kappa", "psi", "n_el", "mb_el", "mp_el", "n_dis",
-          "mb_dis", "mp_dis")
+          "mb_dis", "mp_dis", "mb_relax")
 (BEAM_S_KAPPA_MAX, BEAM_S_KAPPA_MIN, BEAM_S_D, BEAM_S_KAPPA, BEAM_S_PSI, BEAM_S_N_EL, BEAM_S_MB_EL,
- BEAM_S_MP_EL, BEAM_S_N_DIS, BEAM_S_MB_DIS, BEAM_S_MP_DIS) = range(11)
+ BEAM_S_MP_EL, BEAM_S_N_DIS, BEAM_S_MB_DIS, BEAM_S_MP_DIS, BEAM_S_MB_RELAX) = range(12)
 # foam layers: largest strain, last compression, filtered strain rate, elastic force, friction
 # anchor, friction force, tangential position, in contact (0 / 1), dissipative force
 FOAM_S = ("eps_max", "unused", "c", "rate", "f_el", "anchor", "ft", "tau", "in_contact", "f_dis")
