@@ -69,7 +69,9 @@ def test_puck_hysteresis_keeps_energy_and_damps_the_rebound(tmp_path, monkeypatc
 def test_cable_unloading_curve_is_hysteretic(tmp_path, monkeypatch):
     """The cable springs unload on their (steeper) unloading curve: they keep part of the work
     done on them, and the head rebounds less far into extension than with elastic springs."""
-    common = dict(puck_unloading_curve=[], puck_bending_curve=[])
+    # the springs at the curves' own force level (the model file's calibrated rear spring is weak)
+    common = dict(puck_unloading_curve=[], puck_bending_curve=[], cable_front_scale=1.0,
+                  cable_rear_scale=1.0)
     elastic = _pendulum(tmp_path, monkeypatch, "cel", cable_unloading_curve=[], **common)
     hyst = _pendulum(tmp_path, monkeypatch, "chy", cable_unloading_curve=[[0.0, 0.0], [0.004, 100.0],
                                                                           [0.016, 1300.0]], **common)
@@ -104,10 +106,10 @@ def test_chin_chest_contact_on_the_head_neck_rig(tmp_path, monkeypatch):
 @pytest.mark.slow
 def test_calibrated_head_neck_on_the_validation_runs():
     """The model file's head-neck (calibrated on NBDL runs 1635, 1637, 1639, 1644) on the runs the
-    calibration never saw: ISO/TS 18571 0.536 when measured with the head accelerations in the
-    sled axes, as the volunteers' are (0.482 in the twin's head axes; 0.399 before issue 13), head z
-    acceleration 0.549, and the head no longer springs far back into extension (twin mean at
-    299 ms +17 deg, before +79 deg)."""
+    calibration never saw: ISO/TS 18571 0.573 with the head accelerations in the sled axes, as the
+    volunteers' are (third pass, weak rear spring-cable; 0.536 after the second pass, 0.399 before
+    issue 13), head z acceleration 0.559, and the head no longer springs far back into extension
+    (before issue 13 the twin mean was at +79 deg at 299 ms)."""
     from conftest import shared_data
     from thor_twin.biofidelity import T1_INPUT, VolunteerFamily, rate_biofidelity
     from thor_twin.io.nbdl import read_nbdl
@@ -116,8 +118,8 @@ def test_calibrated_head_neck_on_the_validation_runs():
     runs = [r for r in read_nbdl(folder) if r.metadata["run"] in ("1636", "1638", "1641")]
     fam = VolunteerFamily(folder, {}, runs, list(runs[0].codes), [runs[0].find(c).code for c in T1_INPUT])
     res = rate_biofidelity(fam, progress_desc=None)
-    assert res.iso18571_total > 0.51
-    assert res.channels["11HEAD0000HMACZ0"].iso18571_score > 0.45
+    assert res.iso18571_total > 0.55
+    assert res.channels["11HEAD0000HMACZ0"].iso18571_score > 0.5
     assert res.twin_metadata["energy_balance_error_max"] < 0.01
     rot = res.channels["11HEAD0000HMANY0"].twin.mean(axis=0)
     assert rot.min() < np.radians(-60) and rot[-1] < np.radians(35)
@@ -159,7 +161,7 @@ def test_cable_damping_engages_with_the_stretch(tmp_path, monkeypatch):
     """neck.cable_damping_engage: the cable damping builds up over the first stretch (Hunt-Crossley),
     so a slack cable going taut at speed no longer jumps to damping x rate in one solver step
     (NBDL run 1635: 0 -> 1.1 kN in 0.2 ms with the plain dashpot); the energy balance closes."""
-    common = dict(cable_damping=1000.0)
+    common = dict(cable_damping=1000.0, cable_preload=0.0)   # slack at rest: the cable goes taut
     plain = _every_step("dash", tmp_path, monkeypatch, cable_damping_engage=0.0, **common)
     eng = _every_step("eng", tmp_path, monkeypatch, cable_damping_engage=0.005, **common)
     for r in (plain, eng):
