@@ -211,3 +211,146 @@ def test_a_model_parameter_must_beat_the_best_effect_by_the_noise_floor():
     assert _choose([0, 1], results, None) == 1          # within the floor (0.004): the effect
     results[1] = res("neck_damping", "effect", 0.060)
     assert _choose([0, 1], results, None) == 0          # the model part explains more
+
+
+def test_effects_are_screened_a_little_on_from_off():
+    """Issue 11 defect: a belt slack of 1.4 mm of 0-60 mm lay between the screening levels 0 and
+    15 mm. Effects with a declared off value get probes at 1, 3 and 8 % of the range from it
+    (both sides when off is inside the range); model parameters get none."""
+    from thor_twin.diagnosis.candidates import make_candidate, off_value
+    from thor_twin.diagnosis.core import SCREEN_LEVELS, _near_off_points, _screen_points
+    from thor_twin.solver.params import ParamSpec
+
+    belt = make_candidate("belt_slack")
+    assert belt.off == (("belt_slack.slack", 0.0),)
+    slack = sorted(p["belt_slack.slack"] for p in _screen_points(belt, SCREEN_LEVELS))
+    assert slack[:4] == pytest.approx([0.0, 0.0006, 0.0018, 0.0048])
+    gains = sorted(p["channel_gain.gain"] for p in _near_off_points(make_candidate("channel_gain")))
+    assert gains[0] < 1.0 < gains[-1] and len(gains) == 6
+    # a two-parameter effect: each alone (the other off), then both a little on together
+    neck = _near_off_points(make_candidate("neck_damping"))
+    assert {"neck_damping.oc_damping": 0.1, "neck_damping.puck_damping_ratio": 0.0} in neck
+    assert {"neck_damping.oc_damping": 0.1, "neck_damping.puck_damping_ratio": pytest.approx(0.005)} in neck
+    assert _near_off_points(make_candidate("model:harness.webbing_stiffness")) == []
+    assert off_value(ParamSpec("1", 1.1, 0.8, 1.25, "assumed; 1 = off")) == 1.0
+    assert off_value(ParamSpec("1", 1.1, 0.8, 1.25, "assumed; 0 = off")) is None   # outside the range
+    assert off_value(ParamSpec("1", 1.1, 0.8, 1.25, "assumed")) is None
+
+
+class _FakeCampaign:
+    """Campaign.map answered from a table: gaps per job, in order."""
+
+    def __init__(self, answers):
+        self.answers = list(answers)
+        self.jobs = []
+
+    def map(self, fn, jobs, context=None, desc=""):
+        self.jobs += list(jobs)
+        out, self.answers = self.answers[:len(jobs)], self.answers[len(jobs):]
+        return out
+
+
+def test_nuisance_floor_is_the_scatter_of_replica_gaps():
+    from types import SimpleNamespace
+
+    from thor_twin.diagnosis.core import _noise_floor
+    from thor_twin.diagnosis.noise import Z_FLOOR
+
+    val = [SimpleNamespace(name=f"v{i}", metadata={}) for i in range(2)]
+    gaps = [0.030, 0.040, 0.035, 0.050, 0.040, 0.045]      # 3 replicas of test 0, then of test 1
+    camp = _FakeCampaign(gaps)
+    floor, method, nuisance, nfloor = _noise_floor(None, camp, val, val, [None, None], 3, 7)
+    assert floor is None and nuisance == pytest.approx(np.mean(gaps))
+    assert nfloor == pytest.approx(Z_FLOOR * 0.005 / np.sqrt(2))
+    assert [j[1] for j in camp.jobs] == [(0, 10_700), (0, 10_701), (0, 10_702), (1, 10_700), (1, 10_701), (1, 10_702)]
+    assert "nuisance floor" in method
+    # one replica gives a nuisance gap but no scatter
+    assert _noise_floor(None, _FakeCampaign([0.03, 0.05]), val, val, [None, None], 1, 0)[3] is None
+
+
+def _search_fixture(gap_before, results, nuisance_gap, nuisance_floor, max_steps=1):
+    from types import SimpleNamespace
+
+    from thor_twin.diagnosis.candidates import make_candidate
+    from thor_twin.diagnosis.core import SimulationCount, _rank, _stepwise
+
+    names = [r.name for r in results.values()]
+    s = SimpleNamespace(cands=[make_candidate(n) for n in names], calibration=[], codes=["a", "b"])
+    before = np.full((2, 2), gap_before)
+    b = SimpleNamespace(baseline=SimpleNamespace(gap_validation=gap_before), before_units=before)
+    units = {ci: np.full((2, 2), r.gap_validation) for ci, r in results.items()}
+    v = SimpleNamespace(results=results, val_units=units)
+    return _stepwise(s, b, None, v, _rank(results), None, None, 0, "proxy", max_steps, SimulationCount(),
+                     nuisance_gap=nuisance_gap, nuisance_floor=nuisance_floor), s
+
+
+def _res(name, kind, gap, before=0.1, raw=None):
+    from thor_twin.diagnosis.result import CandidateResult
+
+    return CandidateResult(name=name, kind=kind, params={}, gap_calibration=0.1, gap_validation=gap,
+                           shrink=(before - gap) / before, fitted=True, screen_gap=0.0, evaluations=1,
+                           improvement={"mean": before - gap, "lo": before - gap - 0.004, "p_improve": 1.0},
+                           raw_values=dict(raw or {}))
+
+
+def test_no_step_while_the_gap_is_within_the_nuisance_band():
+    """Issue 11 defect (e): a null whose gap was at the nuisance gap was 'explained' by
+    model:thighs.mass. Within the nuisance gap + nuisance floor nothing is accepted; above it,
+    the step must beat the nuisance floor as well as its bootstrap floor."""
+    results = {0: _res("model:thighs.mass", "model", 0.033, before=0.041)}
+    search, _ = _search_fixture(0.041, results, nuisance_gap=0.036, nuisance_floor=0.006)
+    assert search.steps == [] and "within the nuisance band" in search.stop_reason
+    search, _ = _search_fixture(0.060, {0: _res("model:thighs.mass", "model", 0.052, before=0.060)},
+                                nuisance_gap=0.036, nuisance_floor=0.009)
+    assert search.steps == [] and "noise floor 0.0090" in search.stop_reason   # 0.008 < nuisance floor
+    search, _ = _search_fixture(0.060, {0: _res("model:thighs.mass", "model", 0.045, before=0.060)},
+                                nuisance_gap=0.036, nuisance_floor=0.009)
+    assert len(search.steps) == 1 and search.steps[0].floor == pytest.approx(0.009)
+
+
+def test_two_candidates_within_the_floor_make_an_ambiguous_step():
+    """Issue 11 defect (c): with one pelvis-foam effect withheld, the other was named as a
+    confident explanation. Another candidate within the step's floor makes the step ambiguous:
+    no confident kind, not explained, the shared part named."""
+    from thor_twin.diagnosis.core import _verdict
+
+    hyst = {"pelvis_foam_hysteresis.fraction": 0.3, "pelvis_foam_hysteresis.rate_ref": 0.5}
+    results = {0: _res("pelvis_foam_hysteresis", "effect", 0.050, raw=hyst), 1: _res("model:pelvis_flesh.friction", "model", 0.052),
+               2: _res("neck_damping", "effect", 0.090)}
+    search, s = _search_fixture(0.1, results, nuisance_gap=0.02, nuisance_floor=0.003)
+    (step,) = search.steps
+    assert step.ci == 0 and step.alternatives == [1]          # neck_damping: not within the floor
+    v = _verdict(s.cands, search.steps, {0: ([], [])}, 0.1, search.floor, np.full((2, 2), 0.1), s.codes, 0.02,
+                 search.stop_reason, "pelvis_foam_hysteresis", {}, [])
+    assert v.kind == "ambiguous" and not v.explained and v.steps[0].parts == ["pelvis_flesh"]
+    assert v.steps[0].alternatives == ["model:pelvis_flesh.friction"] and "ambiguous" in v.steps[0].reason
+    # clearly better than every other: a confident effect
+    results[1] = _res("model:pelvis_flesh.friction", "model", 0.070)
+    search, s = _search_fixture(0.1, results, nuisance_gap=0.02, nuisance_floor=0.003)
+    assert search.steps[0].alternatives == []
+
+
+def test_a_value_at_a_bound_is_a_compensation_when_validation_needs_it():
+    """Issue 11 defect (NBDL): helmet_mass with mass at its bound stayed an 'effect'. The rest test
+    now asks the validation gap: moving the value inward costing more than REST_SHARE of the
+    step's own improvement makes it a compensation; an effect near its off value is a small
+    effect, flagged but not tested."""
+    from types import SimpleNamespace
+
+    from thor_twin.diagnosis.candidates import make_candidate
+    from thor_twin.diagnosis.core import _Accepted, _bound_flags
+
+    cands = [make_candidate("helmet_mass"), make_candidate("belt_slack")]
+    final = {"helmet_mass.mass": 2.99, "helmet_mass.cg_dx": -0.0499, "helmet_mass.cg_dz": 0.0,
+             "helmet_mass.inertia": 0.01, "belt_slack.slack": 0.0008}
+    units = np.zeros((2, 2))
+    steps = [_Accepted(ci=0, values=final, gap=0.38, units=units, improvement={}),
+             _Accepted(ci=1, values=final, gap=0.36, units=units, improvement={})]
+    work = SimpleNamespace(val=SimpleNamespace(records=[1, 2]))
+    # moving mass inward costs 0.01 (> 10 % of 0.06), cg_dx 0.001 (< 0.006)
+    camp = _FakeCampaign([SimpleNamespace(gap=0.37), SimpleNamespace(gap=0.361)])
+    flags, sims = _bound_flags(work, camp, cands, steps, final, 0.44)
+    assert flags[0] == (["mass", "cg_dx"], ["mass"])
+    assert flags[1] == (["slack"], [])                # at its off end: a small belt slack
+    assert len(camp.jobs) == 2 and all(j[0] == "val" for j in camp.jobs) and sims == 4
+    assert camp.jobs[0][1]["helmet_mass.mass"] == pytest.approx(2.99 - 0.3)

@@ -157,7 +157,7 @@ def _run_self_check(args) -> int:
     _check_outputs(args)
 
     def show(case):
-        mark = "hit" if case.hit else ("ok" if case.truth == "none" and not case.explained else "MISS")
+        mark = "hit" if case.hit else ("ok" if case.truth == "none" and not case.claimed else "MISS")
         drawn = f", draw {case.draws}" if case.draws > 1 else ""
         steps = " + ".join(n for n, _, _ in case.steps) or "unexplained"
         print(f"[{case.klass}] {case.truth:32s} seed {case.seed}{drawn}: steps {steps:40s} shrink "

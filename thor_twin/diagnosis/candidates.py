@@ -16,6 +16,7 @@ objects so that the calibration engineer's objective and optimizers take them as
 from __future__ import annotations
 
 import fnmatch
+import re
 from dataclasses import dataclass
 
 from ..calibration.space import Parameter, ParameterSpace, split_values
@@ -53,6 +54,13 @@ class Candidate:
     kind: str            # "effect" | "calibration" | "model"
     space: ParameterSpace
     parts: tuple = ()    # model parts it changes
+    # ((space parameter, value at which it switches the effect off), ...): an effect's "0 = off"
+    # of its declared source (thor_twin/solver/effects.py); empty for model / calibration ones
+    off: tuple = ()
+
+    def off_value(self, param: str) -> float | None:
+        """The value at which ``param`` switches the effect off (None: no such value declared)."""
+        return dict(self.off).get(param)
 
     @property
     def target(self) -> str:
@@ -120,9 +128,11 @@ def make_candidate(name: str) -> Candidate:
         _unknown(name, list(effects) + [CALIBRATION_PREFIX + p for p in cal])
     if not effect.params:
         raise ConfigError(f"effect {name} declares no parameters; there is nothing to fit")
+    off = tuple((f"{name}.{p}", v) for p, spec in effect.params.items()
+                if (v := off_value(spec)) is not None)
     return Candidate(name, "effect", ParameterSpace(
         [_param(f"{name}.{p}", "effect", spec) for p, spec in effect.params.items()]),
-        tuple(EFFECT_PARTS.get(name, ())))
+        tuple(EFFECT_PARTS.get(name, ())), off)
 
 
 def resolve_candidates(candidates="all", exclude=None) -> list[Candidate]:
@@ -173,6 +183,20 @@ def exclude_candidates(cands: list[Candidate], exclude) -> list[Candidate]:
         raise ConfigError(f"--exclude {' '.join(map(str, exclude))} leaves no candidate to diagnose with "
                           f"(it drops all {len(cands)})")
     return left
+
+
+_OFF = re.compile(r"(?<![\w.])([-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?) = (?:off|negligible)\b")
+
+
+def off_value(spec) -> float | None:
+    """The value at which an effect parameter switches its effect off, as its declared source
+    states it ("0 = off", "1 = off", "5000 = negligible"; thor_twin/solver/effects.py), when that
+    value lies in the declared range; else None."""
+    m = _OFF.search(str(getattr(spec, "source", "") or ""))
+    if m is None:
+        return None
+    v = float(m.group(1))
+    return v if float(spec.lo) <= v <= float(spec.hi) else None
 
 
 def _param(name: str, kind: str, spec) -> Parameter:

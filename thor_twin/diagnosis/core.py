@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -49,6 +49,9 @@ from .result import Baseline, CandidateResult, ChannelGap, Diagnosis, Step, Verd
 FIT_OBJECTIVES = ("proxy", "rating")
 # Screening levels along each parameter axis, in the unit cube of its declared range.
 SCREEN_LEVELS = (0.0, 0.25, 0.5, 0.75, 1.0)
+# ... and, for an effect parameter with a declared off value, these shares of its range from
+# off (see _near_off_points): a small effect is screened near where it is.
+NEAR_OFF = (0.01, 0.03, 0.08)
 # Space-filling screening points of candidates with two or more parameters (a power of two).
 SCREEN_FILL = 8
 # Candidates fitted on the calibration tests after screening (best screened first).
@@ -57,7 +60,7 @@ REFINE_TOP = 5
 FIT_EXTRA_GENERATIONS = 1
 CMA_SIGMA0 = 0.15
 # Lab-nuisance replicas per validation test for the nuisance gap (when there are no repeats).
-REPLICAS = 1
+REPLICAS = 4
 # Share of bootstrap resamples that must show an improvement for a verdict.
 P_IMPROVE = 0.95
 # Step 1 rates the VALIDATE_TOP best-screened candidates on the validation tests (a rating costs
@@ -69,7 +72,7 @@ MAX_STEPS = 3
 # A fitted parameter within this share of its range from a bound is flagged (issue 11) ...
 AT_BOUND = 0.02
 # ... and the step rests on it when moving it INWARD of its range into the range costs more than
-# REST_SHARE of the step's own proxy improvement (the fit still pulls it against the bound).
+# REST_SHARE of the step's own validated improvement (the validated gain needs the bound).
 INWARD = 0.10
 REST_SHARE = 0.10
 # Stored screening signatures keep every DECIMATE-th sample of the filtered channels: later
@@ -458,18 +461,31 @@ class _Validation:
 
 
 def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked, repeat_floor, campaign,
-              seed, fit_on, max_steps, sims: SimulationCount) -> _Search:
+              seed, fit_on, max_steps, sims: SimulationCount, nuisance_gap=None, nuisance_floor=None) -> _Search:
     """Step 7: accept step 1 when it beats the noise floor, then add candidates refitted
-    jointly with those before it while each step does."""
+    jointly with those before it while each step does. Nothing is accepted while the gap is
+    within the nuisance band (the nuisance gap plus the nuisance floor: the lab's own per-test
+    nuisance, :func:`_noise_floor`), and a step's validated improvement must beat the nuisance
+    floor too. A step whose validation gap another candidate matches within the step's floor
+    carries those candidates as ``alternatives`` (an ambiguous step)."""
     results = v.results
     chosen = _choose(ranked, results, repeat_floor)
-    floor = _floor([results[chosen]], repeat_floor)
+    floor = max(_floor([results[chosen]], repeat_floor), nuisance_floor or 0.0)
     steps: list[_Accepted] = []
     stop_reason = ""
     candidate = _Accepted(ci=chosen, values=results[chosen].raw_values, gap=results[chosen].gap_validation,
-                          units=v.val_units[chosen], improvement=dict(results[chosen].improvement))
+                          units=v.val_units[chosen], improvement=dict(results[chosen].improvement),
+                          rivals=[(ci, r.gap_validation) for ci, r in results.items()
+                                  if ci != chosen and r.validated and math.isfinite(r.gap_validation)])
     prev_gap, prev_units = b.baseline.gap_validation, b.before_units
+    band = None if nuisance_gap is None else nuisance_gap + (nuisance_floor or 0.0)
     for k in range(max_steps):
+        if band is not None and prev_gap <= band:
+            stop_reason = (f"{'the gap before' if k == 0 else f'step {k + 1} stops: the gap left'}, {prev_gap:.4f}, "
+                           f"is within the nuisance band ({nuisance_gap:.4f} nuisance gap + "
+                           f"{nuisance_floor or 0.0:.4f} nuisance floor): nothing above the lab's own "
+                           "per-test nuisance to explain")
+            break
         if k > 0:
             candidate, n_sims = _next_step(s.work, campaign, s.cands, sc.sigs, steps, sc.base_sig, s.codes,
                                            prev_units, seed, fit_on)
@@ -479,7 +495,7 @@ def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked
                 break
         improvement = prev_gap - candidate.gap
         p = candidate.improvement.get("p_improve", 0.0)
-        step_floor = _floor_of(candidate.improvement, repeat_floor)
+        step_floor = max(_floor_of(candidate.improvement, repeat_floor), nuisance_floor or 0.0)
         if not (improvement > step_floor and p >= P_IMPROVE):
             why = (f"improvement {improvement:.4f} <= noise floor {step_floor:.4f}" if improvement <= step_floor
                    else f"improves in only {p * 100:.0f} % of bootstrap resamples (< {P_IMPROVE * 100:.0f} %)")
@@ -487,6 +503,9 @@ def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked
                            f"best {s.cands[candidate.ci].name} — {why}")
             break
         candidate.floor = step_floor
+        # rivals: improve by more than the floor too and reach a validation gap within the floor
+        candidate.alternatives = [ci for ci, g in candidate.rivals
+                                  if g - candidate.gap <= step_floor and prev_gap - g > step_floor]
         steps.append(candidate)
         prev_gap, prev_units = candidate.gap, candidate.units
         if k + 1 < max_steps:
@@ -503,7 +522,7 @@ def _conclude(s: _Setup, b: _BaselineRun, v: _Validation, search: _Search, nuisa
     """Step 8: the bound flags of the accepted steps, the residual gap, the verdict."""
     steps, chosen = search.steps, search.chosen
     final_values = steps[-1].values if steps else None
-    flags, n_sims = _bound_flags(s.work, campaign, s.cands, steps, final_values)
+    flags, n_sims = _bound_flags(s.work, campaign, s.cands, steps, final_values, b.baseline.gap_validation)
     sims.add(n_sims)
     residual, n_sims = _residual(s.val, s.codes, final_values, b.baseline)
     sims.add(n_sims)
@@ -560,7 +579,7 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
         b = _run_baseline(s, sims)
         timed("baseline", t0)
         t0 = time.perf_counter()
-        repeat_floor, method, nuisance_gap = _noise_floor(
+        repeat_floor, method, nuisance_gap, nuisance_floor = _noise_floor(
             s.work, campaign, calibration + validation, validation, b.cal_ratings + b.val_ratings, replicas, seed)
         if nuisance_gap is not None:
             sims.add(2 * replicas * len(validation))
@@ -578,7 +597,8 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
         timed("validate", t0)
         t0 = time.perf_counter()
         ranked = _rank(v.results)
-        search = _stepwise(s, b, sc, v, ranked, repeat_floor, campaign, seed, fit_on, max_steps, sims)
+        search = _stepwise(s, b, sc, v, ranked, repeat_floor, campaign, seed, fit_on, max_steps, sims,
+                           nuisance_gap=nuisance_gap, nuisance_floor=nuisance_floor)
         timing["steps"] = time.perf_counter() - t0
         verdict = _conclude(s, b, v, search, nuisance_gap, campaign, sims)
         stage.update(1)
@@ -592,7 +612,7 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
                      validation_tests=[r.name for r in validation], noise_floor=search.floor, noise_method=method,
                      baseline=b.baseline, candidates=[v.results[ci] for ci in ranked], verdict=verdict,
                      channels=s.codes, timing_s=timing, simulations=sims.total, overlays=overlays,
-                     nuisance_gap=nuisance_gap,
+                     nuisance_gap=nuisance_gap, nuisance_floor=nuisance_floor,
                      synthetic=any(bool(r.metadata.get("synthetic")) for r in calibration + validation))
 
 
@@ -639,6 +659,9 @@ def _screen_points(c: Candidate, levels, fill: int = SCREEN_FILL) -> list[dict]:
             q[p.name] = p.at(float(u))
             if q not in pts:
                 pts.append(q)
+    for q in _near_off_points(c):
+        if q not in pts:
+            pts.append(q)
     if len(c.space) >= 2 and fill > 0:
         from scipy.stats import qmc
 
@@ -646,6 +669,39 @@ def _screen_points(c: Candidate, levels, fill: int = SCREEN_FILL) -> list[dict]:
         for u in sobol.random(fill):
             pts.append(c.space.from_unit(u))
     return pts[1:]  # the nominal is the baseline twin, simulated once for every candidate
+
+
+def _near_off_points(c: Candidate) -> list[dict]:
+    """Screening points of an effect a little on from "off" (issue 11: a belt slack of 1.4 mm of
+    0-60 mm lay between the levels 0 and 15 mm and was never fitted): each parameter with a
+    declared off value (``Candidate.off``) at NEAR_OFF shares of its range from it, on each side
+    that lies in the range, the effect's other off-able parameters off and the rest at nominal;
+    and, for two or more off-able parameters, all of them together NEAR_OFF from off towards
+    their nominal (a small effect as a whole)."""
+    if not c.off:
+        return []
+    nominal = c.space.nominal()
+    params = {p.name: p for p in c.space}
+    off = {name: v for name, v in c.off if name in params}
+    all_off = {**nominal, **off}
+    pts = []
+    for name, v in off.items():
+        p = params[name]
+        u_off = float(p.unit_of(v))
+        for du in NEAR_OFF:
+            for u in (u_off + du, u_off - du):
+                if 0.0 <= u <= 1.0:
+                    pts.append({**all_off, name: p.at(u)})
+    if len(off) >= 2:
+        for du in NEAR_OFF:
+            q = dict(all_off)
+            for name, v in off.items():
+                p = params[name]
+                u_off, u_nom = float(p.unit_of(v)), float(p.unit_of(nominal[name]))
+                u = u_off + (du if u_nom >= u_off else -du)
+                q[name] = p.at(min(max(u, 0.0), 1.0))
+            pts.append(q)
+    return pts
 
 
 def _fit(work: _Work, c: Candidate, x0: dict, campaign, seed: int, fit_on: str = "proxy"):
@@ -750,24 +806,37 @@ def _baseline(codes, calibration, validation, cal_ratings, val_ratings) -> Basel
 
 
 def _noise_floor(work, campaign, records, validation, ratings, replicas, seed):
-    """(repeat-based floor or None, description, nuisance gap or None).
+    """(repeat-based floor or None, description, nuisance gap or None, nuisance floor or None).
 
     With repeats, the floor is the scatter of the gap between repeats. Without, the chance
     bound comes from the paired bootstrap of each candidate's improvement (see :func:`_verdict`);
     lab-nuisance replicas of the baseline then measure the *nuisance gap*: the gap the twin
-    would have against a lab that differs from it by sensor nuisance only (the shrink ceiling)."""
+    would have against a lab that differs from it by the lab's own per-test nuisance only
+    (sensor noise, bias, gain, trigger jitter and the dummy's part-to-part scatter of
+    ``simulate(lab=True)``): the shrink ceiling. With two or more replicas per validation test,
+    the *nuisance floor* is how far the mean gap over the validation tests moves from one such
+    lab to the next (``Z_FLOOR`` x the pooled per-test std / sqrt(n_validation)): a gap within
+    the nuisance gap plus that floor has nothing above the lab's nuisance to explain, and a
+    step's validated improvement must exceed it."""
     groups = _noise.repeat_groups(records)
     if groups:
         gap_of = {r.name: 1.0 - float(rt.total) for r, rt in zip(records, ratings)}
         s = _noise.pooled_std([[gap_of[n] for n in g] for g in groups])
         return (_noise.floor_from_scatter(s, len(validation)),
-                f"repeats ({len(groups)} group(s) of repeated tests, pooled std {s:.4g})", None)
+                f"repeats ({len(groups)} group(s) of repeated tests, pooled std {s:.4g})", None, None)
     if replicas < 1:
-        return None, "paired bootstrap over validation (test, channel) units", None
+        return None, "paired bootstrap over validation (test, channel) units", None, None
+    if replicas >= 100:
+        raise ConfigError(f"replicas = {replicas}: at most 99 lab-nuisance replicas per validation test")
     jobs = [("replica", (i, 10_000 + seed * 100 + k)) for i in range(len(validation)) for k in range(replicas)]
     gaps = campaign.map(_job, jobs, context=work, desc="noise replicas")
-    return (None, f"paired bootstrap over validation (test, channel) units; nuisance gap from "
-                  f"{replicas} lab-nuisance replica(s) per validation test", float(np.mean(gaps)))
+    per_test = [gaps[i * replicas:(i + 1) * replicas] for i in range(len(validation))]
+    s = _noise.pooled_std(per_test)
+    nuisance_floor = None if s is None else _noise.floor_from_scatter(s, len(validation))
+    method = (f"paired bootstrap over validation (test, channel) units; nuisance gap from {replicas} "
+              f"lab-nuisance replica(s) per validation test"
+              + ("" if s is None else f" (pooled per-test std {s:.4g}, nuisance floor {nuisance_floor:.4g})"))
+    return None, method, float(np.mean(gaps)), nuisance_floor
 
 
 def _floor_of(improvement: dict, repeat_floor) -> float:
@@ -863,6 +932,8 @@ class _Accepted:
     evaluations: int = 0
     floor: float = math.nan
     sig: list | None = None  # decimated calibration twins at values (next step's screening)
+    rivals: list = field(default_factory=list)        # [(candidate index, validation gap)] rated beside it
+    alternatives: list = field(default_factory=list)  # rivals within the step's floor (ambiguous step)
 
 
 def _joint_candidate(cands, cis) -> Candidate:
@@ -903,15 +974,18 @@ def _next_step(work: _Work, campaign, cands, sigs, steps, base_sig, codes, prev_
             best = _Accepted(ci=ci, values=dict(values), gap=float(v.gap), units=units,
                              improvement=_noise.bootstrap_improvement(prev_units, units, seed=seed),
                              evaluations=n_eval)
+    best.rivals = [(ci, float(v.gap)) for (ci, _, _), v in zip(fits, rated) if ci != best.ci]
     return best, sims
 
 
-def _bound_flags(work: _Work, campaign, cands, steps, final_values):
+def _bound_flags(work: _Work, campaign, cands, steps, final_values, gap_before):
     """{step index: (flagged params, params the step rests on)} at the final joint point. A
-    flagged parameter is one within AT_BOUND of a range bound; the step rests on it when moving
-    it INWARD of its range into the range raises the calibration proxy by more than REST_SHARE
-    of the proxy improvement that the whole search made (the fit still pulls it against the bound:
-    a compensation). Returns (flags, simulations)."""
+    flagged parameter is one within AT_BOUND of a range bound. The step rests on it (a
+    compensation) when moving it INWARD of its range into the range raises the *validation* gap
+    by more than REST_SHARE of the step's own validated improvement: the validated gain needs
+    the value at the bound. An effect parameter at the bound where it switches its effect off
+    (``Candidate.off``: belt slack 1 mm of 0-60 mm) is flagged but is a small effect, not a
+    compensation. Returns (flags, simulations)."""
     flags, jobs, owners = {}, [], []
     for k, s in enumerate(steps):
         c = cands[s.ci]
@@ -920,21 +994,23 @@ def _bound_flags(work: _Work, campaign, cands, steps, final_values):
             u = p.unit_of(float(final_values[p.name]))
             if u < AT_BOUND or u > 1.0 - AT_BOUND:
                 flagged.append(p)
+                off = c.off_value(p.name)
+                if off is not None and abs(u - p.unit_of(off)) <= AT_BOUND:
+                    continue  # near "off": a small effect
                 moved = dict(final_values)
                 moved[p.name] = p.at(min(max(u + (INWARD if u < 0.5 else -INWARD), 0.0), 1.0))
-                jobs.append(("screen", moved))
+                jobs.append(("val", moved))
                 owners.append((k, c.display_name(p.name)))
         flags[k] = ([c.display_name(p.name) for p in flagged], [])
     if not jobs:
         return flags, 0
-    costs = campaign.map(_job, [("screen", {}), ("screen", final_values)] + jobs, context=work,
-                         desc="bound check")
-    base, final = costs[0], costs[1]
-    gain = max(base - final, 1e-12)
-    for (k, name), cost in zip(owners, costs[2:]):
-        if cost - final > REST_SHARE * gain:
+    rated = campaign.map(_job, jobs, context=work, desc="bound check")
+    final_gap = steps[-1].gap
+    own = [(gap_before if k == 0 else steps[k - 1].gap) - st.gap for k, st in enumerate(steps)]
+    for (k, name), r in zip(owners, rated):
+        if float(r.gap) - final_gap > REST_SHARE * max(own[k], 0.0):
             flags[k][1].append(name)
-    return flags, (len(jobs) + 2) * len(work.cal.records)
+    return flags, len(jobs) * len(work.val.records)
 
 
 def _residual(val_obj, codes, final_values, baseline, top: int = 5):
@@ -975,6 +1051,13 @@ def _change(c: Candidate, values: dict) -> list[dict]:
     return out
 
 
+def _shared_parts(cands) -> list[str]:
+    """The model parts every one of ``cands`` acts on (in the first one's order), or, when they
+    share none, every part any of them acts on."""
+    shared = [p for p in cands[0].parts if all(p in c.parts for c in cands[1:])]
+    return shared or list(dict.fromkeys(p for c in cands for p in c.parts))
+
+
 def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisance_gap, stop_reason,
              best_name, best_channels, residual) -> Verdict:
     before = before_units.mean(axis=0)
@@ -991,24 +1074,36 @@ def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisan
         own = {p: final[p] for p in c.space.names}
         flagged, rests = flags.get(k, ([], []))
         compensation = bool(rests)
+        rivals = [cands[ci] for ci in s.alternatives]
+        ambiguous = bool(rivals) and not compensation
         imp = prev - s.gap
         why = (f"validation gap {prev:.4f} -> {s.gap:.4f}: improvement {imp:.4f} > noise floor "
                f"{s.floor:.4f}, improves in {s.improvement.get('p_improve', 0.0) * 100:.0f} % of bootstrap resamples")
         change = _change(c, own) if c.kind in ("calibration", "model") else []
+        parts = list(c.parts)
         if compensation:
             why += (f"; rests on {', '.join(rests)} at the bound of its range: a compensation, not an "
                     "explanation")
+        elif ambiguous:
+            parts = _shared_parts([c] + rivals)
+            why += (f"; ambiguous: {', '.join(r.name for r in rivals)} reach(es) a validation gap within the "
+                    f"noise floor {s.floor:.4f} of this one, so the data do not tell them apart; "
+                    + (f"the part they share: {', '.join(parts)}" if set(parts) <= set(c.parts)
+                       and all(set(parts) <= set(r.parts) for r in rivals) else
+                       f"they share no part; the parts they act on: {', '.join(parts) or '-'}"))
         elif c.kind == "model":
             ch = change[0]
             rel = "" if ch["relative"] is None else f" ({ch['relative'] * 100:+.0f} %)"
             why += (f"; the gap lies in part {c.parts[0]}: {ch['parameter']} should {ch['direction']} from "
                     f"{ch['nominal']:.4g} to {ch['fitted']:.4g} {ch['unit']}{rel}")
-        out_steps.append(Step(name=c.name, kind="compensation" if compensation else c.kind,
-                              candidate_kind=c.kind, parts=list(c.parts), params=c.display_params(own),
+        out_steps.append(Step(name=c.name,
+                              kind="compensation" if compensation else ("ambiguous" if ambiguous else c.kind),
+                              candidate_kind=c.kind, parts=parts, params=c.display_params(own),
                               at_bound=flagged, gap_after=s.gap,
                               shrink=(prev - s.gap) / gap_before if gap_before > 0 else 0.0,
-                              explained=not compensation, improvement=s.improvement, noise_floor=s.floor,
-                              change=change, reason=why))
+                              explained=not (compensation or ambiguous), improvement=s.improvement,
+                              noise_floor=s.floor, change=change, reason=why,
+                              alternatives=[r.name for r in rivals] if ambiguous else []))
         prev = s.gap
     gap_after = steps[-1].gap
     after = steps[-1].units.mean(axis=0)

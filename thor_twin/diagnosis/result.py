@@ -15,7 +15,7 @@ JSON schema (issue 5; extra fields are allowed and marked "extra" in docs/DIAGNO
 Issue 11 adds (every field above kept): ``parts`` and ``at_bound`` on every candidate (kind
 also ``model``); ``verdict.steps`` (the stepwise search, in the order accepted),
 ``verdict.explained_fraction``, ``verdict.kind`` (effect | calibration | model | compensation |
-unexplained) and ``verdict.residual`` (where the gap left after the last step lies).
+ambiguous | unexplained) and ``verdict.residual`` (where the gap left after the last step lies).
 """
 from __future__ import annotations
 
@@ -113,18 +113,20 @@ class Step:
     accepted before it, and the validation gap after it."""
 
     name: str
-    kind: str                      # the candidate's kind, or "compensation" (rests on a bound)
+    kind: str                      # the candidate's kind, "compensation" (rests on a bound) or
+                                   # "ambiguous" (other candidates explain it as well, ``alternatives``)
     candidate_kind: str
     parts: list[str]
     params: dict[str, float]       # the candidate's values at the final joint fit
     at_bound: list[str]
     gap_after: float               # validation gap once this step is added
     shrink: float                  # (gap before this step - gap_after) / baseline gap
-    explained: bool                # beats the noise floor and rests on no bound
+    explained: bool                # beats the noise floor, rests on no bound, not ambiguous
     improvement: dict = field(default_factory=dict)   # paired bootstrap vs the step before
     noise_floor: float = float("nan")
     change: list[dict] = field(default_factory=list)  # model / calibration: how the part must change
     reason: str = ""
+    alternatives: list[str] = field(default_factory=list)  # ambiguous: the candidates as good as it
 
     def to_json(self) -> dict:
         return {"name": self.name, "kind": self.kind, "candidate_kind": self.candidate_kind,
@@ -133,7 +135,7 @@ class Step:
                 "explained": bool(self.explained), "noise_floor": _f(self.noise_floor),
                 "improvement": {k: _f(v) for k, v in self.improvement.items()},
                 "change": [{k: (_f(v) if isinstance(v, float) else v) for k, v in c.items()} for c in self.change],
-                "reason": self.reason}
+                "reason": self.reason, "alternatives": list(self.alternatives)}
 
 
 @dataclass(kw_only=True)
@@ -147,7 +149,7 @@ class Verdict:
     reason: str = ""
     channels: list[dict] = field(default_factory=list)   # [{channel, gap_before, gap_after}]
     steps: list[Step] = field(default_factory=list)
-    kind: str = "unexplained"      # effect | calibration | model | compensation | unexplained
+    kind: str = "unexplained"      # effect | calibration | model | compensation | ambiguous | unexplained
     explained_fraction: float | None = None   # (before - after) / (before - nuisance gap)
     residual: list[dict] = field(default_factory=list)   # where the gap after the last step lies
 
@@ -181,6 +183,7 @@ class Diagnosis:
     # for the report: {test name: (reference record, baseline twin record, verdict twin record)}
     overlays: dict = field(default_factory=dict)
     nuisance_gap: float | None = None   # gap of lab-nuisance replicas to the baseline twin
+    nuisance_floor: float | None = None  # how far that gap moves from one lab to the next (band width)
     synthetic: bool = False             # some test says metadata synthetic: true
 
     def candidate(self, name: str) -> CandidateResult:
@@ -194,6 +197,7 @@ class Diagnosis:
                 "calibration_tests": list(self.calibration_tests),
                 "validation_tests": list(self.validation_tests), "noise_floor": _f(self.noise_floor),
                 "noise_method": self.noise_method, "nuisance_gap": _f(self.nuisance_gap),
+                "nuisance_floor": _f(self.nuisance_floor),
                 "channels": list(self.channels),
                 "baseline": self.baseline.to_json(),
                 "candidates": [c.to_json() for c in self.candidates],

@@ -284,6 +284,12 @@ class CaseResult:
         return self.predicted == self.truth and self.explained
 
     @property
+    def claimed(self) -> bool:
+        """Some accepted step is not a compensation: the verdict says the gap (or part of it) is
+        explained, or that it lies in a part (an ambiguous step too). Class e counts this."""
+        return any(k != "compensation" for _, k, _ in self.steps)
+
+    @property
     def other_effect_explained(self) -> bool:
         """Class c: a catalog effect (necessarily not the withheld one) named as an explanation."""
         return any(st[1] == "effect" for st in self.steps)
@@ -333,7 +339,7 @@ class SelfCheck:
                 continue
             row = {"cases": len(cases)}
             if k == "e":
-                row["claimed"] = sum(c.explained for c in cases) / len(cases)
+                row["claimed"] = sum(c.claimed for c in cases) / len(cases)
             else:
                 row["rate"] = sum(c.hit for c in cases) / len(cases)
                 sh = [c.shrink for c in cases if (c.hit or k == "b")]
