@@ -159,13 +159,16 @@ def open_world(args, argv) -> int:
         lines.append(f"| {k} | {row['cases']} | {what}{extra} | **{val * 100:.0f} %** | {tgt} | "
                      f"{'-' if ms is None else f'{ms * 100:.1f} %'} |")
     lines += ["", "Per case (docs/figures/diagnosis/selfcheck_open.json[l]):", "",
-              "| class | truth | seed | draws | signature gap | steps (kind) | first step's parts | shrink | hit |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              "| class | truth | seed | draws | signature gap | gap before (nuisance gap) | steps (kind) | "
+              "first step's parts | shrink | hit |",
+              "|---|---|---|---|---|---|---|---|---|---|"]
     for c in sc.cases:
         steps = " + ".join(f"{n} ({k})" for n, k, _ in c.steps) or "unexplained"
         sig = "-" if c.signature_gap is None else f"{c.signature_gap:.3f}"
-        lines.append(f"| {c.klass} | {c.truth} | {c.seed} | {c.draws} | {sig} | {steps} | "
-                     f"{', '.join(c.first_parts) or '-'} | {c.shrink * 100:.1f} % | {'yes' if c.hit else 'no'} |")
+        nuis = "-" if c.nuisance_gap is None else f"{c.nuisance_gap:.4f}"
+        hit = ("claimed" if c.claimed else "no claim") if c.klass == "e" else ("yes" if c.hit else "no")
+        lines.append(f"| {c.klass} | {c.truth} | {c.seed} | {c.draws} | {sig} | {c.gap_before:.4f} ({nuis}) | {steps} | "
+                     f"{', '.join(c.first_parts) or '-'} | {c.shrink * 100:.1f} % | {hit} |")
     if not args.no_write:
         from thor_twin.io.atomic import atomic_file
 
