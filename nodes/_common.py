@@ -95,6 +95,15 @@ COMMON_PARAMS = {
 }
 
 
+def numba_ready() -> None:
+    """Import numba and initialise its CPU target (the registries and BLAS bindings that its
+    first kernel load would set up: ~0.4 s CPU per process), for LabNode.preload of the nodes
+    that run kernels."""
+    from numba.core.registry import cpu_target
+
+    cpu_target.target_context.refresh()
+
+
 class Stop(BaseException):
     """Raised in the spin loop when a signal asks the node to stop — or straight from the
     signal handler while the node is blocked in long start-up work (``LabNode.starting``). A
@@ -162,6 +171,20 @@ class LabNode(Node):
                       self.create_subscription(String, pipeline.HEARTBEAT, self.guard(self._on_heartbeat),
                                                self.qos_for(pipeline.HEARTBEAT))]
 
+    @staticmethod
+    def preload() -> None:
+        """Import (and initialise) what this node will need, without touching DDS: the forking
+        launcher (thor_twin_nodes.lab) calls it for every node before it forks them, so that the
+        five node processes share the work instead of each doing it again (a node started on its
+        own does the same work where it needs it). Kernels are not loaded here: that stays in the
+        node, inside ``starting()`` (heartbeats while numba compiles on a cold cache)."""
+        import rclpy.experimental  # noqa: F401 - the EventsExecutor of _run
+
+        ts = bagio.typestore()  # rosbags' typestores: every codec builds its template with it
+        # rosbags generates and compiles a (de)serialiser per message type on its first use
+        for msgtype in set(stream_topics().values()):
+            ts.deserialize_cdr(ts.serialize_cdr(bagio.default_message(msgtype), msgtype), msgtype)
+
     def _declare_params(self, table: dict[str, Param]) -> dict:
         """Declare every parameter of ``table`` with its descriptor; name -> value. A value of
         the wrong type or outside its range is a ConfigError naming the parameter."""
@@ -182,9 +205,13 @@ class LabNode(Node):
         cls = message_class(msgtype) if isinstance(msgtype, str) else msgtype
         return self.create_publisher(cls, topic, self.qos_for(topic))
 
-    def subscribe(self, msgtype, topic: str, callback, raw: bool = False, after_done: bool = False):
+    def subscribe(self, msgtype, topic: str, callback, raw: bool = False, after_done: bool = False,
+                  guarded: bool = True):
+        """A subscription with this topic's QoS; the callback runs under ``guard`` unless
+        ``guarded`` is False (a callback that cannot fail, e.g. StreamBuffers.appender)."""
         cls = message_class(msgtype) if isinstance(msgtype, str) else msgtype
-        sub = self.create_subscription(cls, topic, self.guard(callback, after_done), self.qos_for(topic), raw=raw)
+        sub = self.create_subscription(cls, topic, self.guard(callback, after_done) if guarded else callback,
+                                       self.qos_for(topic), raw=raw)
         self._subs.append(sub)
         return sub
 
@@ -581,42 +608,57 @@ def spin(executor, node, stop: list[int], nodes=None, deadline: float | None = N
 
 
 class StreamBuffers:
-    """Raw per-sample messages of the channel topics as they arrive, continuity-checked as soon
-    as the test's time base is known (a consumer's check: count and stamps per topic)."""
+    """Raw per-sample messages of the channel topics as they arrive, continuity-checked in
+    batches (a consumer's check: count and stamps per topic).
 
-    def __init__(self, node_name: str, on_progress=None, progress_every: int = 10):
+    A topic's subscription callback (``appender``) only appends the raw CDR message and, every
+    POLL_EVERY messages, calls the node's ``on_batch`` (guarded; it calls ``poll``): the
+    per-message check and progress report of before, one Python call chain per message, were
+    a large part of the consumers' CPU above DDS's own (2 x 30000 messages per run). ``poll``
+    checks what arrived since the last poll with one numpy comparison per topic (the same lost /
+    duplicated / reordered errors, naming the sample) and reports progress (flow control) when
+    every topic got further. The node's tick polls too (the tail of a test, late topics)."""
+
+    def __init__(self, node_name: str, topics, on_progress=None):
         self.node_name = node_name
         self.on_progress = on_progress
-        self.progress_every = progress_every
         self.reported = 0
-        self.raw: dict[str, list[bytes]] = {}
+        self.raw: dict[str, list[bytes]] = {topic: [] for topic in topics}
         self.checks: dict[str, pipeline.SampleCheck] = {}
         self.expected = None
 
-    def add(self, topic: str, raw: bytes) -> None:
-        self.raw.setdefault(topic, []).append(raw)
-        check = self.checks.get(topic)
-        if check is not None:
-            k = check.push(pipeline.stamp_of(raw)) + 1
-            if self.on_progress is not None and (k % self.progress_every == 0 or check.complete):
-                self.report()
+    def appender(self, topic: str, on_batch):
+        """The subscription callback of ``topic``: appends the raw CDR message; ``on_batch()``
+        after every POLL_EVERY of them."""
+        raw = self.raw[topic]
+        append = raw.append
 
-    def report(self) -> None:
+        def on_message(msg: bytes) -> None:
+            append(msg)
+            if not len(raw) % POLL_EVERY:
+                on_batch()
+        return on_message
+
+    def poll(self) -> int:
+        """Check the messages that arrived since the last poll; report progress if every
+        topic got further. Returns the samples received on every topic (``received``)."""
+        for topic, check in self.checks.items():
+            raw = self.raw[topic]
+            if len(raw) > check.count:
+                check.push_many(pipeline.stamps_of(raw[check.count:]))
         received = self.received
-        if received > self.reported:
+        if self.on_progress is not None and received > self.reported:
             self.reported = received
             self.on_progress(received)
+        return received
 
     def start(self, meta: dict) -> None:
         """Time base and topics from /test/metadata; checks what arrived before it."""
         self.expected = pipeline.expected_stamps(meta["time_base"])
         for topic in pipeline.topics_of(meta):
-            check = pipeline.SampleCheck(topic, self.expected, f"{self.node_name}: ")
-            for raw in self.raw.get(topic, ()):
-                check.push(pipeline.stamp_of(raw))
-            self.checks[topic] = check
-        if self.on_progress is not None:
-            self.report()
+            self.raw.setdefault(topic, [])
+            self.checks[topic] = pipeline.SampleCheck(topic, self.expected, f"{self.node_name}: ")
+        self.poll()
 
     @property
     def complete(self) -> bool:
@@ -624,11 +666,16 @@ class StreamBuffers:
 
     @property
     def received(self) -> int:
-        """Samples received on every channel topic (the slowest topic's count)."""
+        """Samples checked on every channel topic (the slowest topic's count)."""
         return min((c.count for c in self.checks.values()), default=0)
 
     def rows(self, topic: str):
         return bagio.cdr_rows(self.raw.get(topic, []))
+
+
+#: messages of one topic between two checks of what arrived (StreamBuffers.poll), each of which
+#: reports progress to the pulse generator's flow control (window_blocks x block_size samples)
+POLL_EVERY = 10
 
 
 def stream_topics(include_input: bool = True) -> dict[str, str]:

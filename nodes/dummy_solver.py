@@ -22,7 +22,7 @@ from thor_twin.channels import load_channel_map
 from thor_twin.errors import ConfigError, TransportError
 from thor_twin.io.bag import cdr_rows
 
-from ._common import LabNode, Param, message_class, run
+from ._common import LabNode, Param, message_class, numba_ready, run
 from ._markers import segment_markers
 
 if TYPE_CHECKING:
@@ -42,6 +42,12 @@ class DummySolver(LabNode):
         "seed": Param(-1, "seed of the lab's nuisance draws; -1 = none", (-1, 2**31 - 1)),
         "marker_rate_hz": Param(50.0, "Hz: /twin/markers display rate (sim time); 0 = off", (0.0, 10_000.0)),
     }
+
+    @staticmethod
+    def preload() -> None:
+        LabNode.preload()
+        numba_ready()
+        import thor_twin.solver  # noqa: F401 - the SolverSession of on_spec
 
     def __init__(self, context=None, **kwargs):
         super().__init__(self.node_name, context=context, **kwargs)

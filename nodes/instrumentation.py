@@ -38,6 +38,12 @@ class Instrumentation(LabNode):
         "seed": Param(-1, "seed of the lab DAQ for sensor_config lab; -1 = none", (-1, 2**31 - 1)),
     }
 
+    @staticmethod
+    def preload() -> None:
+        LabNode.preload()
+        import thor_twin.instrumentation  # noqa: F401 - sensor_config, instrument
+        import thor_twin.solver.effects  # noqa: F401
+
     def __init__(self, context=None, **kwargs):
         super().__init__(self.node_name, context=context, **kwargs)
         self.sensor_config: str = self.params["sensor_config"]

@@ -20,9 +20,10 @@ import importlib
 import os
 import signal
 import sys
+import time
 
 from . import fastdds_shm
-from ._common import NODE_MODULES, run_child
+from ._common import NODE_MODULES, LabNode, run_child
 
 
 def parse(argv: list[str]) -> tuple[str, list[tuple[str, list[str]]]]:
@@ -46,14 +47,12 @@ def parse(argv: list[str]) -> tuple[str, list[tuple[str, list[str]]]]:
     return logs, nodes
 
 
-def main(argv=None) -> int:
-    logs, nodes = parse(list(sys.argv[1:] if argv is None else argv))
-    classes = {name: getattr(importlib.import_module(f"thor_twin_nodes.{name}"), NODE_MODULES[name])
-               for name, _ in nodes}
-    for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, signal.SIG_IGN)
-    fastdds_shm.main([])  # dead participants' shared-memory ports would block the new graph
-    pids: dict[int, str] = {}
+def _log(text: str) -> None:
+    print(f"thor_twin_nodes.lab: {text}", file=sys.stderr, flush=True)
+
+
+def fork(nodes, classes, logs: str, pids: dict[int, str]) -> None:
+    """Fork one node process per (name, args) of ``nodes``; pid -> name into ``pids``."""
     for name, args in nodes:
         sys.stdout.flush()
         sys.stderr.flush()
@@ -61,6 +60,37 @@ def main(argv=None) -> int:
         if pid == 0:  # the node process
             run_child(classes[name], [name] + args, os.path.join(logs, f"{name}.log"))  # never returns
         pids[pid] = name
+    _log(f"forked {', '.join(n for n, _ in nodes)}")
+
+
+def main(argv=None) -> int:
+    logs, nodes = parse(list(sys.argv[1:] if argv is None else argv))
+    classes = {name: getattr(importlib.import_module(f"thor_twin_nodes.{name}"), NODE_MODULES[name])
+               for name, _ in nodes}
+    for s in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(s, signal.SIG_IGN)
+    fastdds_shm.main([])  # dead participants' shared-memory ports would block the new graph
+    # What the nodes need is imported once, here, before the fork. Nodes that need no more than
+    # LabNode.preload (pulse generator, recorder) are forked first and start up on the other
+    # core while this process sets up numba for the rest (solver, instrumentation, rating).
+    t0 = time.monotonic()
+    LabNode.preload()
+    first = [(n, a) for n, a in nodes if classes[n].preload is LabNode.preload]
+    rest = [(n, a) for n, a in nodes if classes[n].preload is not LabNode.preload]
+    _log(f"common imports done in {time.monotonic() - t0:.2f} s (cpu {time.process_time():.2f} s)")
+    pids: dict[int, str] = {}
+    fork(first, classes, logs, pids)
+    try:
+        for cls in {id(classes[n]): classes[n] for n, _ in rest}.values():
+            cls.preload()
+    except BaseException:
+        for pid in pids:  # no pids file yet: run_lab.sh cannot stop these
+            os.kill(pid, signal.SIGTERM)
+        for _ in list(pids):
+            os.wait()
+        raise
+    _log(f"numba and the nodes' libraries ready in {time.monotonic() - t0:.2f} s (cpu {time.process_time():.2f} s)")
+    fork(rest, classes, logs, pids)
     with open(os.path.join(logs, "pids.partial"), "w") as fh:
         fh.write("".join(f"{name} {pid}\n" for pid, name in pids.items()))
     os.replace(os.path.join(logs, "pids.partial"), os.path.join(logs, "pids"))

@@ -18,7 +18,7 @@ from thor_twin import pipeline
 from thor_twin.io.bag import read_test_bag
 from thor_twin.testdata import TestRecord
 
-from ._common import LabNode, Param, StreamBuffers, message_class, run, stream_topics
+from ._common import LabNode, Param, StreamBuffers, message_class, numba_ready, run, stream_topics
 
 
 class Rating(LabNode):
@@ -30,6 +30,15 @@ class Rating(LabNode):
         "report_path": Param("", '"" = next to the recorder\'s bag (<bag>.rating.json)'),
     }
 
+    @staticmethod
+    def preload() -> None:
+        LabNode.preload()
+        numba_ready()
+        import thor_twin.warmup  # noqa: F401 - rating_kernels (its imports: rating, injury, signals)
+        from thor_twin.injury import hic  # noqa: F401
+        from thor_twin.rating import cora  # noqa: F401
+        from thor_twin.signals import cfc_filter  # noqa: F401
+
     def __init__(self, context=None, **kwargs):
         self.stream_types: dict[str, str] = stream_topics()  # topic -> message type
         self.subscribes = tuple(self.stream_types)
@@ -38,12 +47,13 @@ class Rating(LabNode):
         self.metric: str = self.params["metric"]
         self.report_path: str = self.params["report_path"]
         self.reference: TestRecord | None = read_test_bag(reference) if reference else None
-        self.buffers = StreamBuffers(self.node_name, self.report_progress)
+        self.buffers = StreamBuffers(self.node_name, self.stream_types, self.report_progress)
         self.evaluation: dict | None = None  # what /rating/results says, once rated
         self.rated = False
         self.results_pub = self.publisher(DiagnosticArray, pipeline.RESULTS)
         for topic, msgtype in self.stream_types.items():
-            self.subscribe(message_class(msgtype), topic, lambda raw, t=topic: self.buffers.add(t, raw), raw=True)
+            self.subscribe(message_class(msgtype), topic, self.buffers.appender(topic, self.guard(self.buffers.poll)),
+                           raw=True, guarded=False)
         self.follow_test()
         self.every(0.01, self.tick)
 
@@ -63,6 +73,7 @@ class Rating(LabNode):
             if self.delivered({pipeline.RESULTS: self.results_pub}, 1 << 62):
                 self.finish(0)
             return
+        self.buffers.poll()
         if self.status.get("state") != "end" or self.meta is None:
             return
         if not self.buffers.complete:

@@ -61,7 +61,7 @@ class Recorder(LabNode):
         if self.compression not in (None, "zstd"):
             raise OutputError(f"recorder: compression {self.compression!r} not supported (zstd or '')")
         self.types = {**self.stream_types, **OTHER_TOPICS}
-        self.buffers = StreamBuffers(self.node_name, self.report_progress)
+        self.buffers = StreamBuffers(self.node_name, self.stream_types, self.report_progress)
         self.stack = ExitStack()
         self.writer: Writer | None = None  # open from the test's metadata to the bag's end
         self.path: Path | None = None  # the bag, once the test is known
@@ -71,8 +71,13 @@ class Recorder(LabNode):
         self.last_stamp = 0  # ns, of the latest message written
         self.results = 0  # /rating/results messages written
         self.truth = 0  # /twin/truth messages written
+        self.written = 0  # samples of every channel topic written to the bag
         for topic, msgtype in self.types.items():
-            self.subscribe(message_class(msgtype), topic, lambda raw, t=topic: self.on_message(t, raw), raw=True)
+            if topic in self.stream_types:  # appended as they come, written by write_samples
+                self.subscribe(message_class(msgtype), topic, self.buffers.appender(topic, self.guard(self.on_batch)),
+                               raw=True, guarded=False)
+            else:
+                self.subscribe(message_class(msgtype), topic, lambda raw, t=topic: self.on_message(t, raw), raw=True)
         self.follow_test()
         self.every(0.01, self.tick)
 
@@ -108,28 +113,43 @@ class Recorder(LabNode):
     # -- messages -------------------------------------------------------------------------------
 
     def on_message(self, topic: str, raw: bytes):
-        if topic in self.stream_types:
-            self.buffers.add(topic, raw)
-        elif topic == pipeline.RESULTS:
+        """A message of a topic other than the channel topics (documents, clock, truth,
+        markers, results): written as it comes."""
+        if topic == pipeline.RESULTS:
             self.results += 1
         if self.writer is None:
             self.backlog.append((topic, raw))
         else:
             self.write(topic, raw)
 
-    def write(self, topic: str, raw: bytes) -> None:
+    def connection(self, topic: str):
         conn = self.conns.get(topic)
         if conn is None:
             conn = self.conns[topic] = self.writer.add_connection(
                 topic, self.types[topic], typestore=bagio.typestore(), offered_qos_profiles=self.offered_qos(topic))
+        return conn
+
+    def write(self, topic: str, raw: bytes) -> None:
         msgtype = self.types[topic]
-        if msgtype.startswith(_STAMPED_PREFIXES):
-            stamp = pipeline.stamp_of(raw)
-            if topic in self.stream_types:
-                self.last_stamp = max(self.last_stamp, stamp)
-        else:
-            stamp = self.last_stamp
-        self.writer.write(conn, stamp, raw)
+        stamp = pipeline.stamp_of(raw) if msgtype.startswith(_STAMPED_PREFIXES) else self.last_stamp
+        self.writer.write(self.connection(topic), stamp, raw)
+
+    def write_samples(self) -> None:
+        """Write the channel samples checked since the last call, sample by sample across the
+        topics (the order a live recording interleaves them in), log time = header.stamp."""
+        a, b = self.written, self.buffers.received
+        if self.writer is None or b <= a:
+            return
+        columns = []
+        for topic in self.buffers.checks:
+            raws = self.buffers.raw[topic][a:b]
+            columns.append((self.connection(topic), raws, pipeline.stamps_of(raws).tolist()))
+        write = self.writer.write
+        for i in range(b - a):
+            for conn, raws, stamps in columns:
+                write(conn, stamps[i], raws[i])
+        self.last_stamp = max([self.last_stamp] + [stamps[-1] for _, _, stamps in columns])
+        self.written = b
 
     def offered_qos(self, topic: str) -> list:
         """The QoS its publishers offer (from the ROS graph), else the configured profile."""
@@ -143,7 +163,12 @@ class Recorder(LabNode):
 
     # -- closing --------------------------------------------------------------------------------
 
+    def on_batch(self) -> None:
+        self.buffers.poll()
+        self.write_samples()
+
     def tick(self):
+        self.on_batch()
         if self.status.get("state") != "end" or self.meta is None or self.writer is None:
             return
         if not self.buffers.complete or (self.wait_for_rating and not self.results):

@@ -59,6 +59,42 @@ def test_sample_check_names_lost_duplicated_reordered_and_missing_samples():
         off.push(int(exp[0]) + 33_333)
 
 
+def test_sample_check_push_many_names_the_same_samples_as_push():
+    """The batch check of the consumers (StreamBuffers.poll) raises what the per-message
+    check raises, for the first bad message of the batch."""
+    exp = _stamps()
+    ok = pipeline.SampleCheck("/thor/x", exp)
+    assert ok.push_many(exp[:20]) == 20 and ok.push_many(exp[20:]) == 50 and ok.complete
+    cases = {  # received stamps -> the error push names
+        "lost": (np.r_[exp[:10], exp[13:20]], r"topic /thor/x: sample 10 lost \(next message is sample 13, 3 missing\)"),
+        "duplicated": (np.r_[exp[:10], exp[9:20]], r"topic /thor/x: sample 9 duplicated \(received again as message 10\)"),
+        "reordered": (np.r_[exp[:10], exp[4:5], exp[10:20]], r"topic /thor/x: sample 4 reordered"),
+        "off the time base": (np.r_[exp[:5], exp[5:6] + 33_333], "message 5 has stamp .* not on the time base"),
+        "beyond the test": (np.r_[exp, exp[-1:] + 100_000], "sample 50 beyond the test's 50 samples"),
+    }
+    for name, (stamps, message) in cases.items():
+        for split in (0, 3):  # one batch, or an earlier clean batch first
+            check = pipeline.SampleCheck("/thor/x", exp)
+            check.push_many(stamps[:split])
+            with pytest.raises(TransportError, match=message):
+                check.push_many(stamps[split:])
+            one = pipeline.SampleCheck("/thor/x", exp)
+            with pytest.raises(TransportError, match=message):
+                for s in stamps:
+                    one.push(int(s))
+            assert check.count == one.count, name  # both stopped at the same message
+
+
+def test_stamps_of_reads_every_header_stamp():
+    codec = pipeline.TopicCodec.for_codes("/thor/lumbar/wrench", ["11LUSP0000THFOZ0"])
+    exp = _stamps(30) + 5 * pipeline.NS  # seconds above zero too
+    rows = codec.encode(exp, [np.linspace(0.0, 1.0, 30)])
+    messages = [r.tobytes() for r in rows]
+    assert np.array_equal(pipeline.stamps_of(messages), exp)
+    assert np.array_equal(pipeline.stamps_of(messages[:3] + [messages[3] + b"\0" * 4]), exp[:4])  # lengths differ
+    assert pipeline.stamps_of([]).size == 0
+
+
 def test_block_check_and_truth_blocks():
     codes = ["11HEAD0000THACX0", "11LUSP0000THFOZ0"]
     block = {codes[0]: np.arange(5.0), codes[1]: -np.arange(5.0)}

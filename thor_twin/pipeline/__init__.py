@@ -41,7 +41,7 @@ from ..errors import TransportError
 from ..units import NS
 from .bag_replay import replay
 from .checks import BlockCheck, SampleCheck, check_run_bag, diagnostics_from_cdr
-from .codec import TopicCodec, pack_truth, stamp_of, unpack_truth
+from .codec import TopicCodec, pack_truth, stamp_of, stamps_of, unpack_truth
 from .documents import (channel_entries, dumps, expected_stamps, loads, metadata_doc, spec_doc,
                         test_spec_of, topics_of)
 from .evaluation import (diagnostics, evaluate, rate, record_from_rows, report_path_for,
@@ -58,7 +58,7 @@ __all__ = [
     "channel_entries", "dumps", "expected_stamps", "loads", "metadata_doc", "spec_doc",
     "test_spec_of", "topics_of",
     "load_sled_input", "read_recorded_test", "sled_input_of",
-    "TopicCodec", "pack_truth", "stamp_of", "unpack_truth",
+    "TopicCodec", "pack_truth", "stamp_of", "stamps_of", "unpack_truth",
     "BlockCheck", "SampleCheck", "check_run_bag", "diagnostics_from_cdr",
     "diagnostics", "evaluate", "rate", "record_from_rows", "report_path_for", "summary_lines",
     "write_html_report", "write_report",

@@ -47,6 +47,26 @@ class SampleCheck:
         self.count = k + 1
         return k
 
+    def push_many(self, stamps_ns: np.ndarray) -> int:
+        """Check the next ``len(stamps_ns)`` messages at once (one numpy comparison instead of a
+        Python call per message); the first bad one raises the TransportError that ``push``
+        would have raised for it. Returns the count of samples checked so far."""
+        stamps = np.asarray(stamps_ns, dtype=np.int64)
+        k, n = self.count, stamps.size
+        exp = self.expected[k:k + n]
+        bad = np.abs(stamps[:exp.size] - exp) > bagio.STAMP_TOL_NS
+        if bad.any():
+            first_bad = int(np.argmax(bad))
+        elif exp.size == n:
+            self.count = k + n
+            return self.count
+        else:  # more messages than the test has samples: push names the first one beyond
+            first_bad = exp.size
+        self.count = k + first_bad
+        for stamp in stamps[first_bad:]:
+            self.push(int(stamp))  # raises, naming the sample
+        raise AssertionError("unreachable: push accepted a message the vector check refused")  # pragma: no cover
+
     @property
     def complete(self) -> bool:
         return self.count == self.expected.size

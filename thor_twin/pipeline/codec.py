@@ -60,6 +60,23 @@ def stamp_of(raw: bytes) -> int:
     return sec * NS + nsec
 
 
+def stamps_of(messages: list[bytes]) -> np.ndarray:
+    """header.stamp (int64 ns) of each CDR message (each starting with a std_msgs/Header): one
+    numpy pass when they all have one length (the fixed-layout sample messages), else one
+    ``stamp_of`` per message."""
+    n = len(messages)
+    if n == 0:
+        return np.zeros(0, dtype=np.int64)
+    size = len(messages[0])
+    data = b"".join(messages)
+    if size >= _STAMP_OFFSET + _STAMP.size and len(data) == n * size:
+        rows = np.frombuffer(data, dtype=np.uint8).reshape(n, size)
+        sec = rows[:, _STAMP_OFFSET:_STAMP_OFFSET + 4].copy().view("<i4").reshape(n).astype(np.int64)
+        nsec = rows[:, _STAMP_OFFSET + 4:_STAMP_OFFSET + 8].copy().view("<u4").reshape(n).astype(np.int64)
+        return sec * NS + nsec
+    return np.array([stamp_of(m) for m in messages], dtype=np.int64)
+
+
 def pack_truth(first_index: int, codes: list[str], block: dict[str, np.ndarray]) -> np.ndarray:
     """Solver truth of one block as a (1 + channels, n) array: row 0 the sample indices, then
     one row per code (the order of the /test/metadata ``truth_channels``)."""
