@@ -152,7 +152,6 @@ class LabNode(Node):
         self.stop_signal: int | None = None  # set by the signal handler of run()
         self.aborted_by = None
         self._gated: dict[str, object] = {}  # topic -> publisher waiting for its subscribers
-        self.create_timer(CHECK_PERIOD_S, self._closing, clock=self.steady)
         self._ready_pub = self.create_publisher(String, pipeline.READY, self.qos_for(pipeline.READY))
         # heartbeats of a node still loading go on a topic of their own: on /lab/ready (keep
         # last 32 for all writers) a flood of them pushed other nodes' ready out of a reader
@@ -591,6 +590,8 @@ def spin(executor, node, stop: list[int], nodes=None, deadline: float | None = N
         return deadline is not None and time.monotonic() > deadline
 
     def check():
+        for n in nodes:  # a node done with its part exits once the test is closed (LabNode._closing)
+            n._closing()
         if (stop or late() or all(n.finished for n in nodes)) and not done.done():
             done.set_result(True)
 
@@ -647,7 +648,8 @@ class StreamBuffers:
             if len(raw) > check.count:
                 check.push_many(pipeline.stamps_of(raw[check.count:]))
         received = self.received
-        if self.on_progress is not None and received > self.reported:
+        if self.on_progress is not None and (received >= self.reported + PROGRESS_STEP
+                                             or (received > self.reported and self.complete)):
             self.reported = received
             self.on_progress(received)
         return received
@@ -676,6 +678,10 @@ class StreamBuffers:
 #: messages of one topic between two checks of what arrived (StreamBuffers.poll), each of which
 #: reports progress to the pulse generator's flow control (window_blocks x block_size samples)
 POLL_EVERY = 10
+#: samples between two progress reports of a consumer: each report is a message to every node
+#: (5 deliveries, a JSON parse each), so one per sample (30000 per run) or per poll would cost
+#: more than the flow control gains; the pulse generator keeps window_blocks x block_size ahead
+PROGRESS_STEP = 20
 
 
 def stream_topics(include_input: bool = True) -> dict[str, str]:

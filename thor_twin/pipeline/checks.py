@@ -109,10 +109,12 @@ class BlockCheck:
 
 
 def check_run_bag(path, min_sensor_channels: int = 10, rate_hz: float = 10_000.0) -> dict:
-    """Open a run's bag with rosbags (read_test_bag: continuity per topic) and with the mcap
-    reader (every message), check the sled channel and >= ``min_sensor_channels`` sensor
-    channels at ``rate_hz`` for the whole test and that rating results are present. Returns a
-    summary; raises BagError / TransportError naming what is wrong."""
+    """Open a run's bag with rosbags (read_test_bag: every message, continuity per topic) and
+    with the mcap reader (its summary: every channel topic holds the whole test; the rating
+    results through the chunk index), check the sled channel and >= ``min_sensor_channels``
+    sensor channels at ``rate_hz`` for the whole test and that rating results are present.
+    Returns a summary (``messages``: the MCAP summary's count per topic); raises BagError /
+    TransportError naming what is wrong."""
     from mcap.reader import make_reader
 
     path = Path(path)
@@ -134,16 +136,29 @@ def check_run_bag(path, min_sensor_channels: int = 10, rate_hz: float = 10_000.0
     mcaps = sorted(path.glob("*.mcap"))
     if len(mcaps) != 1:
         raise BagError(f"{path}: expected one .mcap file, found {len(mcaps)}")
+    # the mcap reader: the file's summary (channels, message counts) and the results message,
+    # read through the chunk index; rosbags above read every message already (continuity)
     counts: dict[str, int] = {}
     results = None
     try:
         with open(mcaps[0], "rb") as fh:
-            for _schema, channel, message in make_reader(fh).iter_messages(log_time_order=False):
-                counts[channel.topic] = counts.get(channel.topic, 0) + 1
-                if channel.topic == RESULTS:
-                    results = message.data
+            reader = make_reader(fh)
+            summary = reader.get_summary()
+            if summary is None or summary.statistics is None:
+                raise BagError(f"{mcaps[0]}: no MCAP summary with statistics (writer not closed?)")
+            topic_of = {cid: ch.topic for cid, ch in summary.channels.items()}
+            counts = {topic_of[cid]: n for cid, n in summary.statistics.channel_message_counts.items()}
+            for _schema, _channel, message in reader.iter_messages(topics=[RESULTS]):
+                results = message.data
+    except BagError:
+        raise
     except Exception as exc:  # noqa: BLE001 - mcap raises several kinds on a damaged file
         raise BagError(f"{mcaps[0]}: mcap reader failed ({type(exc).__name__}: {exc})") from None
+    topics = [p.topic for p in bagio.plan_topics(record.codes, cmap)]
+    short = {t: counts.get(t, 0) for t in topics if counts.get(t, 0) != doc_n}
+    if short:
+        raise BagError(f"{mcaps[0]}: the MCAP summary counts {short} messages on these topics, "
+                       f"rosbags read {doc_n} samples each")
     if results is None:
         raise BagError(f"{path}: no {RESULTS} message (rating results missing)")
     status = diagnostics_from_cdr(results)
