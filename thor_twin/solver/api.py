@@ -387,12 +387,22 @@ class SolverSession:
                                f"{self.prepared.dt_stable:.3g} s set by {self.prepared.dt_limiting})")
 
     def finish(self) -> SimulationResult:
+        """The whole SimulationResult of the samples stepped so far (its arrays are its own)."""
+        return self._finish(take=False)
+
+    def _finish(self, take: bool) -> SimulationResult:
+        """:meth:`finish`; ``take``: the caller owns this session and discards it (simulate,
+        simulate_batch), so a result of one block takes that block's channel arrays and energy
+        history instead of copies of them (0.6 ms of a 14 ms run)."""
         if not self._blocks:
             raise SimulationError("finish: no samples were simulated")
         asm = self.asm
-        channels = {c: np.concatenate([b[0][c] for b in self._blocks]) for c in self._blocks[0][0]}
-        hq = np.concatenate([b[1] for b in self._blocks])
-        he = np.concatenate([b[2] for b in self._blocks])
+        if take and len(self._blocks) == 1:
+            channels, hq, he = self._blocks[0]
+        else:
+            channels = {c: np.concatenate([b[0][c] for b in self._blocks]) for c in self._blocks[0][0]}
+            hq = np.concatenate([b[1] for b in self._blocks])
+            he = np.concatenate([b[2] for b in self._blocks])
         n = hq.shape[0]
         t = np.arange(n) / self.output_rate
         ke, e_int, e_damp, e_con, w_ext = (he[:, i] for i in range(5))
@@ -543,4 +553,4 @@ def simulate(test, effects=None, params=None, duration=None, output_rate=10_000,
     t = np.arange(n) / sess.output_rate
     block = _input_block(spec, t, input, sess.output_rate, sess.trigger_s)
     sess.step(block)
-    return sess.finish()
+    return sess._finish(take=True)
