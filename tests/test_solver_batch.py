@@ -131,3 +131,45 @@ def test_geometry_is_described_on_first_use_and_pickles():
     sess = SolverSession("vdt_10g_40ms")
     assert back.geometry == describe(sess.asm, sess.prepared.model)
     assert r.geometry is simulate("vdt_10g_40ms", duration=0.01).geometry  # one per assembly
+
+
+def test_a_pickled_result_carries_its_configuration_not_its_drawing(monkeypatch):
+    from thor_twin.errors import SimulationError
+    from thor_twin.solver import prepared
+    from thor_twin.solver.geometry import describe
+
+    p = {"pelvis_flesh.qs_scale": 0.93}
+    r = simulate("vdt_10g_40ms", duration=0.01, params=p)
+    blob = pickle.dumps(r)
+    assert "geometry" not in r.__dict__      # pickling described nothing
+    back = pickle.loads(blob)
+    assert isinstance(back._describe, prepared.LazyDrawing) and back._describe._prepared is None
+    sess = SolverSession("vdt_10g_40ms", params=p)
+    assert back.geometry == describe(sess.asm, sess.prepared.model)
+    # once drawn, the drawing itself is pickled
+    assert pickle.loads(pickle.dumps(back)).__dict__["geometry"] == back.geometry
+    # drawn in a process whose model differs: a named error, not another model's drawing
+    other = pickle.loads(blob)
+    monkeypatch.setattr(prepared, "model_key", lambda model: "another-model")
+    with pytest.raises(SimulationError, match="needs the model it was simulated with"):
+        other.geometry
+
+
+@pytest.mark.slow
+def test_batch_on_two_cores_runs_forked_single_runs_equal_to_simulate(monkeypatch):
+    import numba
+
+    from thor_twin.solver import batch as batch_mod
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one core: simulate_batch allows threads=1 only")
+
+    calls = []
+    real = batch_mod.forked_runs
+    monkeypatch.setattr(batch_mod, "forked_runs", lambda runs, w: calls.append(w) or real(runs, w))
+    params = [{"pelvis_flesh.qs_scale": s} for s in (0.85, 1.0, 1.12)]
+    two = simulate_batch("vdt_10g_40ms", params=params, duration=DUR, threads=2, warm_start=True)
+    assert calls == [2]
+    for p, r in zip(params, two):
+        assert_same(r, simulate("vdt_10g_40ms", params=p, duration=DUR, warm_start=True))
+        assert r.geometry == simulate("vdt_10g_40ms", params=p, duration=DUR, warm_start=True).geometry

@@ -23,7 +23,7 @@ from .kernels import layout as L
 from .model import shared_model
 from .outputs import (ROTATION_SIGN, body_tracks, channel_units, channels_from_history,
                       new_reference, produced_codes)
-from .prepared import PreparedModel, model_key, prepare
+from .prepared import LazyDrawing, PreparedModel, model_key, prepare
 
 # the lab's nuisance (lab=True), all assumed - calibrate: part-to-part scatter of a physical
 # dummy (relative standard deviation), posture set-up scatter (deg) and trigger jitter (s)
@@ -71,9 +71,11 @@ class SimulationResult:
 
     def __getstate__(self):
         state = dict(self.__dict__)
-        if "geometry" not in state:
+        if "geometry" not in state and not isinstance(state.get("_describe"), LazyDrawing):
             state["geometry"] = self.geometry
-        state["_describe"] = None
+        if "geometry" in state:
+            state["_describe"] = None
+        # else: a LazyDrawing pickles as its configuration (prepared.LazyDrawing)
         return state
 
     def __setstate__(self, state):
@@ -177,10 +179,11 @@ class SolverSession:
         self.params = all_params
         self.model_effects = model_effects
         self.warm_start = bool(warm_start)
-        self.prepared = prepare(model_key(base), self.spec.rig, _freeze(posture),
-                                _freeze(dict(self.spec.seat or {})),
-                                float(self.spec.harness_pretension_n), _freeze(model_effects),
-                                _freeze(all_params), self.warm_start and bool(all_params))
+        self._prepare_key = (model_key(base), self.spec.rig, _freeze(posture),
+                             _freeze(dict(self.spec.seat or {})),
+                             float(self.spec.harness_pretension_n), _freeze(model_effects),
+                             _freeze(all_params), self.warm_start and bool(all_params))
+        self.prepared = prepare(*self._prepare_key)
         self.asm = self.prepared.assembly   # (shared with every session of the configuration)
         self.want = _wanted_channels(self.prepared, channels)
         self.posture = posture
@@ -440,7 +443,7 @@ class SolverSession:
             energy={"kinetic": ke, "internal": e_int, "damping": e_damp, "contact": e_con,
                     "external_work": w_ext, "balance_residual": residual},
             energy_balance_error=err, metadata=meta, bodies=body_tracks(asm, hq),
-            truth=truth, _describe=self.geometry)
+            truth=truth, _describe=LazyDrawing(self._prepare_key, self.prepared))
 
     def config_hash(self, spec_dict: dict | None = None) -> str:
         blob = _freeze({"model": self.prepared.model_hash,

@@ -11,6 +11,7 @@ arguments (tests/test_solver_batch.py).
 """
 from __future__ import annotations
 
+import os
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -18,6 +19,7 @@ import numpy as np
 from ..errors import ConfigError
 from ..pulses import get_test
 from .api import SimulationResult, SolverSession, _freeze, _input_block, check_duration
+from .forked import forked_runs
 from .kernels.batch import run_variants
 
 # variants integrated per kernel call: bounds the history buffers (about 4.5 MB per variant of
@@ -89,6 +91,10 @@ def simulate_batch(test, params=None, effects=None, *, seeds=None, lab=False, du
     if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
         raise ConfigError(f"simulate_batch: threads {threads} outside 1 .. "
                           f"{numba.config.NUMBA_NUM_THREADS}")
+    if threads > 1 and n_var > 1 and hasattr(os, "fork"):
+        common = dict(lab=lab, duration=duration, output_rate=output_rate, input=input, dt=dt,
+                      channels=channels, warm_start=warm_start)
+        return _forked(spec, params, effects, seeds, common, min(threads, n_var))
 
     def setup(i):
         sess = SolverSession(spec, effects=effects[i], params=params[i], lab=lab, seed=seeds[i],
@@ -127,14 +133,39 @@ def simulate_batch(test, params=None, effects=None, *, seeds=None, lab=False, du
     numba.set_num_threads(threads)
     try:
         for members in groups.values():
+            histories: dict = {}   # the group's history arrays, reused by its chunks
             for c in range(0, len(members), CHUNK):
                 chunk = members[c:c + CHUNK]
-                _run_chunk([prepared[i] for i in chunk], chunk, results, errors)
+                _run_chunk([prepared[i] for i in chunk], chunk, results, errors, histories)
     finally:
         numba.set_num_threads(old_threads)
     if errors:
         raise errors[min(errors)]
     return results
+
+
+def _forked(spec, params, effects, seeds, common, workers) -> list[SimulationResult]:
+    """The variants as single runs in this process and ``workers - 1`` forked helpers
+    (:func:`forked.forked_runs`): each variant is ``simulate`` with its arguments, so identical to
+    it by construction. Threads were the earlier design: the set-ups, the channel and the result
+    assembly (a fifth of a run's CPU) hold the GIL, which serialised them (docs/BENCHMARKS.md,
+    Solver)."""
+    runs = [dict(test=spec, params=params[i], effects=effects[i], seed=seeds[i], **common)
+            for i in range(len(params))]
+    if common["warm_start"] and not common["lab"]:
+        # the nominal configurations the variants start their seating solves from, prepared
+        # (cached) here once instead of once in every helper, which inherits them
+        done = set()
+        for i, e in enumerate(effects):
+            key = _freeze(e)
+            if key not in done:
+                done.add(key)
+                try:
+                    SolverSession(spec, effects=e, seed=seeds[i], output_rate=common["output_rate"],
+                                  dt=common["dt"])
+                except Exception:   # the variant's own run raises it, with its index
+                    pass
+    return forked_runs(runs, workers)
 
 
 def _signature(sess: SolverSession) -> tuple:
@@ -143,9 +174,15 @@ def _signature(sess: SolverSession) -> tuple:
             asm.kind.tobytes(), asm.presc_idx.tobytes())
 
 
-def _run_chunk(items, index, results, errors) -> None:
+def _run_chunk(items, index, results, errors, histories: dict) -> None:
     """Integrate the sessions of ``items`` ((session, block input) of one structure) in one
-    kernel call and finish each one into ``results``; a failure goes to ``errors``."""
+    kernel call and finish each one into ``results``; a failure goes to ``errors``.
+    ``histories``: position, velocity, acceleration and element-output histories kept from the
+    group's previous chunk (CHUNK variants of a 200 ms run are 78 MB: freshly mapped, its page
+    faults cost a tenth of the chunk). The kernel writes every row of them before anything reads
+    it and each result copies what it keeps of them (body tracks; channels are computed from
+    them), so reusing them changes no result. The energy histories are fresh per chunk: a
+    result's energies are views of them."""
     sessions = [s for s, _ in items]
     inputs = [b for _, b in items]
     m = len(items)
@@ -171,10 +208,12 @@ def _run_chunk(items, index, results, errors) -> None:
     presc_q = np.stack([b[2] for b in inputs])
     first = np.stack([s.first_step for s in sessions])
     status = np.stack([s.status for s in sessions])
-    hq = np.empty((m, n, nb, 3))
-    hv = np.empty_like(hq)
-    ha = np.empty_like(hq)
-    ho = np.empty((m, n, ne, 6))
+    key = (n, nb, ne)
+    if key not in histories:
+        # (the group's first chunk is its largest)
+        histories[key] = (np.empty((m, n, nb, 3)), np.empty((m, n, nb, 3)),
+                          np.empty((m, n, nb, 3)), np.empty((m, n, ne, 6)))
+    hq, hv, ha, ho = (h[:m] for h in histories[key])
     he = np.empty((m, n, 5))
     done = np.zeros(m, dtype=np.int64)
     run_variants(q, v, f, fprev, inv_mass, s0.asm.kind, tabs, dt, n_sub, energy, field_x, field_z,
@@ -187,6 +226,6 @@ def _run_chunk(items, index, results, errors) -> None:
             if done[k] < n:
                 sess._raise(int(done[k]))
             sess._collect(fx, fz, presc, sled, hq[k], hv[k], ha[k], ho[k], he[k])
-            results[i] = sess.finish()
+            results[i] = sess._finish(take=True)
         except Exception as exc:
             errors[i] = exc

@@ -8,6 +8,7 @@ import json
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
+from ..errors import SimulationError
 from . import assemble
 from .builder import Assembly
 from .model import Model, load_model, shared_model
@@ -71,8 +72,39 @@ def prepare(model_key: str, rig: str, posture_s: str, seat_s: str, pretension: f
     warm_from = None
     if params and warm:
         # the nominal configuration: same rig, posture, seat and effects, no parameters
-        warm_from = prepare(model_key, rig, posture_s, seat_s, pretension, effects_s, "{}").seated
+        # (all eight arguments, as SolverSession passes them: one cache entry, not two)
+        warm_from = prepare(model_key, rig, posture_s, seat_s, pretension, effects_s, "{}",
+                            False).seated
     seated = seat(asm, warm_from)
     dt_stable, limiting = stable_time_step(asm)
     return PreparedModel(assembly=asm, model=model, model_hash=model.config_hash(), seated=seated,
                          dt_stable=dt_stable, dt_limiting=limiting)
+
+
+class LazyDrawing:
+    """The drawing of one configuration, described on first call (``SimulationResult.geometry``).
+    It pickles as the configuration's :func:`prepare` arguments only, so that a result handed to
+    another process (the forked helpers of simulate_many / simulate_batch, a campaign cache)
+    carries neither the drawing (10-45 ms to describe) nor the assembly; drawn there, it is
+    prepared again from the same model (checked by its hash: a result of another model file is
+    a SimulationError, not a wrong drawing)."""
+
+    def __init__(self, key: tuple, prepared: PreparedModel | None = None):
+        self.key = key
+        self._prepared = prepared
+
+    def __call__(self) -> dict:
+        if self._prepared is None:
+            here = model_key(shared_model())
+            if here != self.key[0]:
+                raise SimulationError(f"the drawing of this result needs the model it was simulated "
+                                      f"with (model hash {self.key[0]}; this process has {here})")
+            self._prepared = prepare(*self.key)
+        return self._prepared.geometry
+
+    def __getstate__(self):
+        return {"key": self.key}
+
+    def __setstate__(self, state):
+        self.key = tuple(state["key"])
+        self._prepared = None
