@@ -2,10 +2,16 @@
 
 Run by path:
 
-    git worktree add /tmp/solver_base <commit>          # the previous solver, kept as it is
-    git show <commit>:thor_twin/model/thor50m.yaml > /tmp/thor50m_base.yaml
-    nice .venv/bin/python tests/benchmarks/bench_solver.py --baseline /tmp/solver_base \
-        --model /tmp/thor50m_base.yaml [--runs 200] [--rounds 3] [--write]
+    git worktree add --detach /tmp/solver_base16 463ce8b     # the solver when issue 16 was filed
+    git show 2d5de38:thor_twin/model/thor50m.yaml > /tmp/thor50m_main16.yaml
+    nice .venv/bin/python tests/benchmarks/bench_solver.py --baseline /tmp/solver_base16 \
+        --model /tmp/thor50m_main16.yaml [--runs 200] [--rounds 3] [--write]
+
+The issue-16 baseline carries two local edits: ``copy.deepcopy`` restored in model.py (ebec166
+had carried this issue's model copy into it) and ``cable_friction_slip`` accepted in its neck
+schema, so that both trees read one model file (since e5b9ddc the new solver requires the key;
+the old one ignores it and keeps its tanh cable friction, so the two trees' results differ
+slightly and the batch rows check equality against this tree's own single runs).
 
 Every measurement runs in child processes of this script, one per tree (``--child``), with the
 same model file in both (``--model``: the neck work changes thor50m.yaml meanwhile), alternating
@@ -52,6 +58,17 @@ def _times(fn, n):
     return walls, cpus
 
 
+def _digest(res) -> str:
+    """Hash of every channel of a result (bitwise)."""
+    import hashlib
+
+    h = hashlib.sha1()
+    for code in sorted(res.channels):
+        h.update(code.encode())
+        h.update(res.channels[code].tobytes())
+    return h.hexdigest()
+
+
 def child(mode: str, n: int, threads: int) -> dict:
     import numpy as np
 
@@ -93,12 +110,20 @@ def child(mode: str, n: int, threads: int) -> dict:
         s = api.SolverSession(spec)
         s.step(ch)
         out["result assembly (finish)"] = _times(lambda: s.finish(), n)[1]
+        # what simulate() does: since issue 16 the result takes the block's arrays
+        own = (lambda: s._finish(take=True)) if hasattr(s, "_finish") else s.finish
+        out["result assembly as simulate() does it"] = _times(own, n)[1]
         var = iter(_variants(n * 2 + 2, seed=9))
         out["new parameter set, cold seating solve (model copy, build, static solve, stable step)"] = _times(
             lambda: api.SolverSession(spec, params=next(var)), n)[1]
         return {"cpu": out}
     if mode == "families":
         return family_costs(4000, n)
+    if mode in ("singles_cold", "singles_warm"):
+        # the first n variants as single simulate() calls: what the batch must equal
+        variants = _variants(200)[:n]
+        res = [simulate(TEST, params=p, warm_start=(mode == "singles_warm")) for p in variants]
+        return {"digest": [_digest(r) for r in res]}
     if mode in ("many", "batch_cold", "batch_warm"):
         variants = _variants(n)
         _clear_prepared(api)
@@ -116,8 +141,8 @@ def child(mode: str, n: int, threads: int) -> dict:
         import resource
 
         kids = resource.getrusage(resource.RUSAGE_CHILDREN)
-        digest = [float(r.channels["11HEAD0000THACZ0"].sum()) for r in res]
-        return {"wall": wall, "cpu": cpu + kids.ru_utime + kids.ru_stime, "digest": digest}
+        return {"wall": wall, "cpu": cpu + kids.ru_utime + kids.ru_stime,
+                "digest": [_digest(r) for r in res]}
     raise SystemExit(f"unknown mode {mode}")
 
 
@@ -292,23 +317,30 @@ def main():
         n = args.runs
         rows = {}
         for tag, tree, mode, th in (("old simulate_many, 2 workers", base, "many", 2),
-                                    ("new simulate_batch, 2 threads", ROOT, "batch_cold", 2),
-                                    ("new simulate_batch, 2 threads, warm_start", ROOT, "batch_warm", 2),
+                                    ("new simulate_batch, 2 cores", ROOT, "batch_cold", 2),
+                                    ("new simulate_batch, 2 cores, warm_start", ROOT, "batch_warm", 2),
                                     ("old simulate_many, 1 worker", base, "many", 1),
-                                    ("new simulate_batch, 1 thread", ROOT, "batch_cold", 1)):
+                                    ("new simulate_batch, 1 core (lockstep kernel)", ROOT, "batch_cold", 1),
+                                    ("new simulate_batch, 1 core, warm_start", ROOT, "batch_warm", 1)):
             rows[tag] = (run_child(tree, args.model, mode, n, th), os.getloadavg()[0])
         ref = rows["old simulate_many, 2 workers"][0]
-        same = rows["new simulate_batch, 2 threads"][0]["digest"] == ref["digest"]
         for tag, (r, la) in rows.items():
             lines.append(f"| {n} variants of {TEST} (distinct draws of the 11 calibration parameters): {tag} | "
                          f"{r['wall']:.1f} s, {n / r['wall']:.1f} runs/s (CPU {r['cpu']:.1f} s; load {la:.1f}) | "
                          f"{ref['wall'] / r['wall']:.2f}x the runs/s of old 2 workers | >= 5x |")
-        lines.append(f"| batch results equal the old solver's runs (head z sums of all {n} variants, cold "
-                     f"seating) | {same} | | |")
+        k = min(n, 20)
+        for kind in ("cold", "warm"):
+            single = run_child(ROOT, args.model, f"singles_{kind}", k)["digest"]
+            tags = [t for t in rows if t.startswith("new") and (kind == "warm") == t.endswith("warm_start")]
+            same = all(rows[t][0]["digest"][:k] == single for t in tags)
+            agree = all(rows[t][0]["digest"] == rows[tags[0]][0]["digest"] for t in tags)
+            lines.append(f"| {kind} seating: new batch results bit-identical to single `simulate` runs "
+                         f"(all channels, first {k} variants; 1 and 2 cores agree on all {n}) | "
+                         f"{same and agree} | | |")
     load = os.getloadavg()
     niced = "nice " if os.nice(0) > 0 else ""
     head = (f"## Solver (issues 7, 16)\n\n`{niced}.venv/bin/python tests/benchmarks/bench_solver.py --baseline "
-            f"/tmp/solver_base --model /tmp/thor50m_base.yaml --runs {args.runs} --rounds {args.rounds}"
+            f"{args.baseline} --model {args.model} --runs {args.runs} --rounds {args.rounds}"
             f"{' --skip-batch' if args.skip_batch else ''}{' --families' if args.families else ''}{' --write' if args.write else ''}` — {time.strftime('%Y-%m-%d %H:%M')} on "
             f"{platform.node()} ({os.cpu_count()} cores, {platform.processor() or platform.machine()}); old = "
             f"worktree of {old_rev}{' with local edits (' + old_dirty.splitlines()[-1].strip() + ')' if old_dirty else ''}, "
@@ -333,14 +365,20 @@ def main():
             fh.write(text)
 
 
-NOTES = """Notes (issue 16). The profile rows are CPU medians in each tree's own child process.
-`simulate_batch` sets the variants up in threads (the seating solve releases the GIL), integrates
-structurally equal variants in one `prange` kernel call (16 at a time) and assembles each result as
-a single run does; each variant is bit-identical to `simulate` with the same arguments
-(tests/test_solver_batch.py). `warm_start=True` starts a parameter variant's seating solve from the
-nominal seated state; its seated state then differs from the cold solve's within the solve's
-tolerance, which changes its outputs (up to a few % of a channel's peak on the near-slack neck
-cables), so it is off by default."""
+NOTES = """Notes (issue 16). The profile rows are CPU medians in each tree's own child process; the
+"old" tree is the solver when the issue was filed (see the module docstring for its two local
+edits). `simulate_batch` on more than one core runs each variant as a single `simulate` call in
+the caller or in forked helpers that take variants from one shared counter and hand results back
+as files in /dev/shm (solver/forked.py, the issue-7 design of `simulate_many`); the earlier
+threads (set-ups in a thread pool, one `prange` kernel call per 16 variants) held the GIL through
+every set-up, channel and result assembly. On one core the variants are integrated in lockstep
+(`kernels/batch.run_variants`, history arrays reused from chunk to chunk). Results pickle without
+their drawing (`prepared.LazyDrawing`), so a helper no longer describes the drawing of every
+variant it hands back. Every variant is bit-identical to `simulate` with the same arguments (the
+two equality rows; tests/test_solver_batch.py). `warm_start=True` starts a parameter variant's
+seating solve from the nominal seated state: its seated state then differs from the cold solve's
+within the solve's tolerance (1e-3 N), which changes its outputs (up to a few % of a channel's
+peak on the near-slack neck cables), so it is off by default."""
 
 
 if __name__ == "__main__":
