@@ -1,13 +1,17 @@
-"""simulate_batch: N variants of one test in lockstep, one kernel call per group of variants.
+"""simulate_batch: N variants of one test, on several cores as forked single runs, on one core in
+lockstep (one kernel call per group of variants).
 
-Each variant is set up as a single run is (:class:`api.SolverSession`: model copy, assembly,
-static seating solve, stable step — cached per configuration, several set-ups at a time in
-threads, since the seating solve releases the GIL), then the variants whose assemblies have the
-same structure (bodies, table shapes, prescribed bodies) are integrated together by
-:func:`kernels.batch.run_variants` (structure of arrays across variants, ``prange`` over them)
-and each one's channels and result are assembled as for a single run. Every variant runs the
-arithmetic of its single run, so results are bit-identical to ``simulate`` with the same
-arguments (tests/test_solver_batch.py).
+More than one core (``threads`` > 1, where the platform forks): every variant is a single
+``simulate`` call, taken from one shared counter by the caller and ``threads - 1`` forked helpers
+(:mod:`forked`); processes share nothing while they run, where threads serialised on the GIL in
+every set-up, channel and result assembly (issue 16). One core, or no fork: each variant is set up
+as a single run is (:class:`api.SolverSession`: model copy, assembly, static seating solve, stable
+step — cached per configuration; in threads without fork, since the seating solve releases the
+GIL), then the variants whose assemblies have the same structure (bodies, table shapes,
+prescribed bodies) are integrated together by :func:`kernels.batch.run_variants` (structure of
+arrays across variants, ``prange`` over them) and each one's channels and result are assembled
+as for a single run. Every variant runs the arithmetic of its single run, so results are
+bit-identical to ``simulate`` with the same arguments (tests/test_solver_batch.py).
 """
 from __future__ import annotations
 
