@@ -1,4 +1,5 @@
-"""Calibration intervals (issue 11): the unit-bootstrap of a local quadratic surrogate."""
+"""Calibration intervals (issue 11): a least-squares polish of the fit, then the 95 % interval of
+the weighted residuals (Gauss-Newton covariance, ends checked along the profile path)."""
 from __future__ import annotations
 
 import numpy as np
@@ -6,80 +7,171 @@ import pytest
 
 from thor_twin.errors import ConfigError
 
-
-def _units(x, pulls, weights):
-    """Scores of units that each pull the parameters towards their own optimum (a quadratic
-    bowl per unit, with its own sensitivity to each parameter)."""
-    return -np.stack([((x - p) ** 2 * w).sum(axis=1) for p, w in zip(pulls, weights)], axis=1)
+T = np.linspace(0.0, 1.0, 400)
 
 
-def test_a_pinned_parameter_gets_a_narrow_interval_a_loose_one_a_wide_one():
-    from thor_twin.calibration.intervals import IDENTIFIABLE_WIDTH, surrogate_intervals
+class Curves:
+    """A plain objective of two 'channels' whose shapes depend on the parameters ``a.k`` (a
+    decay rate), ``a.g`` (a gain) and ``a.z`` (felt by nothing), with white noise of its own seed:
+    ``evaluate`` gives a rating-like score (higher is better), ``curves`` the data/twin pairs."""
 
-    rng = np.random.default_rng(3)
-    m = 40
-    truth = np.array([0.4, 0.6])
-    # parameter 0: every unit feels it and agrees within 0.01; parameter 1: units disagree by
-    # 0.3 and only a few feel it at all
-    pulls = truth + np.column_stack([rng.normal(0, 0.01, m), rng.normal(0, 0.3, m)])
-    weights = np.column_stack([np.ones(m), np.where(rng.random(m) < 0.2, 1.0, 1e-3)])
-    x = np.clip(truth + rng.normal(0, 0.15, (300, 2)), 0, 1)
-    res = surrogate_intervals(x, _units(x, pulls, weights), seed=0)
-    assert res["lo"][0] <= truth[0] <= res["hi"][0]
-    assert res["width"][0] < 0.05 < IDENTIFIABLE_WIDTH < res["width"][1]
-    # the interval of the pinned one is where the units' consensus is
-    assert res["best"][0] == pytest.approx(pulls[:, 0].mean(), abs=0.02)
+    def __init__(self, truth: dict, noise: float, seed: int, coupled: bool = False):
+        self.truth, self.noise, self.coupled = dict(truth), noise, coupled
+        rng = np.random.default_rng(seed)
+        self.data = {k: v + rng.normal(0.0, noise, T.size) for k, v in self.model(self.truth).items()}
 
+    def model(self, values: dict) -> dict:
+        v = {**self.truth, **values}
+        k = v["a.k"] + (v["a.g"] if self.coupled else 0.0)
+        g = 1.0 if self.coupled else v["a.g"]
+        return {"c1": g * np.exp(-k * T), "c2": np.sin(3.0 * T) * (1.0 + 0.2 * k)}
 
-def test_too_few_points_is_an_error():
-    from thor_twin.calibration.intervals import surrogate_intervals
-
-    with pytest.raises(ConfigError, match="larger budget"):
-        surrogate_intervals(np.zeros((4, 2)), np.zeros((4, 5)))
-    with pytest.raises(ConfigError, match="points x parameters"):
-        surrogate_intervals(np.zeros((4,)), np.zeros((4, 5)))
+    def evaluate(self, values: dict) -> float:
+        m = self.model(values)
+        return float(1.0 - np.mean([np.mean((m[c] - self.data[c]) ** 2) for c in m]))
 
 
-def test_quadratic_features_reproduce_a_quadratic():
-    from thor_twin.calibration.intervals import quadratic_features
-
-    rng = np.random.default_rng(0)
-    d = rng.random((30, 3))
-    y = 1 + d[:, 0] - 2 * d[:, 1] * d[:, 2] + 0.5 * d[:, 2] ** 2
-    coef, *_ = np.linalg.lstsq(quadratic_features(d), y, rcond=None)
-    assert np.allclose(quadratic_features(d) @ coef, y)
+def curve_residuals(objective: Curves, values: dict) -> dict:
+    m = objective.model(values)
+    return {c: m[c] - objective.data[c] for c in m}
 
 
-def test_fit_intervals_reads_the_fit_history_and_flags_a_flat_parameter():
-    """Through fit(): a plain objective with per-unit scores (the shape of a ReplayObjective's
-    results), one parameter pinned by every unit, one that the units barely feel and pull
-    different ways (what noise does to a parameter the tests cannot see)."""
-    from thor_twin.calibration.intervals import fit_intervals
-    from thor_twin.calibration.objective import ObjectiveResult, TestScore, fit
+def _space(*names):
     from thor_twin.calibration.space import Parameter, ParameterSpace
 
-    space = ParameterSpace([Parameter("a.x", 0.0, 2.0), Parameter("a.y", 0.0, 2.0)])
-    pulls = np.linspace(1.18, 1.22, 12)
-    loose = np.random.default_rng(2).uniform(0.0, 2.0, 12)
+    ranges = {"a.k": (0.5, 4.0), "a.g": (0.5, 2.0), "a.z": (0.0, 1.0)}
+    return ParameterSpace([Parameter(n, *ranges[n]) for n in names])
 
-    class Obj:
-        def __init__(self):
-            self.memo = {}
 
-        def evaluate(self, values):
-            key = tuple(sorted(values.items()))
-            if key not in self.memo:
-                x = values["a.x"]
-                ch = {f"c{i}": {"score": float(1 - (x - p) ** 2 - 1e-3 * (values["a.y"] - q) ** 2),
-                                "components": {}} for i, (p, q) in enumerate(zip(pulls, loose))}
-                total = float(np.mean([c["score"] for c in ch.values()]))
-                score = TestScore(name="t", total=total, weight=1.0, channels=ch)
-                self.memo[key] = ObjectiveResult(values=dict(values), total=total, tests={"t": score})
-            return self.memo[key]
+def _run(obj, space, budget=60, seed=0):
+    from thor_twin.calibration.intervals import converged_intervals
+    from thor_twin.calibration.objective import fit
 
-    obj = Obj()
-    f = fit(obj, space, budget=120, seed=1)
-    iv = fit_intervals(obj, space, f)
-    lo, hi = iv["a.x"]["interval"]
-    assert lo <= 1.2 <= hi and iv["a.x"]["identifiable"]
-    assert not iv["a.y"]["identifiable"]
+    f = fit(obj, space, budget=budget, seed=seed)
+    return f, converged_intervals(obj, space, f, job=curve_residuals)
+
+
+def test_autocorrelation_time_of_white_and_correlated_noise():
+    from thor_twin.calibration.intervals import autocorrelation_time
+
+    rng = np.random.default_rng(0)
+    assert autocorrelation_time(rng.normal(size=20000)) == pytest.approx(1.0, abs=0.15)
+    phi, e = 0.8, rng.normal(size=20000)
+    x = np.zeros_like(e)
+    for i in range(1, x.size):
+        x[i] = phi * x[i - 1] + e[i]
+    assert autocorrelation_time(x) == pytest.approx((1 + phi) / (1 - phi), rel=0.25)
+    assert autocorrelation_time(np.zeros(50)) == 1.0
+
+
+def test_intervals_cover_the_truth_about_95_percent_and_hold_the_fit():
+    """30 noise seeds, two parameters: the 95 % intervals hold the truth in 85-100 % of the 60
+    cases (binomial: 95 % of 60 is 57, 51 is ~2.7 sigma below), every one holds the reported
+    value, and their width follows the noise (4x the noise: about 4x the width)."""
+    space = _space("a.k", "a.g")
+    truth = {"a.k": 1.7, "a.g": 1.25}
+    hits, widths = 0, []
+    for s in range(30):
+        f, res = _run(Curves(truth, 0.02, seed=100 + s), space)
+        for p in space:
+            lo, hi = res["uncertainty"][p.name]["interval"]
+            assert lo <= res["values"][p.name] <= hi
+            hits += lo <= truth[p.name] <= hi
+            assert res["uncertainty"][p.name]["identifiable"]
+        widths.append(res["uncertainty"]["a.k"]["width"])
+    assert 51 <= hits <= 60
+    _, loud = _run(Curves(truth, 0.08, seed=7), space)
+    assert loud["uncertainty"]["a.k"]["width"] == pytest.approx(4 * np.median(widths), rel=0.4)
+
+
+def test_the_polish_converges_an_optimizer_that_stopped_short():
+    """A minimal CMA-ES budget stops well short; the polish reaches the least-squares optimum
+    (the truth within its interval) and is adopted because it rates at least as well."""
+    space = _space("a.k", "a.g")
+    truth = {"a.k": 2.9, "a.g": 0.8}
+    f, res = _run(Curves(truth, 0.01, seed=3), space, budget=13, seed=5)
+    assert res["polished"] and res["score"] >= f.score
+    for p in space:
+        lo, hi = res["uncertainty"][p.name]["interval"]
+        assert lo <= truth[p.name] <= hi
+        assert abs(f.values[p.name] - truth[p.name]) > hi - lo  # the optimizer's own best was outside it
+
+
+def test_a_parameter_nothing_feels_and_two_that_trade_off_are_not_identifiable():
+    truth = {"a.k": 1.7, "a.g": 1.25, "a.z": 0.4}
+    _, res = _run(Curves(truth, 0.02, seed=1), _space("a.k", "a.z"))
+    assert res["uncertainty"]["a.k"]["identifiable"]
+    assert not res["uncertainty"]["a.z"]["identifiable"]
+    assert res["uncertainty"]["a.z"]["interval"] == pytest.approx([0.0, 1.0])
+    # only the sum k + g is felt: the two trade off one for one along a ridge
+    _, res = _run(Curves(truth, 0.02, seed=1, coupled=True), _space("a.k", "a.g"))
+    for name in ("a.k", "a.g"):
+        u = res["uncertainty"][name]
+        assert not u["identifiable"]
+        assert u["interval"][0] <= u["interval"][1]
+
+
+def test_too_few_samples_is_an_error():
+    from thor_twin.calibration.intervals import ResidualProblem, least_squares_intervals
+
+    space = _space("a.k", "a.g")
+    problem = ResidualProblem(None, space, job=lambda _o, v: {"c": np.array([v["a.k"] - 1.0])})
+    problem.reweight(np.array([0.5, 0.5]))
+    with pytest.raises(ConfigError, match="more residual samples"):
+        least_squares_intervals(problem, np.array([0.5, 0.5]))
+
+
+@pytest.mark.slow
+def test_calibrate_on_the_twin_reports_converged_intervals_that_hold_the_truth():
+    """The real objective: the recovery case's oc_joint stiffness and neck puck stiffness at a
+    hidden value, one test with the lab's sensor noise, a CMA-ES budget far too small to
+    converge; calibrate's polish and intervals hold the truth and the reported value."""
+    from thor_twin.calibration.protocol import calibrate
+    from thor_twin.calibration.recovery import lab_record, RECOVERY_TRUE
+    from thor_twin.calibration.space import space_from_args
+
+    true = {**RECOVERY_TRUE, "oc_joint.stiffness_scale": 1.3, "neck.puck_stiffness_scale": 1.2}
+    rec = lab_record("vdt_10g_70ms", true, noise=True, seed=5)
+    space = space_from_args(["oc_joint.stiffness_scale:0.3:2.0", "neck.puck_stiffness_scale:0.5:2.5"])
+    res = calibrate([rec], space, metric="cora", budget=13, seed=0,
+                    params={k: v for k, v in true.items() if k not in space.names})
+    js = res.to_json()
+    assert set(js["intervals"]) == set(space.names) == set(js["identifiable"])
+    assert js["stages"][0]["polish"]["residual_evaluations"] > 0
+    for p in space:
+        lo, hi = js["intervals"][p.name]
+        assert lo <= res.params[p.name] <= hi
+        assert lo <= true[p.name] <= hi, (p.name, lo, hi, true[p.name])
+        assert js["identifiable"][p.name]
+
+
+def test_lab_replicates_widen_the_interval_by_the_refit_shift_they_cause():
+    """Replicates whose nuisance moves the decay rate by N(0, 0.05): their one-step refit shifts
+    have that spread, and the interval spans it (the basic bootstrap), much wider than the
+    noise alone allows."""
+    from thor_twin.calibration.intervals import ResidualProblem, least_squares_intervals, polish
+
+    space = _space("a.k", "a.g")
+    obj = Curves({"a.k": 1.7, "a.g": 1.25}, 0.005, seed=4)
+    problem = ResidualProblem(obj, space, job=curve_residuals)
+    u, _ = polish(problem, space.to_unit({"a.k": 1.6, "a.g": 1.3}))
+    at = space.from_unit(u)
+    rng = np.random.default_rng(9)
+    reps = []
+    for d in rng.normal(0.0, 0.05, 200):
+        m = obj.model({**at, "a.k": at["a.k"] + d})
+        reps.append({c: m[c] - obj.data[c] for c in m})
+    plain = least_squares_intervals(problem, u)
+    wide = least_squares_intervals(problem, u, replicates=reps)
+    assert wide["lab_shift_sd"][0] * 3.5 == pytest.approx(0.05, rel=0.2)
+    assert wide["width"][0] * 3.5 == pytest.approx(2 * 1.96 * 0.05, rel=0.25)
+    assert wide["width"][0] > 5 * plain["width"][0]
+    assert plain["lab_shift_sd"] is None
+
+
+def test_calibrate_refuses_too_few_lab_draws():
+    from thor_twin.calibration.protocol import calibrate
+
+    for bad in (5, -1, 2.5, True):
+        with pytest.raises(ConfigError, match="lab draws"):
+            calibrate([], None, lab_draws=bad)

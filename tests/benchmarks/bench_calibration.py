@@ -65,7 +65,8 @@ def bench_recovery(noise: bool, budget: int = 300) -> dict:
             "calibration_tests": [r.name for r in cal], "validation_tests": [r.name for r in val]}
 
 
-def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True, truth_base: int | None = None) -> dict:
+def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True, truth_base: int | None = None,
+                    lab_draws: int = 0) -> dict:
     """Issue 11: the 95 % intervals and identifiable flags of calibrate on the recovery case with
     the whole lab nuisance (simulate(lab=True)) or the sensor noise only, at ``truths`` hidden
     truths: seeds 0 .. truths-1 (seed 0 = RECOVERY_TRUE, others drawn), or with ``truth_base``
@@ -84,8 +85,9 @@ def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True, truth
             cal, val, space = recovery_case(true=true, nuisance=nuisance, noise=not nuisance, seed=k)
             t1 = time.perf_counter()
             res = calibrate(cal, space, val, metric="cora", optimizer="cmaes", budget=budget, seed=0,
-                            campaign=campaign)
+                            campaign=campaign, lab_draws=lab_draws)
             true_score = calibrate_score(cal, space, true, campaign)
+            st = res.stages[0]
             for p in space:
                 lo, hi = res.intervals[p.name]
                 err = 100 * abs(res.params[p.name] - true[p.name]) / p.span
@@ -94,7 +96,14 @@ def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True, truth
                        "interval": [lo, hi], "width_pct": 100 * res.uncertainty[p.name]["width"],
                        "identifiable": res.identifiable[p.name], "covered": covered, "error_pct": err,
                        "off_5pct_flagged_or_covered": (err <= 5) or covered or not res.identifiable[p.name],
-                       "score_after": res.after.total, "score_true": true_score, "wall_s": time.perf_counter() - t1}
+                       "score_after": res.after.total, "score_true": true_score, "wall_s": time.perf_counter() - t1,
+                       "optimizer_value": st.fit.values[p.name], "score_optimizer": st.fit.score,
+                       "optimizer_error_pct": 100 * abs(st.fit.values[p.name] - true[p.name]) / p.span,
+                       "polished": bool(st.polish.get("adopted")),
+                       "residual_evaluations": st.polish.get("residual_evaluations"),
+                       "sigma_pct": 100 * res.uncertainty[p.name]["sigma"],
+                       "max_abs_correlation": max([abs(c) for c in res.uncertainty[p.name]["correlation"].values()],
+                                                  default=0.0)}
                 rows.append(row)
                 print(json.dumps(row), flush=True)
         where = campaign.where
@@ -102,7 +111,7 @@ def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True, truth
     ok5 = all(r["off_5pct_flagged_or_covered"] for r in rows)
     return {"rows": rows, "coverage": cov, "off_by_5pct_rule": ok5, "wall_s": time.perf_counter() - t0,
             "truths": truths, "truth_seeds": list(seeds), "budget": budget, "where": where, "nuisance": nuisance,
-            "synthetic": True}
+            "synthetic": True, "interval_method": res.uncertainty_note, "lab_draws": lab_draws}
 
 
 def calibrate_score(cal, space, values, campaign) -> float:
@@ -129,13 +138,16 @@ def write_intervals(r: dict) -> None:
              f"{len(r['rows'])} parameter cases, {r['wall_s']:.0f} s.", "",
              f"Coverage of the 95 % intervals: **{r['coverage'] * 100:.0f} %** (target >= 90 %); every parameter "
              f"off by more than 5 % of its range flagged or covered: **{'yes' if r['off_by_5pct_rule'] else 'no'}**.",
-             "", "| truth | parameter | true | found | error (% of range) | 95 % interval | width (% of range) | "
-             "identifiable | covered | CORA found / true |", "|---|---|---|---|---|---|---|---|---|---|"]
+             f"Method: {r.get('interval_method', '')}.",
+             "", "| truth | parameter | true | CMA-ES best (error % of range) | found | error (% of range) | "
+             "95 % interval | width (% of range) | identifiable | covered | CORA CMA-ES / found / true |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
     for x in r["rows"]:
-        lines.append(f"| {x['truth_seed']} | {x['param']} | {x['true']:.4g} | {x['found']:.4g} | {x['error_pct']:.1f} | "
-                     f"[{x['interval'][0]:.4g}, {x['interval'][1]:.4g}] | {x['width_pct']:.1f} | "
-                     f"{'yes' if x['identifiable'] else 'NO'} | {'yes' if x['covered'] else 'no'} | "
-                     f"{x['score_after']:.4f} / {x['score_true']:.4f} |")
+        lines.append(f"| {x['truth_seed']} | {x['param']} | {x['true']:.6g} | {x['optimizer_value']:.6g} "
+                     f"({x['optimizer_error_pct']:.2f}) | {x['found']:.6g} | {x['error_pct']:.4f} | "
+                     f"[{x['interval'][0]:.6g}, {x['interval'][1]:.6g}] | {x['width_pct']:.4f} | "
+                     f"{'yes' if x['identifiable'] else 'NO'} | {'yes' if x['covered'] else '**no**'} | "
+                     f"{x['score_optimizer']:.6f} / {x['score_after']:.6f} / {x['score_true']:.6f} |")
     write_section("\n".join(lines).rstrip() + "\n\n", INTERVAL_SECTION)
 
 
@@ -215,11 +227,14 @@ def main() -> int:
                     help="--intervals: the recovery benchmark's sensor noise instead of the whole lab nuisance")
     ap.add_argument("--truth-base", type=int, default=None, metavar="B",
                     help="--intervals: truth seeds B+1 .. B+TRUTHS (fixed before the run) instead of 0 .. TRUTHS-1")
+    ap.add_argument("--lab-draws", type=int, default=0, metavar="K",
+                    help="--intervals: widen the intervals by K twin-made lab replicates (calibrate(lab_draws=K))")
     args = ap.parse_args()
     if args.truth_base is not None and not args.intervals:
         ap.error("--truth-base needs --intervals")
     if args.intervals:
-        r = bench_intervals(args.intervals, nuisance=not args.sensor_noise_only, truth_base=args.truth_base)
+        r = bench_intervals(args.intervals, nuisance=not args.sensor_noise_only, truth_base=args.truth_base,
+                            lab_draws=args.lab_draws)
         print(json.dumps({k: v for k, v in r.items() if k != "rows"}, indent=1))
         if args.write_docs:
             from thor_twin.io.atomic import atomic_file

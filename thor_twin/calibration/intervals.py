@@ -1,109 +1,350 @@
-"""How sure a calibration is: a 95 % interval per parameter and whether its tests pin it down.
+"""How sure a calibration is: a converged fit, a 95 % interval per parameter, and whether its
+tests pin it down (issue 11; docs/CALIBRATION.md "How sure").
 
-Method (issue 11): a bootstrap over the rated (test, channel) units of a local quadratic
-surrogate, at no extra simulation. The optimizer's own history supplies the points: the
-``K`` best-scoring evaluations (``K = max(KEEP_PER_COEF · q, KEEP_MIN)``, ``q`` the number of
-quadratic coefficients in ``n`` parameters) in the unit cube of the search ranges. Every unit's
-score (a channel of a test) gets its own least-squares quadratic in the parameters over those
-points; a bootstrap resample draws the units with replacement, and its optimum is the
-maximiser of the resampled surrogate total over the region the points span (their bounding
-box, widened by ``WIDEN`` of its size on each side, inside the search range). The 2.5 / 97.5 %
-percentiles of the resampled optima are the interval.
+The rating (CORA, ISO/TS 18571) that the optimizer maximises is no likelihood, and near its
+optimum it is flat (CORA's inner corridor scores 1), so its curvature says nothing about how
+far the data let a parameter move. The intervals come from the samples themselves instead:
 
-What it measures: how far the best point moves when the channels that decide it are
-re-weighted, i.e. how strongly and how consistently the data pull each parameter. A parameter
-that few channels feel, or that the channels pull different ways (noise, compensation between
-parameters along a flat ridge), gets a wide interval; one that every channel pins gets a
-narrow one. A parameter whose interval spans more than ``IDENTIFIABLE_WIDTH`` of its search
-range is flagged not identifiable. The check on the recovery benchmark (lab nuisance, several
-hidden truths) is in docs/CALIBRATION.md.
+1. **Residuals.** For every rated (test, channel) unit the residual is the twin's raw channel
+   minus the recorded one, sample by sample (the rig input is never rated; the channel choice
+   is the rating's, :func:`~thor_twin.calibration.objective.rated_channels`). Each unit is
+   scaled by its own noise: ``s_c`` (the residual's RMS at the point the weights are taken) and
+   ``tau_c``, the residual's integrated autocorrelation time (``1 + 2 Σ rho_k`` over the initial
+   positive sequence, at least 1): white sensor noise has ``tau = 1``, a systematic misfit or
+   filtered noise ``tau ≫ 1``, so that ``N / tau`` samples count as independent. The weighted
+   sum of squares ``chi2(θ) = Σ_c Σ_i r_ci(θ)² / (s_c² tau_c)`` is -2 log-likelihood up to a
+   constant for independent Gaussian noise of that size.
+2. **Polish** (the fit converged first). From the optimizer's best point, a bounded
+   least-squares (scipy ``least_squares``, trust-region reflective, the unit cube of the search
+   ranges) minimises ``chi2`` with forward-difference Jacobians of step ``FD_STEP`` evaluated in
+   parallel through the campaign; the weights are re-taken at its result and it runs once more.
+   The calibrated values become the polished point when its rating is within
+   ``ADOPT_TOLERANCE`` of the optimizer's best (the rating cannot tell them apart); otherwise
+   the optimizer's best stays and the interval is widened to hold it.
+3. **Interval.** The Gauss-Newton covariance ``C = (Jᵀ W J)⁻¹`` at the polished point (central
+   differences) gives ``θ_i ± 1.96 sqrt(C_ii)``; the remaining Gauss-Newton step (how far the
+   polish was from its minimum) is added to each side. Each end is then checked on the
+   objective itself, along the linearised profile path ``θ + t C[:, i] / sqrt(C_ii)``: where
+   ``chi2`` rises by less than ``1.96² = 3.84`` at the end, the end moves out (secant on
+   ``sqrt(Δchi2)``, at most ``PROFILE_STEPS`` times, never inward). The interval is clipped to
+   the search range, never narrower than ``2 FD_STEP`` of the range (the Jacobian's own
+   resolution), and always holds the reported value.
+4. **Lab nuisance** (``lab_draws`` K >= 20, optional). K twin-made lab replicates of the tests
+   at the polished point (``simulate(lab=True, seed)``: the twin's own, assumed model of the lab's
+   sensor, part-to-part, posture and trigger scatter) give the shift ``delta_k`` that a refit
+   would make (one Gauss-Newton step); the interval also spans ``θ - delta`` between its 2.5 and
+   97.5 % quantiles (the basic bootstrap). Without it the interval knows only the noise that the
+   residuals show, not a bias that the lab's scatter puts into the fitted values.
+5. **Identifiable** when the interval spans at most ``IDENTIFIABLE_WIDTH`` of the search range
+   and the parameter does not trade off with another (``|corr| <= MAX_CORRELATION`` in ``C``).
+
+What it measures: the uncertainty of the fitted value given the noise the residuals show. With
+sensor noise only and a model that can match the data, that is the classical 95 % interval of a
+nonlinear least-squares fit (validated on hidden truths: docs/BENCHMARKS.md "Calibration
+intervals (issue 11)"). What it does not measure: a bias of the model that no parameter value
+removes (the lab dummy's part-to-part scatter, say) beyond what it does to ``s_c`` and ``tau_c``.
 """
 from __future__ import annotations
 
+import math
+import time
+
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import ConfigError, InputDataError
 
-KEEP_PER_COEF = 6
-KEEP_MIN = 30
-WIDEN = 0.5
-N_BOOT = 1000
-N_CANDIDATES = 3000
 LEVEL = 0.95
-IDENTIFIABLE_WIDTH = 0.2
+Z = 1.959963984540054          # two-sided 95 % normal quantile
+IDENTIFIABLE_WIDTH = 0.2       # share of the search range
+MAX_CORRELATION = 0.99         # |corr| above this: the parameter trades off with another
+FD_STEP = 1e-5                 # finite-difference step, share of the search range (unit cube)
+ADOPT_TOLERANCE = 1e-4         # rating points: the polished point replaces the optimizer's best within this
+POLISH_EVALS = (30, 12)        # residual evaluations of the two least-squares rounds (Jacobians not counted)
+PROFILE_STEPS = 2              # outward moves of each interval end checked on chi2
+LAB_DRAWS_MIN = 20             # lab replicates: fewest that give 2.5 / 97.5 % quantiles at all
+METHOD = ("95 % interval of a weighted nonlinear least-squares fit of the raw channels (each rated "
+          "channel scaled by its residual RMS and autocorrelation time), after a bounded least-squares "
+          "polish of the optimizer's best; Gauss-Newton covariance, ends checked on the objective along "
+          f"the profile path; identifiable = interval <= {IDENTIFIABLE_WIDTH:.0%} of the search range and "
+          f"|correlation| <= {MAX_CORRELATION}")
 
 
-def quadratic_features(d: np.ndarray) -> np.ndarray:
-    """[1, d_i, d_i d_j (i <= j)] for rows of ``d`` (points x parameters)."""
-    d = np.atleast_2d(d)
-    n = d.shape[1]
-    cols = [np.ones(d.shape[0])] + [d[:, i] for i in range(n)]
-    cols += [d[:, i] * d[:, j] for i in range(n) for j in range(i, n)]
-    return np.column_stack(cols)
+# ---------------------------------------------------------------------------------------------
+# Residuals
 
 
-def surrogate_intervals(x: np.ndarray, unit_scores: np.ndarray, seed: int = 0, n_boot: int = N_BOOT,
-                        level: float = LEVEL) -> dict:
-    """Bootstrap intervals from evaluated points.
+def residual_job(objective, values: dict) -> dict:
+    """Campaign job: ``{"test|channel": twin - record}`` (raw samples, the record's time base) of
+    a :class:`~thor_twin.calibration.objective.ReplayObjective` at ``values``."""
+    from .objective import rated_channels
 
-    ``x``: (points, n) unit-cube coordinates of the evaluations; ``unit_scores``: (points,
-    units) score of each rated unit at each point (higher is better). Returns ``{"best": (n,),
-    "lo": (n,), "hi": (n,), "width": (n,), "points": K}`` in unit coordinates.
-    """
-    x = np.asarray(x, dtype=np.float64)
-    s = np.asarray(unit_scores, dtype=np.float64)
-    if x.ndim != 2 or s.ndim != 2 or x.shape[0] != s.shape[0]:
-        raise ConfigError(f"intervals need points x parameters and points x units arrays "
-                          f"(got {x.shape} and {s.shape})")
-    if not np.all(np.isfinite(s)).any():
-        raise ConfigError("intervals need finite unit scores")
-    ok = np.all(np.isfinite(s), axis=1)
-    x, s = x[ok], s[ok]
-    n = x.shape[1]
-    q = 1 + n + n * (n + 1) // 2
-    k = max(KEEP_PER_COEF * q, KEEP_MIN)
-    if x.shape[0] < q + 2:
-        raise ConfigError(f"intervals need at least {q + 2} evaluated points for {n} parameter(s) "
-                          f"(got {x.shape[0]}): give the optimizer a larger budget")
-    total = s.mean(axis=1)
-    keep = np.argsort(-total)[:min(k, x.shape[0])]
-    xk, sk = x[keep], s[keep]
-    centre = xk[0]
-    phi = quadratic_features(xk - centre)
-    coef, *_ = np.linalg.lstsq(phi, sk, rcond=None)          # (q, units)
-    lo_box, hi_box = xk.min(axis=0), xk.max(axis=0)
-    pad = WIDEN * np.maximum(hi_box - lo_box, 1e-3)
-    lo_box, hi_box = np.clip(lo_box - pad, 0, 1), np.clip(hi_box + pad, 0, 1)
-    rng = np.random.default_rng(seed)
-    cand = np.vstack([xk, lo_box + rng.random((N_CANDIDATES, n)) * (hi_box - lo_box)])
-    f = quadratic_features(cand - centre) @ coef              # (candidates, units)
-    m = s.shape[1]
-    w = rng.multinomial(m, np.full(m, 1.0 / m), size=n_boot).T.astype(np.float64)  # (units, boot)
-    best_boot = cand[np.argmax(f @ w, axis=0)]                # (boot, n)
-    best = cand[int(np.argmax(f.sum(axis=1)))]
-    a = (1.0 - level) / 2.0
-    lo = np.quantile(best_boot, a, axis=0)
-    hi = np.quantile(best_boot, 1.0 - a, axis=0)
-    return {"best": best, "lo": lo, "hi": hi, "width": hi - lo, "points": int(len(keep))}
+    out = {}
+    for i, record in enumerate(objective.records):
+        twin = objective.replay_one(values, i)
+        codes = objective.channels or rated_channels(record, twin, objective.channel_map)
+        same = twin.t.size == record.t.size and np.allclose(twin.t, record.t, rtol=0, atol=1e-6 * record.dt)
+        for code in codes:
+            ref, cand = record.find(code), twin.find(code)
+            if ref is None or cand is None:
+                raise InputDataError(f"test {record.name}: channel {code} is not in both the record and the twin")
+            y = cand.values if same else np.interp(record.t, twin.t, cand.values)
+            out[f"{record.name}|{ref.code}"] = y - ref.values
+    return out
 
 
-def fit_intervals(objective, space, fit_result, seed: int = 0) -> dict:
-    """``{param: {"interval": [lo, hi], "identifiable": bool, "width": share of range}}`` of a
-    finished fit of a :class:`~thor_twin.calibration.objective.ReplayObjective` (its memo holds
-    every evaluation of the history), in parameter units."""
-    x, rows = [], []
-    keys = None
-    for h in fit_result.history:
-        r = objective.evaluate(h["values"])  # memo hit: the fit evaluated it
-        units = {(t, c): float(d["score"]) for t, ts in r.tests.items() for c, d in ts.channels.items()}
-        if keys is None:
-            keys = sorted(units)
-        x.append(space.to_unit(h["values"]))
-        rows.append([units.get(k, np.nan) for k in keys])
-    res = surrogate_intervals(np.array(x), np.array(rows), seed=seed)
+def lab_replicate_job(objective, job: tuple) -> dict:
+    """Campaign job: ``{"test|channel": replicate - record}`` of a twin-made lab replicate of every test of a
+    ReplayObjective at ``values``: the test's own rig input replayed with the twin's lab nuisance
+    (``simulate(lab=True, seed)``: sensor gain, bias, noise, ADC and response, part-to-part,
+    posture and trigger scatter; every value the objective sets is held at ``values``)."""
+    from ..solver import simulate
+
+    values, seed = job
+    out = {}
+    for i, record in enumerate(objective.records):
+        spec, effects, params = objective.configuration(values, i)
+        sim = simulate(spec, effects=effects or None, params=params or None, duration=record.duration_s,
+                       output_rate=record.rate_hz, lab=True, seed=int(seed), input=record)
+        twin = sim.to_record(name=f"{record.name}@lab-replicate")
+        for code in record.channels:
+            ch = twin.find(code)
+            if ch is not None:
+                y = ch.values if twin.t.size == record.t.size else np.interp(record.t, twin.t, ch.values)
+                out[f"{record.name}|{code}"] = y - record.channels[code].values
+    return out
+
+
+def autocorrelation_time(r: np.ndarray) -> float:
+    """Integrated autocorrelation time ``1 + 2 Σ rho_k`` of ``r`` over Geyer's initial positive
+    sequence (pairs ``rho_2m + rho_2m+1`` summed while positive), at least 1."""
+    r = np.asarray(r, dtype=np.float64)
+    n = r.size
+    if n < 4:
+        return 1.0
+    x = r - r.mean()
+    var = float(x @ x)
+    if var <= 0:
+        return 1.0
+    f = np.fft.rfft(x, 2 * n)
+    acf = np.fft.irfft(f * np.conj(f))[:n] / var
+    tau = -1.0  # 1 + 2 Σ_{k>=1} rho_k == -1 + 2 Σ_{k>=0} rho_k
+    for m in range(0, n // 2):
+        pair = acf[2 * m] + acf[2 * m + 1]
+        if pair <= 0:
+            break
+        tau += 2.0 * pair
+    return max(1.0, float(tau))
+
+
+def unit_weights(residuals: dict) -> dict:
+    """``{unit: 1 / (s_c² tau_c)}`` from residuals taken at one point (``s_c`` its RMS, floored
+    at 1e-12 of the unit's largest residual plus 1e-300 so that an exact fit stays finite)."""
+    w = {}
+    for k, r in residuals.items():
+        rms = float(np.sqrt(np.mean(r * r)))
+        s = max(rms, 1e-12 * float(np.max(np.abs(r), initial=0.0)), 1e-300)
+        w[k] = 1.0 / (s * s * autocorrelation_time(r))
+    return w
+
+
+def _stack(residuals: dict, weights: dict) -> np.ndarray:
+    return np.concatenate([residuals[k] * math.sqrt(weights[k]) for k in sorted(weights)])
+
+
+# ---------------------------------------------------------------------------------------------
+# The weighted least-squares problem in the unit cube
+
+
+class ResidualProblem:
+    """Weighted residuals of an objective as a function of unit-cube coordinates: ``job(objective,
+    values)`` gives ``{unit: residual array}`` (default :func:`residual_job`, for a
+    ReplayObjective); every evaluation goes through ``campaign`` (Jacobian columns in parallel)
+    and is counted."""
+
+    def __init__(self, objective, space, campaign=None, job=residual_job):
+        self.objective, self.space, self.campaign, self.job = objective, space, campaign, job
+        self.weights: dict | None = None
+        self.evaluations = 0
+        self._memo: dict = {}
+
+    def raw(self, units: list[np.ndarray]) -> list[dict]:
+        from .objective import _clean
+
+        units = [np.clip(np.asarray(u, dtype=np.float64), 0.0, 1.0) for u in units]
+        keys = [u.tobytes() for u in units]
+        todo = [i for i, k in enumerate(keys) if k not in self._memo]
+        if todo:
+            points = [_clean(self.space.from_unit(units[i])) for i in todo]
+            if self.campaign is None:
+                res = [self.job(self.objective, p) for p in points]
+            else:
+                res = self.campaign.map(self.job, points, context=self.objective, desc="intervals")
+            self.evaluations += len(todo)
+            for i, r in zip(todo, res):
+                self._memo[keys[i]] = r
+        return [self._memo[k] for k in keys]
+
+    def reweight(self, u: np.ndarray) -> None:
+        self.weights = unit_weights(self.raw([u])[0])
+
+    def vectors(self, units: list[np.ndarray]) -> list[np.ndarray]:
+        return [_stack(r, self.weights) for r in self.raw(units)]
+
+    def chi2(self, units: list[np.ndarray]) -> np.ndarray:
+        return np.array([float(v @ v) for v in self.vectors(units)])
+
+    def jacobian(self, u: np.ndarray, central: bool = False) -> np.ndarray:
+        """d(weighted residual)/du by differences of step FD_STEP (backward at the upper bound)."""
+        n = u.size
+        h = np.where(u + FD_STEP <= 1.0, FD_STEP, -FD_STEP)
+        plus = [u + h[i] * np.eye(n)[i] for i in range(n)]
+        minus = [u - h[i] * np.eye(n)[i] for i in range(n)] if central else []
+        vs = self.vectors([u] + plus + minus)
+        if central:
+            ok = [0.0 <= (u - h[i] * np.eye(n)[i])[i] <= 1.0 for i in range(n)]
+            cols = [(vs[1 + i] - vs[1 + n + i]) / (2 * h[i]) if ok[i] else (vs[1 + i] - vs[0]) / h[i]
+                    for i in range(n)]
+        else:
+            cols = [(vs[1 + i] - vs[0]) / h[i] for i in range(n)]
+        return np.column_stack(cols)
+
+
+def polish(problem: ResidualProblem, u0: np.ndarray) -> tuple[np.ndarray, str]:
+    """Bounded least squares on ``problem`` from ``u0`` (two rounds, weights re-taken at the
+    first round's result). Returns (unit point, stop message)."""
+    from scipy.optimize import least_squares
+
+    u = np.clip(np.asarray(u0, dtype=np.float64), 0.0, 1.0)
+    msg = ""
+    for evals in POLISH_EVALS:
+        problem.reweight(u)
+        res = least_squares(lambda x: problem.vectors([x])[0], u, jac=lambda x: problem.jacobian(np.asarray(x)),
+                            bounds=(0.0, 1.0), method="trf", x_scale=1.0, ftol=1e-12, xtol=1e-12, gtol=1e-12,
+                            max_nfev=evals)
+        better = problem.chi2([res.x])[0] <= problem.chi2([u])[0]
+        u = np.clip(res.x, 0.0, 1.0) if better else u
+        msg = res.message
+    problem.reweight(u)
+    return u, msg
+
+
+# ---------------------------------------------------------------------------------------------
+# Intervals at a polished point
+
+
+def least_squares_intervals(problem: ResidualProblem, u: np.ndarray, value: np.ndarray | None = None,
+                            replicates: list[dict] | None = None) -> dict:
+    """Intervals (unit coordinates) at the polished point ``u`` with ``problem``'s weights.
+
+    ``value``: the reported value (unit coordinates), which the intervals always hold (default
+    ``u``). ``replicates``: twin-made lab replicates at ``u`` minus the records
+    (:func:`lab_replicate_job`, units as the residuals'): each one's refit shift ``delta_k`` (one Gauss-Newton step from
+    ``u``) is what the lab's nuisance does to the fit, and the interval also spans ``u - delta``
+    between its 2.5 and 97.5 % quantiles (the basic bootstrap). Returns ``{"lo", "hi", "width",
+    "sigma", "step", "correlation", "chi2", "dof", "lab_shift_sd"}`` (arrays over the
+    parameters; ``correlation`` n × n; ``lab_shift_sd`` None without replicates)."""
+    n = u.size
+    value = u if value is None else np.asarray(value, dtype=np.float64)
+    r0 = problem.vectors([u])[0]
+    if r0.size <= n:
+        raise ConfigError(f"intervals need more residual samples ({r0.size}) than parameters ({n})")
+    j = problem.jacobian(u, central=True)
+    jtj = j.T @ j
+    cov = np.linalg.pinv(jtj, rcond=1e-12, hermitian=True)
+    sigma = np.sqrt(np.clip(np.diag(cov), 0.0, None))
+    dead = ~(np.isfinite(sigma)) | (np.abs(np.diag(jtj)) <= 0) | (sigma <= 0)
+    sigma = np.where(dead, np.inf, sigma)
+    step = -cov @ (j.T @ r0)                    # the Gauss-Newton step still left
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(np.where(dead, np.nan, sigma), np.where(dead, np.nan, sigma))
+    chi0 = float(r0 @ r0)
+    live = [i for i in range(n) if not dead[i]]
+    # ends of every live parameter, t in sigmas along its profile path, moved out together
+    t = {(i, sign): sign * Z for i in live for sign in (-1.0, 1.0)}
+    path = {i: cov[:, i] / sigma[i] for i in live}  # unit-cube change per sigma of i, the others following
+    active = [k for k in t if 0.0 < u[k[0]] + t[k] * sigma[k[0]] < 1.0]
+    for _ in range(PROFILE_STEPS):
+        if not active:
+            break
+        rise = problem.chi2([u + t[k] * path[k[0]] for k in active]) - chi0
+        moved = []
+        for k, d in zip(active, rise):
+            if np.isfinite(d) and d < Z * Z:
+                t[k] *= min(Z / math.sqrt(max(float(d), 1e-12)), 10.0)
+                if 0.0 < u[k[0]] + t[k] * sigma[k[0]] < 1.0:
+                    moved.append(k)
+        active = moved
+    lo, hi = np.zeros(n), np.ones(n)
+    for i in live:
+        lo[i] = u[i] + t[(i, -1.0)] * sigma[i] - abs(step[i])
+        hi[i] = u[i] + t[(i, 1.0)] * sigma[i] + abs(step[i])
+    lab_sd = None
+    if replicates:
+        fitted = problem.raw([u])[0]   # twin - record
+        shifts = []
+        for rep in replicates:         # replicate - record: twin - replicate = fitted - rep
+            missing = sorted(set(problem.weights) - set(rep))
+            if missing:
+                raise InputDataError(f"lab replicate lacks channel(s) {', '.join(missing[:5])}")
+            shifts.append(-cov @ (j.T @ _stack({k: fitted[k] - rep[k] for k in problem.weights}, problem.weights)))
+        shifts = np.array(shifts)
+        q_lo, q_hi = np.quantile(shifts, [(1 - LEVEL) / 2, (1 + LEVEL) / 2], axis=0)
+        lo, hi = np.minimum(lo, u - q_hi), np.maximum(hi, u - q_lo)
+        lab_sd = np.sqrt(np.mean(shifts ** 2, axis=0))
+    half_min = 2 * FD_STEP
+    lo = np.minimum(np.minimum(lo, u - half_min), value)
+    hi = np.maximum(np.maximum(hi, u + half_min), value)
+    lo, hi = np.clip(lo, 0.0, 1.0), np.clip(hi, 0.0, 1.0)
+    return {"lo": lo, "hi": hi, "width": hi - lo, "sigma": sigma, "step": step, "correlation": corr,
+            "chi2": chi0, "dof": int(r0.size - n), "lab_shift_sd": lab_sd}
+
+
+def converged_intervals(objective, space, fit_result, campaign=None, job=residual_job, lab_draws: int = 0,
+                        seed: int = 0) -> dict:
+    """Polish a finished fit of a :class:`~thor_twin.calibration.objective.ReplayObjective` and
+    draw its intervals. Returns ``{"values": {param: calibrated value}, "score": its rating,
+    "polished": bool (the polished point was adopted), "uncertainty": {param: {"interval": [lo,
+    hi], "width": share of range, "identifiable": bool, "sigma": share of range, "correlation":
+    {other: corr}}}, "polish": {...}}``. ``job``: the residuals of ``objective`` (see
+    :class:`ResidualProblem`). ``lab_draws``: that many twin-made lab replicates at the polished
+    point (:func:`lab_replicate_job`, seeds drawn from ``seed``, none of them a benchmark's data
+    seed below 10**9) widen the intervals by what the twin's lab nuisance does to the fit."""
+    from .objective import ObjectiveResult, evaluate_points
+
+    t0 = time.perf_counter()
+    problem = ResidualProblem(objective, space, campaign, job)
+    u_fit = space.to_unit(fit_result.values)
+    u, msg = polish(problem, u_fit)
+    polished_values = space.from_unit(u)
+    rated = evaluate_points(objective, [polished_values], campaign, desc="intervals")[0]
+    score = rated.total if isinstance(rated, ObjectiveResult) else float(rated)
+    adopt = bool(np.isfinite(score) and score >= fit_result.score - ADOPT_TOLERANCE)
+    value = u if adopt else u_fit
+    if not isinstance(lab_draws, int) or isinstance(lab_draws, bool) or lab_draws < 0:
+        raise ConfigError(f"lab draws {lab_draws!r} must be a whole number >= 0")
+    if 0 < lab_draws < LAB_DRAWS_MIN:
+        raise ConfigError(f"lab draws {lab_draws}: at least {LAB_DRAWS_MIN} for 2.5/97.5 % quantiles (or 0)")
+    replicates = None
+    if lab_draws:
+        seeds = np.random.default_rng([int(seed), 29]).integers(10**9, 2 * 10**9, lab_draws)
+        jobs = [(polished_values, int(s)) for s in seeds]
+        replicates = (campaign.map(lab_replicate_job, jobs, context=objective, desc="lab replicates")
+                      if campaign is not None else [lab_replicate_job(objective, j) for j in jobs])
+    iv = least_squares_intervals(problem, u, value, replicates)
     out = {}
     for i, p in enumerate(space):
-        lo, hi = p.at(float(res["lo"][i])), p.at(float(res["hi"][i]))
-        width = float(res["width"][i])
-        out[p.name] = {"interval": [lo, hi], "width": width, "identifiable": bool(width <= IDENTIFIABLE_WIDTH)}
-    return out
+        others = {q.name: float(iv["correlation"][i, k]) for k, q in enumerate(space) if k != i}
+        width = float(iv["width"][i])
+        trade = any(np.isfinite(c) and abs(c) > MAX_CORRELATION for c in others.values()) or \
+            not np.isfinite(iv["sigma"][i])
+        out[p.name] = {"interval": [p.at(float(iv["lo"][i])), p.at(float(iv["hi"][i]))], "width": width,
+                       "identifiable": bool(width <= IDENTIFIABLE_WIDTH and not trade),
+                       "sigma": float(iv["sigma"][i]), "correlation": others,
+                       "lab_shift_sd": None if iv["lab_shift_sd"] is None else float(iv["lab_shift_sd"][i])}
+    values = polished_values if adopt else dict(fit_result.values)
+    return {"values": values, "score": score if adopt else fit_result.score, "polished": adopt,
+            "uncertainty": out,
+            "polish": {"adopted": adopt, "score_polished": score, "score_optimizer": fit_result.score,
+                       "values_polished": polished_values, "residual_evaluations": problem.evaluations,
+                       "chi2": iv["chi2"], "dof": iv["dof"], "stop": msg, "lab_draws": lab_draws,
+                       "wall_s": time.perf_counter() - t0}}

@@ -24,13 +24,11 @@ from pathlib import Path
 from ..errors import ConfigError, UnknownNameError
 from ..pulses import spec_of_record
 from .campaign import Campaign
-from .intervals import IDENTIFIABLE_WIDTH, fit_intervals
+from .intervals import LAB_DRAWS_MIN, METHOD as INTERVAL_METHOD, converged_intervals
 from .objective import OPTIMIZERS, FitResult, ObjectiveResult, ReplayObjective, fit
 from .space import ParameterSpace, space_from_args
 
 STAGE_KEYS = ("name", "tests", "params", "budget", "optimizer", "sigma0", "popsize")
-INTERVAL_METHOD = (f"95 % bootstrap over (test, channel) units of a local quadratic surrogate of the fit's "
-                   f"best evaluations; identifiable = interval <= {IDENTIFIABLE_WIDTH:.0%} of the search range")
 
 
 @dataclass
@@ -48,12 +46,23 @@ class Stage:
 class StageResult:
     stage: Stage
     fit: FitResult
+    polish: dict = field(default_factory=dict)   # intervals.converged_intervals' "polish" (empty: none)
+
+    @property
+    def adopted(self) -> bool:
+        """Whether the polished point replaced the optimizer's best (intervals.converged_intervals)."""
+        return bool(self.polish.get("adopted"))
 
     def to_json(self) -> dict:
         f = self.fit
+        p = self.polish
         return {"name": self.stage.name, "tests": self.stage.tests, "params": self.stage.space.names,
                 "optimizer": f.optimizer, "budget": self.stage.budget, "evaluations": f.evaluations,
-                "stop": f.stop, "score_start": f.score_x0, "score_best": f.score, "values": f.values,
+                "stop": f.stop, "score_start": f.score_x0,
+                # the stage's result: the polished point where it was adopted, else the optimizer's best
+                "score_best": p["score_polished"] if self.adopted else f.score,
+                "values": p["values_polished"] if self.adopted else f.values,
+                "score_optimizer": f.score, "values_optimizer": f.values, "polish": p,
                 "history": [{"eval": h["eval"], "score": h["score"]} for h in f.history]}
 
 
@@ -162,9 +171,14 @@ def union_space(stages: list[Stage]) -> ParameterSpace:
 def calibrate(records, space: ParameterSpace | None = None, validation=None, *, stages=None,
               metric: str = "iso18571", optimizer: str = "cmaes", budget: int = 200, seed: int = 0,
               campaign: Campaign | None = None, effects=None, params=None, channels=None,
-              sigma0: float = 0.25) -> CalibrationResult:
+              sigma0: float = 0.25, lab_draws: int = 0) -> CalibrationResult:
     """Maximise the weighted total rating of ``records`` over ``space`` (or run ``stages``),
-    then score the calibrated twin on the held-out ``validation`` records."""
+    polish each stage's fit and draw its 95 % intervals (``lab_draws`` twin-made lab replicates
+    widen them by the lab nuisance; :mod:`.intervals`), then score the calibrated twin on the
+    held-out ``validation`` records."""
+    if not isinstance(lab_draws, int) or isinstance(lab_draws, bool) or not (
+            lab_draws == 0 or lab_draws >= LAB_DRAWS_MIN):
+        raise ConfigError(f"lab draws {lab_draws!r}: 0 or a whole number >= {LAB_DRAWS_MIN}")
     records = list(records)
     validation = list(validation or [])
     names = [r.name for r in records]
@@ -194,12 +208,17 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
             x0 = {k: current[k] for k in st.space.names}
             f = fit(obj, st.space, optimizer=st.optimizer, budget=st.budget, seed=seed, x0=x0,
                     campaign=campaign, sigma0=st.sigma0, popsize=st.popsize, desc=f"calibrate {st.name}")
-            current.update(f.values)
-            results.append(StageResult(stage=st, fit=f))
-            try:  # a later stage's interval of a recurring parameter wins
-                uncertainty.update(fit_intervals(obj, st.space, f, seed=seed))
+            polished = {}
+            try:  # the fit polished to convergence, then its intervals; a later stage's recurring parameter wins
+                conv = converged_intervals(obj, st.space, f, campaign, lab_draws=lab_draws, seed=seed)
             except ConfigError as exc:
                 notes.append(f"stage {st.name}: no intervals ({exc})")
+                current.update(f.values)
+            else:
+                current.update(conv["values"])
+                uncertainty.update(conv["uncertainty"])
+                polished = conv["polish"]
+            results.append(StageResult(stage=st, fit=f, polish=polished))
         cal = ReplayObjective(records, space=full, **common)
         before, after = _pair(cal, original, current, campaign)
         vb = va = None
@@ -210,6 +229,9 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
         if campaign.cache is not None:
             cache = {"dir": str(campaign.cache.root), "hits": campaign.cache.hits,
                      "corrupt_recomputed": campaign.cache.corrupt}
+        if lab_draws:
+            notes.insert(0, f"widened by the refit shift on {lab_draws} twin-made lab replicates "
+                            "(simulate(lab=True): the twin's own lab nuisance model, assumed)")
         notes.insert(0, INTERVAL_METHOD)
         return CalibrationResult(metric=metric, space=full, original=original, params=current, stages=results,
                                  before=before, after=after, validation_before=vb, validation_after=va,

@@ -130,10 +130,15 @@ def write_calibration_report(out_dir, result, objective_factory, payload: dict, 
         prows = []
         for p in result.space:
             o, c = result.original[p.name], result.params[p.name]
+            u = result.uncertainty.get(p.name)
             prows.append([p.name, p.kind, p.unit, f"{p.lo:g} … {p.hi:g}", o, c,
-                          f"{100 * (c - o) / o:+.1f} %" if o else "—", stage_of.get(p.name, "")])
+                          f"{100 * (c - o) / o:+.1f} %" if o else "—",
+                          f"[{u['interval'][0]:.6g}, {u['interval'][1]:.6g}]" if u else "—",
+                          ("yes" if u["identifiable"] else "NO") if u else "—", stage_of.get(p.name, "")])
         srows = [[s.stage.name, ", ".join(s.stage.tests), ", ".join(s.stage.space.names), s.fit.optimizer,
-                  str(s.fit.evaluations), s.fit.score_x0, s.fit.score] for s in result.stages]
+                  str(s.fit.evaluations), s.fit.score_x0, s.fit.score,
+                  s.polish["score_polished"] if s.polish else "—",
+                  ("yes" if s.adopted else "no") if s.polish else "—"] for s in result.stages]
         vb, va = result.validation_before, result.validation_after
         parts = []
         if synthetic:
@@ -145,9 +150,12 @@ def write_calibration_report(out_dir, result, objective_factory, payload: dict, 
                   H.paragraph(f"Validation tests, held out ({', '.join(vb.tests)}): {vb.total:.4f} → "
                               f"{va.total:.4f}." if vb else "No validation tests given."),
                   H.heading("Parameters: original vs calibrated"),
-                  H.table(["parameter", "kind", "unit", "range", "original", "calibrated", "change", "stage"], prows),
+                  H.table(["parameter", "kind", "unit", "range", "original", "calibrated", "change",
+                           "95 % interval", "identifiable", "stage"], prows),
+                  H.paragraph(f"Intervals: {result.uncertainty_note}."),
                   H.heading("Stages"),
-                  H.table(["stage", "tests", "parameters", "optimizer", "evaluations", "start", "best"], srows),
+                  H.table(["stage", "tests", "parameters", "optimizer", "evaluations", "start", "best",
+                           "polished", "polished adopted"], srows),
                   H.heading("Convergence"), H.image("convergence.png", "convergence")]
         for title, fname in figures:
             parts += [H.heading(title, 3), H.image(fname, title)]

@@ -48,6 +48,10 @@ def _register_calibrate(sub) -> None:
                         "evaluation replays every test of the stage")
     p.add_argument("--stages", metavar="FILE", help="YAML protocol: stages of tests and parameters")
     p.add_argument("--channels", nargs="+", metavar="CODE", help="rate only these channels")
+    p.add_argument("--lab-draws", type=int, default=0, metavar="K",
+                   help="widen the 95 %% intervals by what the twin's own lab nuisance model does to the "
+                        "fit: K >= 20 twin-made lab replicates at the calibrated values (default 0: the "
+                        "intervals of the data's own residuals only)")
     _campaign_args(p)
     p.set_defaults(func=run_calibrate)
 
@@ -139,7 +143,7 @@ def run_calibrate(args) -> int:
     with _campaign(args, "calibrate") as campaign:
         result = calibrate(records, space, validation, stages=stages, metric=args.metric,
                            optimizer=args.optimizer, budget=args.budget, seed=args.seed,
-                           campaign=campaign, channels=args.channels)
+                           campaign=campaign, channels=args.channels, lab_draws=args.lab_draws)
     payload = result.to_json()
     if args.json:
         _write_json(args.json, payload, args.overwrite)
