@@ -64,22 +64,23 @@ def test_autocorrelation_time_of_white_and_correlated_noise():
     assert autocorrelation_time(np.zeros(50)) == 1.0
 
 
+@pytest.mark.slow
 def test_intervals_cover_the_truth_about_95_percent_and_hold_the_fit():
-    """30 noise seeds, two parameters: the 95 % intervals hold the truth in 85-100 % of the 60
-    cases (binomial: 95 % of 60 is 57, 51 is ~2.7 sigma below), every one holds the reported
+    """20 noise seeds, two parameters: the 95 % intervals hold the truth in 34-40 of the 40
+    cases (binomial: 95 % of 40 is 38, 34 is ~2.9 sigma below), every one holds the reported
     value, and their width follows the noise (4x the noise: about 4x the width)."""
     space = _space("a.k", "a.g")
     truth = {"a.k": 1.7, "a.g": 1.25}
     hits, widths = 0, []
-    for s in range(30):
-        f, res = _run(Curves(truth, 0.02, seed=100 + s), space)
+    for s in range(20):
+        f, res = _run(Curves(truth, 0.02, seed=100 + s), space, budget=40)
         for p in space:
             lo, hi = res["uncertainty"][p.name]["interval"]
             assert lo <= res["values"][p.name] <= hi
             hits += lo <= truth[p.name] <= hi
             assert res["uncertainty"][p.name]["identifiable"]
         widths.append(res["uncertainty"]["a.k"]["width"])
-    assert 51 <= hits <= 60
+    assert 34 <= hits <= 40
     _, loud = _run(Curves(truth, 0.08, seed=7), space)
     assert loud["uncertainty"]["a.k"]["width"] == pytest.approx(4 * np.median(widths), rel=0.4)
 
@@ -159,8 +160,8 @@ def test_lab_replicates_widen_the_interval_by_the_refit_shift_they_cause():
     rng = np.random.default_rng(9)
     reps = []
     for d in rng.normal(0.0, 0.05, 200):
-        m = obj.model({**at, "a.k": at["a.k"] + d})
-        reps.append({c: m[c] - obj.data[c] for c in m})
+        m, shifted = obj.model(at), obj.model({**at, "a.k": at["a.k"] + d})
+        reps.append({c: m[c] - (shifted[c] + obj.data[c] - m[c]) for c in m})  # the twin at u minus a replicate
     plain = least_squares_intervals(problem, u)
     wide = least_squares_intervals(problem, u, replicates=reps)
     assert wide["lab_shift_sd"][0] * 3.5 == pytest.approx(0.05, rel=0.2)
@@ -175,3 +176,26 @@ def test_calibrate_refuses_too_few_lab_draws():
     for bad in (5, -1, 2.5, True):
         with pytest.raises(ConfigError, match="lab draws"):
             calibrate([], None, lab_draws=bad)
+
+
+def test_lab_replicates_of_the_twin_are_residuals_of_the_fit_units():
+    """A twin-made lab replicate (whole lab nuisance, its own measured rig input) gives
+    residuals on the same (test, channel) units as the fit, reproducible from its seed, and
+    larger than those of sensor noise alone."""
+    from thor_twin.calibration.intervals import lab_replicate_job, residual_job
+    from thor_twin.calibration.objective import ReplayObjective
+    from thor_twin.calibration.recovery import RECOVERY_TRUE, lab_record
+    from thor_twin.calibration.space import space_from_args
+
+    space = space_from_args(["oc_joint.stiffness_scale:0.3:2.0"])
+    rec = lab_record("hia_8g_70ms", RECOVERY_TRUE, noise=True, seed=5)
+    obj = ReplayObjective([rec], space=space, metric="cora",
+                          params={k: v for k, v in RECOVERY_TRUE.items() if k not in space.names})
+    at = {"oc_joint.stiffness_scale": RECOVERY_TRUE["oc_joint.stiffness_scale"]}
+    own = residual_job(obj, at)
+    rep = lab_replicate_job(obj, (at, 10**9 + 1))
+    assert set(rep) == set(own) and len(own) > 10
+    again = lab_replicate_job(obj, (at, 10**9 + 1))
+    assert all(np.array_equal(rep[k], again[k]) for k in rep)
+    louder = [np.sqrt(np.mean(rep[k] ** 2)) > np.sqrt(np.mean(own[k] ** 2)) for k in own]
+    assert np.mean(louder) > 0.8

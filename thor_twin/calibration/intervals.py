@@ -93,25 +93,31 @@ def residual_job(objective, values: dict) -> dict:
 
 
 def lab_replicate_job(objective, job: tuple) -> dict:
-    """Campaign job: ``{"test|channel": replicate - record}`` of a twin-made lab replicate of every test of a
-    ReplayObjective at ``values``: the test's own rig input replayed with the twin's lab nuisance
-    (``simulate(lab=True, seed)``: sensor gain, bias, noise, ADC and response, part-to-part,
-    posture and trigger scatter; every value the objective sets is held at ``values``)."""
+    """Campaign job: the residuals (as :func:`residual_job`) of a twin-made lab replicate of every
+    test of a ReplayObjective at ``values``: each test's own rig input replayed with the twin's lab
+    nuisance (``simulate(lab=True, seed)``: sensor gain, bias, noise, ADC and response of every
+    channel, the rig input's too, part-to-part, posture and trigger scatter; every value the
+    objective sets is held at ``values``), then the twin at ``values`` replayed from the
+    replicate's own measured rig input and compared with it, as the fit compares the real tests."""
+    import copy
+
     from ..solver import simulate
 
     values, seed = job
-    out = {}
+    replicates = []
     for i, record in enumerate(objective.records):
         spec, effects, params = objective.configuration(values, i)
         sim = simulate(spec, effects=effects or None, params=params or None, duration=record.duration_s,
                        output_rate=record.rate_hz, lab=True, seed=int(seed), input=record)
-        twin = sim.to_record(name=f"{record.name}@lab-replicate")
-        for code in record.channels:
-            ch = twin.find(code)
-            if ch is not None:
-                y = ch.values if twin.t.size == record.t.size else np.interp(record.t, twin.t, ch.values)
-                out[f"{record.name}|{code}"] = y - record.channels[code].values
-    return out
+        rep = sim.to_record(name=record.name)
+        for code in ("test", "test_spec", "input_channels", "accel_frames"):
+            if code in record.metadata:
+                rep.metadata[code] = record.metadata[code]
+        replicates.append(rep)
+    twin = copy.copy(objective)
+    twin.records = replicates
+    twin._memo = {}
+    return residual_job(twin, values)
 
 
 def autocorrelation_time(r: np.ndarray) -> float:
@@ -237,8 +243,8 @@ def least_squares_intervals(problem: ResidualProblem, u: np.ndarray, value: np.n
     """Intervals (unit coordinates) at the polished point ``u`` with ``problem``'s weights.
 
     ``value``: the reported value (unit coordinates), which the intervals always hold (default
-    ``u``). ``replicates``: twin-made lab replicates at ``u`` minus the records
-    (:func:`lab_replicate_job`, units as the residuals'): each one's refit shift ``delta_k`` (one Gauss-Newton step from
+    ``u``). ``replicates``: residuals at ``u`` of twin-made lab replicates of the tests
+    (:func:`lab_replicate_job`, units as ``problem``'s): each one's refit shift ``delta_k`` (one Gauss-Newton step from
     ``u``) is what the lab's nuisance does to the fit, and the interval also spans ``u - delta``
     between its 2.5 and 97.5 % quantiles (the basic bootstrap). Returns ``{"lo", "hi", "width",
     "sigma", "step", "correlation", "chi2", "dof", "lab_shift_sd"}`` (arrays over the
@@ -280,13 +286,12 @@ def least_squares_intervals(problem: ResidualProblem, u: np.ndarray, value: np.n
         hi[i] = u[i] + t[(i, 1.0)] * sigma[i] + abs(step[i])
     lab_sd = None
     if replicates:
-        fitted = problem.raw([u])[0]   # twin - record
         shifts = []
-        for rep in replicates:         # replicate - record: twin - replicate = fitted - rep
+        for rep in replicates:         # the replicate's residuals at u
             missing = sorted(set(problem.weights) - set(rep))
             if missing:
                 raise InputDataError(f"lab replicate lacks channel(s) {', '.join(missing[:5])}")
-            shifts.append(-cov @ (j.T @ _stack({k: fitted[k] - rep[k] for k in problem.weights}, problem.weights)))
+            shifts.append(-cov @ (j.T @ _stack(rep, problem.weights)))
         shifts = np.array(shifts)
         q_lo, q_hi = np.quantile(shifts, [(1 - LEVEL) / 2, (1 + LEVEL) / 2], axis=0)
         lo, hi = np.minimum(lo, u - q_hi), np.maximum(hi, u - q_lo)
