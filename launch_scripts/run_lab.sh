@@ -38,6 +38,12 @@ TIMEOUT="${THOR_TWIN_RUN_TIMEOUT:-120}"
 NODES=(recorder rating instrumentation dummy_solver pulse_generator)
 
 if [[ $# -gt 1 ]]; then echo "usage: run_lab.sh [TEST]" >&2; exit 2; fi
+# pause S: wait S seconds without starting a process (a read that times out on a pipe nobody
+# writes to): the waiting loops below poll 20-50 times a second, and an external `sleep` plus a
+# `grep` per poll cost 0.065 s of CPU per second of run (0.33 s per 100 polls, measured), taken
+# from the nodes on these 2 cores
+exec {PAUSE_FD}<> <(:)
+pause() { read -rt "$1" -u "$PAUSE_FD" _ || true; }
 T0="$(date +%s.%N)"
 line="$("$PY" -P -m thor_twin.pipeline_cli resolve "${1:-}")" || exit $?
 IFS=$'\t' read -r TEST BAG PARAMS <<<"$line"
@@ -76,9 +82,9 @@ start_forked() {  # the launcher forks every node queued by start_node; wait for
       echo "run_lab: no bag written for $TEST (logs: $LOGS)" >&2
       exit 2
     fi
-    sleep 0.02
+    pause 0.02
   done
-  while read -r node pid; do PID[$node]=$pid; done <"$LOGS/pids"
+  read_pids
 }
 node_rc() {  # exit status of a node that has ended (a forked one: as its launcher recorded it)
   local n="$1"
@@ -86,20 +92,32 @@ node_rc() {  # exit status of a node that has ended (a forked one: as its launch
   local t=0
   while [[ ! -f "$LOGS/$n.rc" ]] && (( t < 100 )); do
     kill -0 "$LAUNCHER" 2>/dev/null || break
-    sleep 0.01; t=$(( t + 1 ))
+    pause 0.01; t=$(( t + 1 ))
   done
   [[ -f "$LOGS/$n.rc" ]] && return "$(cat "$LOGS/$n.rc")"
   return 1
 }
 
+read_pids() {  # the forked nodes, once the launcher listed them
+  [[ -n "$FORK" && ${#PID[@]} -eq 0 && -f "$LOGS/pids" ]] || return 0
+  while read -r node pid; do PID[$node]=$pid; done <"$LOGS/pids"
+}
 stop_nodes() {  # signal every node still running; KILL what is left after 4 s (all gone within 5 s)
   local sig="$1" t=0
+  read_pids
+  # a launcher still starting the nodes (no pids file yet) stops those it forked itself
+  (( ${#PID[@]} == 0 )) && [[ -n "$LAUNCHER" ]] && kill -"$sig" "$LAUNCHER" 2>/dev/null
   for n in "${!PID[@]}"; do kill -"$sig" "${PID[$n]}" 2>/dev/null; done
   while (( t < 40 )); do
     local alive=0
+    if (( ${#PID[@]} == 0 )) && [[ -n "$LAUNCHER" ]]; then
+      read_pids  # the list came just after the signal: signal the nodes themselves
+      for n in "${!PID[@]}"; do kill -"$sig" "${PID[$n]}" 2>/dev/null; done
+      (( ${#PID[@]} == 0 )) && kill -0 "$LAUNCHER" 2>/dev/null && alive=1
+    fi
     for n in "${!PID[@]}"; do kill -0 "${PID[$n]}" 2>/dev/null && alive=1; done
     (( alive )) || break
-    sleep 0.1; t=$(( t + 1 ))
+    pause 0.1; t=$(( t + 1 ))
   done
   for n in "${!PID[@]}"; do kill -KILL "${PID[$n]}" 2>/dev/null; done
   [[ -n "$LAUNCHER" ]] && kill -KILL "$LAUNCHER" 2>/dev/null
@@ -159,7 +177,8 @@ while (( ${#RC[@]} < ${#PID[@]} )); do
       fi
     fi
   done
-  if [[ -z "$running" ]] && grep -q '\]: running: ' "$LOGS/pulse_generator.log" 2>/dev/null; then
+  polls=$(( ${polls:-0} + 1 ))
+  if [[ -z "$running" ]] && (( polls % 10 == 0 )) && grep -q '\]: running: ' "$LOGS/pulse_generator.log" 2>/dev/null; then
     running=1; deadline=$(( SECONDS + TIMEOUT ))
   fi
   if (( SECONDS > deadline )); then
@@ -169,7 +188,7 @@ while (( ${#RC[@]} < ${#PID[@]} )); do
     stop_nodes INT
     exit 2
   fi
-  sleep 0.05
+  pause 0.05
 done
 trap - INT TERM
 [[ -n "$LAUNCHER" ]] && wait "$LAUNCHER" 2>/dev/null  # (exits with its last node) for the CPU accounting

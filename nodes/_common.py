@@ -511,6 +511,16 @@ NODE_MODULES = {"pulse_generator": "PulseGenerator", "dummy_solver": "DummySolve
                 "instrumentation": "Instrumentation", "rating": "Rating", "recorder": "Recorder"}
 
 
+#: SIGINT / SIGTERM received by a forked node process before its node's handlers were set
+EARLY_SIGNALS: list[int] = []
+
+
+def note_early_signal(signum, _frame) -> None:
+    """The handler of a node process forked by thor_twin_nodes.lab until ``_run`` sets the
+    node's own: the signal is kept, and the node stops as soon as it can (``_run``)."""
+    EARLY_SIGNALS.append(signum)
+
+
 def run_child(node_cls, argv: list[str], log_path: str):
     """The rest of a process forked by thor_twin_nodes.lab: output to the node's log, the node
     run as its own program, its exit status. Never returns."""
@@ -556,6 +566,8 @@ def _run(node_cls, args) -> int:
             raise Stop(signum)
 
     previous = {s: signal.signal(s, on_signal) for s in EXIT_SIGNAL}
+    if EARLY_SIGNALS:  # came while this forked process was starting (note_early_signal)
+        on_signal(EARLY_SIGNALS[0], None)
     executor = EventsExecutor(context=context)
     executor.add_node(node)
     try:

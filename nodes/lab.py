@@ -23,7 +23,7 @@ import sys
 import time
 
 from . import fastdds_shm
-from ._common import NODE_MODULES, LabNode, run_child
+from ._common import NODE_MODULES, LabNode, note_early_signal, run_child
 
 
 def parse(argv: list[str]) -> tuple[str, list[tuple[str, list[str]]]]:
@@ -47,6 +47,16 @@ def parse(argv: list[str]) -> tuple[str, list[tuple[str, list[str]]]]:
     return logs, nodes
 
 
+class _Interrupted(BaseException):
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _interrupt(signum, _frame):
+    raise _Interrupted(signum)
+
+
 def _log(text: str) -> None:
     print(f"thor_twin_nodes.lab: {text}", file=sys.stderr, flush=True)
 
@@ -56,10 +66,16 @@ def fork(nodes, classes, logs: str, pids: dict[int, str]) -> None:
     for name, args in nodes:
         sys.stdout.flush()
         sys.stderr.flush()
+        signals = {signal.SIGINT, signal.SIGTERM}
+        signal.pthread_sigmask(signal.SIG_BLOCK, signals)  # none may reach the child before its handler
         pid = os.fork()
-        if pid == 0:  # the node process
+        if pid == 0:  # the node process: a signal before the node's own handlers is kept for them
+            for s in signals:
+                signal.signal(s, note_early_signal)
+            signal.pthread_sigmask(signal.SIG_UNBLOCK, signals)
             run_child(classes[name], [name] + args, os.path.join(logs, f"{name}.log"))  # never returns
         pids[pid] = name
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, signals)
     _log(f"forked {', '.join(n for n, _ in nodes)}")
 
 
@@ -67,8 +83,11 @@ def main(argv=None) -> int:
     logs, nodes = parse(list(sys.argv[1:] if argv is None else argv))
     classes = {name: getattr(importlib.import_module(f"thor_twin_nodes.{name}"), NODE_MODULES[name])
                for name, _ in nodes}
+    # Until the pids file lists the nodes, run_lab.sh can only signal this process: a signal
+    # then stops the nodes forked so far and the start-up (_Interrupted); afterwards run_lab.sh
+    # signals the nodes themselves and this process ignores SIGINT / SIGTERM.
     for s in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(s, signal.SIG_IGN)
+        signal.signal(s, _interrupt)
     fastdds_shm.main([])  # dead participants' shared-memory ports would block the new graph
     # What the nodes need is imported once, here, before the fork. Nodes that need no more than
     # LabNode.preload (pulse generator, recorder) are forked first and start up on the other
@@ -83,17 +102,22 @@ def main(argv=None) -> int:
     try:
         for cls in {id(classes[n]): classes[n] for n, _ in rest}.values():
             cls.preload()
-    except BaseException:
+        _log(f"numba and the nodes' libraries ready in {time.monotonic() - t0:.2f} s (cpu {time.process_time():.2f} s)")
+        fork(rest, classes, logs, pids)
+        with open(os.path.join(logs, "pids.partial"), "w") as fh:
+            fh.write("".join(f"{name} {pid}\n" for pid, name in pids.items()))
+        for s in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(s, signal.SIG_IGN)
+        os.replace(os.path.join(logs, "pids.partial"), os.path.join(logs, "pids"))
+    except BaseException as exc:
         for pid in pids:  # no pids file yet: run_lab.sh cannot stop these
             os.kill(pid, signal.SIGTERM)
         for _ in list(pids):
             os.wait()
+        if isinstance(exc, _Interrupted):
+            _log(f"stopped by {signal.Signals(exc.signum).name} while starting the nodes")
+            return 128 + exc.signum
         raise
-    _log(f"numba and the nodes' libraries ready in {time.monotonic() - t0:.2f} s (cpu {time.process_time():.2f} s)")
-    fork(rest, classes, logs, pids)
-    with open(os.path.join(logs, "pids.partial"), "w") as fh:
-        fh.write("".join(f"{name} {pid}\n" for pid, name in pids.items()))
-    os.replace(os.path.join(logs, "pids.partial"), os.path.join(logs, "pids"))
     while pids:
         pid, status = os.wait()
         name = pids.pop(pid, None)
@@ -108,4 +132,7 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    code = main()
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)  # no interpreter teardown (numba, rclpy: 0.5-2 s) after the last node ended
