@@ -27,6 +27,9 @@ export AMENT_PREFIX_PATH="${THOR_TWIN_VENV:-$ROOT/.venv}${AMENT_PREFIX_PATH:+:$A
 export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
 export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( 100 + $$ % 100 ))}"
 export PYTHONUNBUFFERED=1
+# one BLAS thread per node: OpenBLAS's worker threads spin-wait after each call, on 2 cores
+# shared by five node processes that is CPU taken from the others (the nodes' arrays are small)
+export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
 # The ROS wheels' start-up hook re-executes every interpreter once to set the library path
 # (DESIGN.md section 4): set it here, once, for all seven interpreters of a run.
 if [[ -z "${_ROS_WHEELS_BOOTSTRAP_COMPLETE:-}" ]]; then

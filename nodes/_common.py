@@ -37,7 +37,11 @@ from thor_twin.paths import config_file
 
 EXIT_ERROR = 2
 EXIT_SIGNAL = {signal.SIGINT: 130, signal.SIGTERM: 143}
-CHECK_PERIOD_S = 0.01
+# s: how often spin checks for a signal, a finished node and the close of the test. Every timer
+# tick is a Python callback in each of the five nodes, all the run long: at 100 Hz per timer the
+# nodes' timers took ~1500 callbacks/s (0.03-0.05 ms each) of the 2 cores, more the longer a
+# loaded machine stretches the run
+CHECK_PERIOD_S = 0.02
 # A node busy before it can be ready (numba compiling the solver kernels on a cold cache: minutes
 # on 2 cores) says so on /lab/ready every HEARTBEAT_S; the pulse generator waits for such a node
 # up to its compile_timeout_s, and takes it for stuck once no heartbeat came for HEARTBEAT_LAPSE_S.

@@ -65,7 +65,7 @@ class Instrumentation(LabNode):
         self.truth_parts: list[dict[str, np.ndarray]] = []
         self.follow_test(spec=True, metadata=True, status=True)
         self.subscribe(Float64MultiArray, pipeline.TRUTH, self.on_truth)
-        self.every(0.005, self.tick)
+        self.every(0.01, self.tick)  # publishing follows /twin/truth; this checks matching and the end
 
     def on_spec(self, doc):
         self.announce_ready(metadata={"sensor_config": self.sensor_config, "sensor_seed": self.seed})

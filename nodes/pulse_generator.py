@@ -19,7 +19,7 @@ from thor_twin import pipeline
 from thor_twin.channels import load_channel_map
 from ._common import LabNode, Param, run
 
-TICK_S = 0.002  # start / flow-control check period (steady clock)
+TICK_S = 0.01  # start / end check period (steady clock); the sled follows /twin/truth and /lab/progress
 
 
 class PulseGenerator(LabNode):
