@@ -37,7 +37,11 @@ from thor_twin.paths import config_file
 
 EXIT_ERROR = 2
 EXIT_SIGNAL = {signal.SIGINT: 130, signal.SIGTERM: 143}
-CHECK_PERIOD_S = 0.01
+# s: how often spin checks for a signal, a finished node and the close of the test. Every timer
+# tick is a Python callback in each of the five nodes, all the run long: at 100 Hz per timer the
+# nodes' timers took ~1500 callbacks/s (0.03-0.05 ms each) of the 2 cores, more the longer a
+# loaded machine stretches the run
+CHECK_PERIOD_S = 0.02
 # A node busy before it can be ready (numba compiling the solver kernels on a cold cache: minutes
 # on 2 cores) says so on /lab/ready every HEARTBEAT_S; the pulse generator waits for such a node
 # up to its compile_timeout_s, and takes it for stuck once no heartbeat came for HEARTBEAT_LAPSE_S.
@@ -95,6 +99,15 @@ COMMON_PARAMS = {
 }
 
 
+def numba_ready() -> None:
+    """Import numba and initialise its CPU target (the registries and BLAS bindings that its
+    first kernel load would set up: ~0.4 s CPU per process), for LabNode.preload of the nodes
+    that run kernels."""
+    from numba.core.registry import cpu_target
+
+    cpu_target.target_context.refresh()
+
+
 class Stop(BaseException):
     """Raised in the spin loop when a signal asks the node to stop — or straight from the
     signal handler while the node is blocked in long start-up work (``LabNode.starting``). A
@@ -143,7 +156,6 @@ class LabNode(Node):
         self.stop_signal: int | None = None  # set by the signal handler of run()
         self.aborted_by = None
         self._gated: dict[str, object] = {}  # topic -> publisher waiting for its subscribers
-        self.create_timer(CHECK_PERIOD_S, self._closing, clock=self.steady)
         self._ready_pub = self.create_publisher(String, pipeline.READY, self.qos_for(pipeline.READY))
         # heartbeats of a node still loading go on a topic of their own: on /lab/ready (keep
         # last 32 for all writers) a flood of them pushed other nodes' ready out of a reader
@@ -161,6 +173,20 @@ class LabNode(Node):
                                                self.qos_for(pipeline.PROGRESS)),
                       self.create_subscription(String, pipeline.HEARTBEAT, self.guard(self._on_heartbeat),
                                                self.qos_for(pipeline.HEARTBEAT))]
+
+    @staticmethod
+    def preload() -> None:
+        """Import (and initialise) what this node will need, without touching DDS: the forking
+        launcher (thor_twin_nodes.lab) calls it for every node before it forks them, so that the
+        five node processes share the work instead of each doing it again (a node started on its
+        own does the same work where it needs it). Kernels are not loaded here: that stays in the
+        node, inside ``starting()`` (heartbeats while numba compiles on a cold cache)."""
+        import rclpy.experimental  # noqa: F401 - the EventsExecutor of _run
+
+        ts = bagio.typestore()  # rosbags' typestores: every codec builds its template with it
+        # rosbags generates and compiles a (de)serialiser per message type on its first use
+        for msgtype in set(stream_topics().values()):
+            ts.deserialize_cdr(ts.serialize_cdr(bagio.default_message(msgtype), msgtype), msgtype)
 
     def _declare_params(self, table: dict[str, Param]) -> dict:
         """Declare every parameter of ``table`` with its descriptor; name -> value. A value of
@@ -182,9 +208,13 @@ class LabNode(Node):
         cls = message_class(msgtype) if isinstance(msgtype, str) else msgtype
         return self.create_publisher(cls, topic, self.qos_for(topic))
 
-    def subscribe(self, msgtype, topic: str, callback, raw: bool = False, after_done: bool = False):
+    def subscribe(self, msgtype, topic: str, callback, raw: bool = False, after_done: bool = False,
+                  guarded: bool = True):
+        """A subscription with this topic's QoS; the callback runs under ``guard`` unless
+        ``guarded`` is False (a callback that cannot fail, e.g. StreamBuffers.appender)."""
         cls = message_class(msgtype) if isinstance(msgtype, str) else msgtype
-        sub = self.create_subscription(cls, topic, self.guard(callback, after_done), self.qos_for(topic), raw=raw)
+        sub = self.create_subscription(cls, topic, self.guard(callback, after_done) if guarded else callback,
+                                       self.qos_for(topic), raw=raw)
         self._subs.append(sub)
         return sub
 
@@ -485,6 +515,16 @@ NODE_MODULES = {"pulse_generator": "PulseGenerator", "dummy_solver": "DummySolve
                 "instrumentation": "Instrumentation", "rating": "Rating", "recorder": "Recorder"}
 
 
+#: SIGINT / SIGTERM received by a forked node process before its node's handlers were set
+EARLY_SIGNALS: list[int] = []
+
+
+def note_early_signal(signum, _frame) -> None:
+    """The handler of a node process forked by thor_twin_nodes.lab until ``_run`` sets the
+    node's own: the signal is kept, and the node stops as soon as it can (``_run``)."""
+    EARLY_SIGNALS.append(signum)
+
+
 def run_child(node_cls, argv: list[str], log_path: str):
     """The rest of a process forked by thor_twin_nodes.lab: output to the node's log, the node
     run as its own program, its exit status. Never returns."""
@@ -530,6 +570,8 @@ def _run(node_cls, args) -> int:
             raise Stop(signum)
 
     previous = {s: signal.signal(s, on_signal) for s in EXIT_SIGNAL}
+    if EARLY_SIGNALS:  # came while this forked process was starting (note_early_signal)
+        on_signal(EARLY_SIGNALS[0], None)
     executor = EventsExecutor(context=context)
     executor.add_node(node)
     try:
@@ -564,6 +606,8 @@ def spin(executor, node, stop: list[int], nodes=None, deadline: float | None = N
         return deadline is not None and time.monotonic() > deadline
 
     def check():
+        for n in nodes:  # a node done with its part exits once the test is closed (LabNode._closing)
+            n._closing()
         if (stop or late() or all(n.finished for n in nodes)) and not done.done():
             done.set_result(True)
 
@@ -581,42 +625,58 @@ def spin(executor, node, stop: list[int], nodes=None, deadline: float | None = N
 
 
 class StreamBuffers:
-    """Raw per-sample messages of the channel topics as they arrive, continuity-checked as soon
-    as the test's time base is known (a consumer's check: count and stamps per topic)."""
+    """Raw per-sample messages of the channel topics as they arrive, continuity-checked in
+    batches (a consumer's check: count and stamps per topic).
 
-    def __init__(self, node_name: str, on_progress=None, progress_every: int = 10):
+    A topic's subscription callback (``appender``) only appends the raw CDR message and, every
+    POLL_EVERY messages, calls the node's ``on_batch`` (guarded; it calls ``poll``): the
+    per-message check and progress report of before, one Python call chain per message, were
+    a large part of the consumers' CPU above DDS's own (2 x 30000 messages per run). ``poll``
+    checks what arrived since the last poll with one numpy comparison per topic (the same lost /
+    duplicated / reordered errors, naming the sample) and reports progress (flow control) when
+    every topic got further. The node's tick polls too (the tail of a test, late topics)."""
+
+    def __init__(self, node_name: str, topics, on_progress=None):
         self.node_name = node_name
         self.on_progress = on_progress
-        self.progress_every = progress_every
         self.reported = 0
-        self.raw: dict[str, list[bytes]] = {}
+        self.raw: dict[str, list[bytes]] = {topic: [] for topic in topics}
         self.checks: dict[str, pipeline.SampleCheck] = {}
         self.expected = None
 
-    def add(self, topic: str, raw: bytes) -> None:
-        self.raw.setdefault(topic, []).append(raw)
-        check = self.checks.get(topic)
-        if check is not None:
-            k = check.push(pipeline.stamp_of(raw)) + 1
-            if self.on_progress is not None and (k % self.progress_every == 0 or check.complete):
-                self.report()
+    def appender(self, topic: str, on_batch):
+        """The subscription callback of ``topic``: appends the raw CDR message; ``on_batch()``
+        after every POLL_EVERY of them."""
+        raw = self.raw[topic]
+        append = raw.append
 
-    def report(self) -> None:
+        def on_message(msg: bytes) -> None:
+            append(msg)
+            if not len(raw) % POLL_EVERY:
+                on_batch()
+        return on_message
+
+    def poll(self) -> int:
+        """Check the messages that arrived since the last poll; report progress if every
+        topic got further. Returns the samples received on every topic (``received``)."""
+        for topic, check in self.checks.items():
+            raw = self.raw[topic]
+            if len(raw) > check.count:
+                check.push_many(pipeline.stamps_of(raw[check.count:]))
         received = self.received
-        if received > self.reported:
+        if self.on_progress is not None and (received >= self.reported + PROGRESS_STEP
+                                             or (received > self.reported and self.complete)):
             self.reported = received
             self.on_progress(received)
+        return received
 
     def start(self, meta: dict) -> None:
         """Time base and topics from /test/metadata; checks what arrived before it."""
         self.expected = pipeline.expected_stamps(meta["time_base"])
         for topic in pipeline.topics_of(meta):
-            check = pipeline.SampleCheck(topic, self.expected, f"{self.node_name}: ")
-            for raw in self.raw.get(topic, ()):
-                check.push(pipeline.stamp_of(raw))
-            self.checks[topic] = check
-        if self.on_progress is not None:
-            self.report()
+            self.raw.setdefault(topic, [])
+            self.checks[topic] = pipeline.SampleCheck(topic, self.expected, f"{self.node_name}: ")
+        self.poll()
 
     @property
     def complete(self) -> bool:
@@ -624,11 +684,20 @@ class StreamBuffers:
 
     @property
     def received(self) -> int:
-        """Samples received on every channel topic (the slowest topic's count)."""
+        """Samples checked on every channel topic (the slowest topic's count)."""
         return min((c.count for c in self.checks.values()), default=0)
 
     def rows(self, topic: str):
         return bagio.cdr_rows(self.raw.get(topic, []))
+
+
+#: messages of one topic between two checks of what arrived (StreamBuffers.poll), each of which
+#: reports progress to the pulse generator's flow control (window_blocks x block_size samples)
+POLL_EVERY = 10
+#: samples between two progress reports of a consumer: each report is a message to every node
+#: (5 deliveries, a JSON parse each), so one per sample (30000 per run) or per poll would cost
+#: more than the flow control gains; the pulse generator keeps window_blocks x block_size ahead
+PROGRESS_STEP = 20
 
 
 def stream_topics(include_input: bool = True) -> dict[str, str]:

@@ -38,6 +38,12 @@ class Instrumentation(LabNode):
         "seed": Param(-1, "seed of the lab DAQ for sensor_config lab; -1 = none", (-1, 2**31 - 1)),
     }
 
+    @staticmethod
+    def preload() -> None:
+        LabNode.preload()
+        import thor_twin.instrumentation  # noqa: F401 - sensor_config, instrument
+        import thor_twin.solver.effects  # noqa: F401
+
     def __init__(self, context=None, **kwargs):
         super().__init__(self.node_name, context=context, **kwargs)
         self.sensor_config: str = self.params["sensor_config"]
@@ -59,7 +65,7 @@ class Instrumentation(LabNode):
         self.truth_parts: list[dict[str, np.ndarray]] = []
         self.follow_test(spec=True, metadata=True, status=True)
         self.subscribe(Float64MultiArray, pipeline.TRUTH, self.on_truth)
-        self.every(0.005, self.tick)
+        self.every(0.01, self.tick)  # publishing follows /twin/truth; this checks matching and the end
 
     def on_spec(self, doc):
         self.announce_ready(metadata={"sensor_config": self.sensor_config, "sensor_seed": self.seed})
