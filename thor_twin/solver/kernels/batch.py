@@ -10,7 +10,7 @@ Arrays carry the variant as their leading axis (structure of arrays across varia
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "4185c5787e957fcf"
+SOURCES_STAMP = "f1e1107af599117f"
 
 from numba import njit, prange
 

@@ -11,7 +11,7 @@ element is conservative up to its damping and hysteresis.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "4185c5787e957fcf"
+SOURCES_STAMP = "f1e1107af599117f"
 
 import math
 
@@ -19,13 +19,14 @@ from numba import njit
 
 from .curves import hysteretic, mode_work
 from .rigid import apply_force, point_offset, store_load
-from .layout import (BEAM_K_RELAX, BEAM_S_MB_RELAX, BEAM_TAU_RELAX, BEAM_BETA0, BEAM_BODY_A, BEAM_BODY_B, BEAM_C_AXIAL, BEAM_C_BEND,
-                     BEAM_C_SHEAR, BEAM_K_BEND, BEAM_K_COMPRESSION, BEAM_K_SHEAR, BEAM_K_TENSION,
-                     BEAM_LAX, BEAM_LAZ, BEAM_LBX, BEAM_LBZ, BEAM_LENGTH0, BEAM_LOAD,
+from .layout import (BEAM_BETA0, BEAM_BODY_A, BEAM_BODY_B, BEAM_C_AXIAL, BEAM_C_BEND,
+                     BEAM_C_SHEAR, BEAM_K_BEND, BEAM_K_COMPRESSION, BEAM_K_RELAX, BEAM_K_SHEAR,
+                     BEAM_K_TENSION, BEAM_LAX, BEAM_LAZ, BEAM_LBX, BEAM_LBZ, BEAM_LENGTH0, BEAM_LOAD,
                      BEAM_LOAD_SCALE, BEAM_PHIA0, BEAM_PHIB0, BEAM_STIFFNESS_SCALE, BEAM_S_D,
-                     BEAM_S_KAPPA, BEAM_S_KAPPA_MAX, BEAM_S_MB_DIS, BEAM_S_MB_EL, BEAM_S_MP_DIS,
-                     BEAM_S_MP_EL, BEAM_S_N_DIS, BEAM_S_N_EL, BEAM_S_PSI, BEAM_UNLOAD,
-                     BEAM_UNLOAD_SCALE, ENERGY_DAMPING, ENERGY_INTERNAL)
+                     BEAM_S_KAPPA, BEAM_S_KAPPA_MAX, BEAM_S_MB_DIS, BEAM_S_MB_EL, BEAM_S_MB_RELAX,
+                     BEAM_S_MP_DIS, BEAM_S_MP_EL, BEAM_S_N_DIS, BEAM_S_N_EL, BEAM_S_PSI,
+                     BEAM_TAU_RELAX, BEAM_UNLOAD, BEAM_UNLOAD_SCALE, ENERGY_DAMPING,
+                     ENERGY_INTERNAL)
 
 
 @njit(cache=True, _nrt=False)

@@ -16,7 +16,7 @@ earlier ``tanh(rate / 0.01 m/s)`` made a stiff damper the explicit step overshot
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "4185c5787e957fcf"
+SOURCES_STAMP = "f1e1107af599117f"
 
 import math
 
@@ -24,9 +24,10 @@ from numba import njit
 
 from .curves import account_work, hysteretic
 from .rigid import apply_force, point_offset, store_load
-from .layout import (BELT_DAMPING, BELT_DAMPING_ENGAGE, BELT_LENGTH0, BELT_LOAD, BELT_LOAD_SCALE, BELT_MODE,
-                     BELT_MODE_PRETENSION, BELT_PRETENSION, BELT_S_PSI, BELT_SLIP_EPS, BELT_STIFFNESS,
-                     BELT_UNLOAD, BELT_UNLOAD_SCALE, BELT_WRAP_FRICTION, DISCRETE_D, DISCRETE_DMAX)
+from .layout import (BELT_DAMPING, BELT_DAMPING_ENGAGE, BELT_LENGTH0, BELT_LOAD, BELT_LOAD_SCALE,
+                     BELT_MODE, BELT_MODE_PRETENSION, BELT_PRETENSION, BELT_S_PSI, BELT_SLIP_EPS,
+                     BELT_STIFFNESS, BELT_UNLOAD, BELT_UNLOAD_SCALE, BELT_WRAP_FRICTION, DISCRETE_D,
+                     DISCRETE_DMAX)
 
 
 @njit(cache=True, _nrt=False)

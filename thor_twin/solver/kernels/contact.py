@@ -10,7 +10,7 @@ through deformation. Contact energy (penalty storage, damping and friction) goes
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "4185c5787e957fcf"
+SOURCES_STAMP = "f1e1107af599117f"
 
 import math
 

@@ -16,7 +16,7 @@ see docs/MODEL.md (meshed cushion).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "4185c5787e957fcf"
+SOURCES_STAMP = "f1e1107af599117f"
 
 import math
 

@@ -8,7 +8,7 @@ Body kinds (layout.BodyKind): FREE (integrated), PRESCRIBED (moved by the rig in
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "4185c5787e957fcf"
+SOURCES_STAMP = "f1e1107af599117f"
 
 import math
 
