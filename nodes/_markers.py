@@ -23,12 +23,24 @@ from thor_twin.display import DISPLAY_FRAME, MarkerPainter, body_markers, serial
 _painter: list = []   # [(geometry, frame, MarkerPainter)]: the session's geometry is one object
 
 
-def segment_markers(bodies: dict, stamp_ns: int, frame: str = DISPLAY_FRAME, geometry: dict | None = None) -> MarkerArray:
+def painter(geometry: dict, frame: str = DISPLAY_FRAME) -> MarkerPainter:
+    """The MarkerPainter of ``geometry`` (built once per session geometry: ~0.2 s the first
+    time, so the solver node builds it while it starts, not in the test's first block)."""
+    if not _painter or _painter[0][0] is not geometry or _painter[0][1] != frame:
+        _painter[:] = [(geometry, frame, MarkerPainter(geometry, frame))]
+    return _painter[0][2]
+
+
+def segment_marker_cdr(bodies: dict, stamp_ns: int, frame: str = DISPLAY_FRAME, geometry: dict | None = None) -> bytes:
+    """The MarkerArray of ``segment_markers`` as its CDR bytes (what a publisher sends as they
+    are: no rclpy message is built, ~5 of its ~9 ms)."""
     if geometry is None:
         msg = body_markers(bodies, stamp_ns, frame)
     else:
-        if not _painter or _painter[0][0] is not geometry or _painter[0][1] != frame:
-            _painter[:] = [(geometry, frame, MarkerPainter(geometry, frame))]
         tracks = {n: np.asarray(v, dtype=float)[None, :3] for n, v in bodies.items()}
-        msg = _painter[0][2].arrays(tracks, [stamp_ns])[0]
-    return deserialize_message(serialize(msg), MarkerArray)
+        msg = painter(geometry, frame).arrays(tracks, [stamp_ns])[0]
+    return bytes(serialize(msg))
+
+
+def segment_markers(bodies: dict, stamp_ns: int, frame: str = DISPLAY_FRAME, geometry: dict | None = None) -> MarkerArray:
+    return deserialize_message(segment_marker_cdr(bodies, stamp_ns, frame, geometry), MarkerArray)

@@ -20,10 +20,11 @@ from visualization_msgs.msg import MarkerArray
 from thor_twin import pipeline
 from thor_twin.channels import load_channel_map
 from thor_twin.errors import ConfigError, TransportError
+from thor_twin.io import bag as bagio
 from thor_twin.io.bag import cdr_rows
 
 from ._common import LabNode, Param, message_class, numba_ready, run
-from ._markers import segment_markers
+from ._markers import painter, segment_marker_cdr
 
 if TYPE_CHECKING:
     from thor_twin.pulses import TestSpec
@@ -48,6 +49,9 @@ class DummySolver(LabNode):
         LabNode.preload()
         numba_ready()
         import thor_twin.solver  # noqa: F401 - the SolverSession of on_spec
+
+        ts = bagio.typestore()  # rosbags' serialiser of the /twin/markers frames
+        ts.serialize_cdr(bagio.default_message("visualization_msgs/msg/MarkerArray"), "visualization_msgs/msg/MarkerArray")
 
     def __init__(self, context=None, **kwargs):
         super().__init__(self.node_name, context=context, **kwargs)
@@ -96,6 +100,8 @@ class DummySolver(LabNode):
             self.session = session()
             self.session.load_kernels()   # numba loads them now, not in the test's first block
             self.codes = self.session.channel_codes
+            if self.marker_rate_hz > 0:
+                painter(self.session.geometry())  # the display's outlines, before the first block
         cmap = load_channel_map()
         self.marker_every = max(1, int(round(rate / self.marker_rate_hz))) if self.marker_rate_hz > 0 else 0
         s = self.session
@@ -148,8 +154,8 @@ class DummySolver(LabNode):
         while self.next_marker < first + size:
             k = self.next_marker
             bodies = {name: xzt[k - first] for name, xzt in tracks.items()}
-            self.marker_pub.publish(segment_markers(bodies, int(self.check.expected[k]),
-                                                    geometry=self.session.geometry()))
+            self.marker_pub.publish(segment_marker_cdr(bodies, int(self.check.expected[k]),
+                                                       geometry=self.session.geometry()))
             self.next_marker += self.marker_every
 
     def tick(self):
