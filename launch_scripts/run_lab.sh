@@ -47,12 +47,14 @@ if [[ $# -gt 1 ]]; then echo "usage: run_lab.sh [TEST]" >&2; exit 2; fi
 # from the nodes on these 2 cores
 exec {PAUSE_FD}<> <(:)
 pause() { read -rt "$1" -u "$PAUSE_FD" _ || true; }
-T0="$(date +%s.%N)"
+T0="${EPOCHREALTIME/,/.}"
 line="$("$PY" -P -m thor_twin.pipeline_cli resolve "${1:-}")" || exit $?
 IFS=$'\t' read -r TEST BAG PARAMS <<<"$line"
 LOGS="$BAG.logs"
 mkdir -p "$LOGS" || { echo "run_lab: error: cannot create $LOGS" >&2; exit 2; }
-mark() { echo "$1 $(date +%s.%N)" >>"$LOGS/timing"; }  # phase marks for the benchmark
+# phase marks for the benchmark, without a command substitution: bash loses a trapped SIGINT that
+# arrives while it waits for one (`x=$(date)` in a loop: 1 SIGINT of 8 not trapped, measured)
+mark() { echo "$1 ${EPOCHREALTIME/,/.}" >>"$LOGS/timing"; }
 echo "setup_done $T0" >"$LOGS/timing"
 echo "run_lab: test $TEST, domain $ROS_DOMAIN_ID, logs in $LOGS" >&2
 
@@ -97,7 +99,8 @@ node_rc() {  # exit status of a node that has ended (a forked one: as its launch
     kill -0 "$LAUNCHER" 2>/dev/null || break
     pause 0.01; t=$(( t + 1 ))
   done
-  [[ -f "$LOGS/$n.rc" ]] && return "$(cat "$LOGS/$n.rc")"
+  local rc
+  [[ -f "$LOGS/$n.rc" ]] && read -r rc <"$LOGS/$n.rc" && return "$rc"
   return 1
 }
 
