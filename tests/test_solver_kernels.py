@@ -456,3 +456,70 @@ def test_mesh_forces_are_the_gradient_of_the_quad_energy():
     g = _num_grad(energy, q, free, h=1e-8)
     assert np.allclose(f[free, :2], -g[free, :2], rtol=1e-4, atol=2e-3)
     assert np.max(np.abs(f[free, :2])) > 1.0
+
+
+def _column_by_column_jacobian():
+    """The finite-difference Jacobian of the static solve as it was before the colouring (issue
+    16): one column at a time (jitted here, not cached)."""
+    from numba import njit
+
+    from thor_twin.solver.kernels.static import _residual
+
+    @njit
+    def jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status):
+        n = dofs.shape[0]
+        for j in range(n):
+            b, c = dofs[j, 0], dofs[j, 1]
+            h = 1e-7 if c < 2 else 1e-6
+            q0 = q[b, c]
+            q[b, c] = q0 + h
+            _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r2, energy, status)
+            q[b, c] = q0 - h
+            _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, jac[:, j], energy, status)
+            q[b, c] = q0
+            for i in range(n):
+                jac[i, j] = (r2[i] - jac[i, j]) / (2 * h)
+    return jacobian
+
+
+@pytest.mark.slow
+def test_coloured_static_jacobian_is_bit_identical_to_column_by_column():
+    from thor_twin.solver import SolverSession
+    from thor_twin.solver.kernels.static import _fd_jacobian
+    from thor_twin.solver.seating import element_bodies, jacobian_colouring
+
+    reference = _column_by_column_jacobian()
+    from thor_twin.pulses import get_test
+
+    configs = [("vdt_10g_40ms", None), ("hia_8g_100ms", {"cushion": True, "cushion_model": "meshed"}),
+               ("nbdl_15g_frontal", None), ("drop_trapezoid_b", None)]
+    for test, seat in configs:
+        spec = get_test(test)
+        if seat is not None:
+            spec = spec.with_(seat=seat)
+        asm = SolverSession(spec).asm
+        assert len(element_bodies(asm)) == asm.n_elements
+        dofs = np.argwhere(asm.static_dof_mask).astype(np.int64)
+        colouring = jacobian_colouring(asm, dofs)
+        start, cols, row_col = colouring
+        assert sorted(cols) == list(range(len(dofs)))
+        for g in range(len(start) - 1):   # a row sees at most one column of a group
+            members = set(cols[start[g]:start[g + 1]])
+            assert set(row_col[g][row_col[g] >= 0]) <= members
+        gx, gz = asm.gravity
+        # near the seated state, one belt mode of the static solve, a few states
+        for shift in (0.0, 2e-3, -4e-3):
+            q = asm.q0.copy()
+            q[dofs[:, 0], dofs[:, 1]] += shift * np.sin(np.arange(len(dofs)))
+            n = len(dofs)
+            out = []
+            for fn, extra in ((reference, ()), (_fd_jacobian, (colouring, np.zeros((2, n))))):
+                tables = tuple(np.array(a, copy=True) for a in asm.tables)
+                jac = np.zeros((n, n))
+                fn(q.copy(), np.zeros_like(q), asm.inv_mass, asm.kind, tables, gx, gz, dofs, jac,
+                   np.zeros(n), np.zeros(layout.ENERGY_W), np.zeros(layout.STATUS_W, dtype=np.int64), *extra)
+                out.append(jac)
+            assert np.array_equal(out[0], out[1]), (test, shift)
+            assert np.count_nonzero(out[0]) > n    # (not a trivially empty Jacobian)
+        if asm.seated:
+            assert len(start) - 1 < 0.6 * len(dofs)   # far fewer evaluations than columns

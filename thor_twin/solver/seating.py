@@ -63,26 +63,103 @@ def seat(asm: Assembly, warm_from: SeatedState | None = None) -> SeatedState:
     return SeatedState(q=q, q_design=asm.q0, jacobian=jac, iterations=it, residual_n=res)
 
 
+def element_bodies(asm: Assembly) -> list[set]:
+    """The bodies each element reads the state of and puts loads on (every element of every
+    family of layout.Family: the two bodies of a discrete element, beam or contact, the path
+    bodies of a belt, the nodes of a mesh quad, a foam element's two bodies and, on the foam
+    mesh, every top node of it)."""
+    t = asm.tables
+    pairs = {L.Family.AXIAL: (L.AXIAL_INTS, L.AXIAL_BODY_A, L.AXIAL_BODY_B),
+             L.Family.ROTATIONAL: (L.ROTATIONAL_INTS, L.ROT_BODY_A, L.ROT_BODY_B),
+             L.Family.BUSHING: (L.BUSHING_INTS, L.BUSH_BODY_A, L.BUSH_BODY_B),
+             L.Family.BEAM: (L.BEAM_INTS, L.BEAM_BODY_A, L.BEAM_BODY_B),
+             L.Family.CONTACT: (L.CONTACT_INTS, L.CONTACT_BODY_A, L.CONTACT_BODY_S)}
+    out: list[set] = []
+    for fam in L.Family:
+        if fam == L.Family.BODY:
+            continue
+        if fam in pairs:
+            table, a, b = pairs[fam]
+            out += [{int(r[a]), int(r[b])} for r in t[table]]
+        elif fam == L.Family.FOAM:
+            top = {int(x) for x in t[L.MESH_TOP_NODES]}
+            for r in t[L.FOAM_INTS]:
+                bodies = {int(r[L.FOAM_BODY_A]), int(r[L.FOAM_BODY_S])}
+                out.append(bodies | top if r[L.FOAM_SURFACE_KIND] == L.SURFACE_MESH else bodies)
+        elif fam == L.Family.BELT:
+            start, body = t[L.BELT_PATH_START], t[L.BELT_PATH_BODY]
+            out += [{int(x) for x in body[start[e]:start[e + 1]]}
+                    for e in range(t[L.BELT_INTS].shape[0])]
+        elif fam == L.Family.MESH:
+            out += [{int(x) for x in r[:4]} for r in t[L.MESH_INTS]]
+        else:   # a new family must say which bodies its elements couple
+            raise SimulationError(f"seating: element family {fam.name} has no body coupling for "
+                                  "the Jacobian colouring (seating.element_bodies)")
+    return out
+
+
+def jacobian_colouring(asm: Assembly, dofs: np.ndarray):
+    """Groups of the static solve's DOF columns that its finite-difference Jacobian perturbs
+    together (:func:`kernels.static._fd_jacobian`): two columns share a group only when no
+    element couples each of their bodies to a common body with DOF rows, i.e. no residual row
+    sees both perturbations. Greedy, in DOF order. Returns (group_start, group_cols, row_col):
+    group g holds the columns ``group_cols[group_start[g]:group_start[g + 1]]`` and
+    ``row_col[g, i]`` is the one column of g that row i sees, or -1."""
+    nb = asm.q0.shape[0]
+    near = [{b} for b in range(nb)]
+    for bodies in element_bodies(asm):
+        for b in bodies:
+            near[b] |= bodies
+    row_bodies = {int(b) for b, _ in dofs}
+    rows_of = {}
+    for i, (b, _) in enumerate(dofs):
+        rows_of.setdefault(int(b), []).append(i)
+    groups: list[tuple[list, set]] = []
+    for j, (b, _) in enumerate(dofs):
+        seen = near[int(b)] & row_bodies
+        for cols, covered in groups:
+            if not covered & seen:
+                cols.append(j)
+                covered |= seen
+                break
+        else:
+            groups.append(([j], set(seen)))
+    n = len(dofs)
+    group_start = np.zeros(len(groups) + 1, dtype=np.int64)
+    group_cols = np.zeros(n, dtype=np.int64)
+    row_col = np.full((len(groups), n), -1, dtype=np.int64)
+    k = 0
+    for g, (cols, _) in enumerate(groups):
+        for j in cols:
+            group_cols[k] = j
+            k += 1
+            for body in near[int(dofs[j, 0])] & row_bodies:
+                row_col[g, rows_of[body]] = j
+        group_start[g + 1] = k
+    return group_start, group_cols, row_col
+
+
 def _solve(asm: Assembly, warm_from: SeatedState | None):
     """(q, Jacobian, iterations, max residual) of the static solve, warm or cold."""
     t = asm.tables
     q = asm.q0.copy()
     gx, gz = asm.gravity
     dofs = np.argwhere(asm.static_dof_mask).astype(np.int64)
+    colouring = jacobian_colouring(asm, dofs)
     jac = np.zeros((len(dofs), len(dofs)))
     it = -1
     if (warm_from is not None and warm_from.q_design.shape == q.shape
             and warm_from.jacobian.shape == jac.shape):
         q = q + (warm_from.q - warm_from.q_design)
         it, res = chord_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N,
-                              CHORD_MAX_ITER, warm_from.jacobian)
+                              CHORD_MAX_ITER, warm_from.jacobian, colouring)
         if res <= STATIC_TOL_N:
             jac = warm_from.jacobian
         else:
             it = -1
     if it < 0:
         it, res = static_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N,
-                               STATIC_MAX_ITER, jac)
+                               STATIC_MAX_ITER, jac, colouring)
     return q, jac, it, res
 
 

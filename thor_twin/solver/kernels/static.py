@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "a9acefc783b01afe"
+SOURCES_STAMP = "a942f0bf68cf6cb9"
 
 import numpy as np
 from numba import njit
@@ -35,13 +35,14 @@ def _reset(tables):
 @njit(cache=True)
 def _work_arrays(q, n):
     """Work arrays of a solve over ``n`` DOFs of the bodies of ``q``: forces, two residuals,
-    energy accumulators and a status."""
+    energy accumulators, a status and the Jacobian's two rows (:func:`_fd_jacobian`)."""
     f = np.zeros((q.shape[0], 3))
     r = np.zeros(n)
     r2 = np.zeros(n)
     energy = np.zeros(ENERGY_W)
     status = np.zeros(STATUS_W, dtype=np.int64)
-    return f, r, r2, energy, status
+    work = np.zeros((2, n))
+    return f, r, r2, energy, status, work
 
 
 @njit(cache=True, _nrt=False)
@@ -58,23 +59,54 @@ def _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status, anc
 
 
 @njit(cache=True, _nrt=False)
-def _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, anchor=None,
-                 k_anchor=0.0):
-    """Central-difference Jacobian of the residual of ``dofs`` (:func:`_residual`) into ``jac``."""
+def _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
+                 work, anchor=None, k_anchor=0.0):
+    """Central-difference Jacobian of the residual of ``dofs`` (:func:`_residual`) into ``jac``,
+    the columns of one group of ``colouring`` (:func:`seating.jacobian_colouring`) perturbed
+    together: no element touches the bodies of two columns of a group and a common body, so
+    each residual row sees at most one of the group's perturbations — the one
+    ``row_col[g, i]`` names — exactly as if that column were perturbed alone (the same
+    elements, inputs and order of sums). A row that no column of the group touches keeps the
+    value of the unperturbed state, so its entry is that value's difference with itself, as
+    column by column. Bit-identical to the column-by-column Jacobian with ``2 G + 1`` instead of
+    ``2 n`` evaluations (21 groups for the 39 DOFs of the seated dummy; the head-neck rigs have
+    one column per group and need no extra one). ``work``: two rows of n."""
+    group_start, group_cols, row_col = colouring
     n = dofs.shape[0]
-    for j in range(n):
-        b, c = dofs[j, 0], dofs[j, 1]
-        h = 1e-7 if c < 2 else 1e-6
-        q0 = q[b, c]
-        q[b, c] = q0 + h
+    r0 = work[0]
+    rm = work[1]
+    if group_start.shape[0] - 1 < n:
+        # the unperturbed residual, for the rows that another column of their group moves
+        # (with one column per group, as on the head-neck rigs, there are none)
+        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r0, energy, status, anchor,
+                  k_anchor)
+    for g in range(group_start.shape[0] - 1):
+        for k in range(group_start[g], group_start[g + 1]):
+            j = group_cols[k]
+            b, c = dofs[j, 0], dofs[j, 1]
+            h = 1e-7 if c < 2 else 1e-6
+            jac[0, j] = q[b, c]              # (the column's unperturbed value, kept here)
+            q[b, c] = jac[0, j] + h
         _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r2, energy, status, anchor,
                   k_anchor)
-        q[b, c] = q0 - h
-        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, jac[:, j], energy, status,
-                  anchor, k_anchor)
-        q[b, c] = q0
-        for i in range(n):
-            jac[i, j] = (r2[i] - jac[i, j]) / (2 * h)
+        for k in range(group_start[g], group_start[g + 1]):
+            j = group_cols[k]
+            b, c = dofs[j, 0], dofs[j, 1]
+            h = 1e-7 if c < 2 else 1e-6
+            q[b, c] = jac[0, j] - h
+        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, rm, energy, status, anchor,
+                  k_anchor)
+        for k in range(group_start[g], group_start[g + 1]):
+            j = group_cols[k]
+            b, c = dofs[j, 0], dofs[j, 1]
+            h = 1e-7 if c < 2 else 1e-6
+            q[b, c] = jac[0, j]
+            for i in range(n):
+                if row_col[g, i] == j or row_col[g, i] < 0:
+                    # (a row no column of the group moves: r2[i] and rm[i] are r0[i])
+                    jac[i, j] = (r2[i] - rm[i]) / (2 * h)
+                else:
+                    jac[i, j] = (r0[i] - r0[i]) / (2 * h)
 
 
 @njit(cache=True)
@@ -97,18 +129,18 @@ def _newton_step(jac, r, dofs, damp):
 
 @njit(cache=True)
 def _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out, anchor,
-                    k_anchor):
+                    k_anchor, colouring):
     """Newton / Levenberg-Marquardt on the net force plus weak springs to ``anchor``."""
     n = dofs.shape[0]
-    f, r, r2, energy, status = _work_arrays(q, n)
+    f, r, r2, energy, status, work = _work_arrays(q, n)
     jac = np.zeros((n, n))
     _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status, anchor, k_anchor)
     res = np.max(np.abs(r))
     it = 0
     while it < max_iter and res > tol:
         it += 1
-        _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, anchor,
-                     k_anchor)
+        _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
+                     work, anchor, k_anchor)
         # Newton step, uniformly shortened to at most 5 mm / 0.03 rad (contacts that are still
         # open give the linearisation no stiffness), then backtracking on the 2-norm
         dx, step = _newton_step(jac, r, dofs, 1e-9)
@@ -136,20 +168,21 @@ def _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_
 
 
 @njit(cache=True, nogil=True)
-def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out):
+def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out, colouring):
     """Solve for the free DOFs ``dofs`` (rows (body, component)) so that the net force is zero.
 
     Weak springs (k_anchor) to the current position remove the mechanisms of the seated dummy
     (a body held only by one-sided contacts and constant-tension straps) from each Newton solve;
     re-anchoring at the solution repeats until the springs carry nothing. Returns (iterations,
-    final max |residual| without the springs); ``jac_out`` receives the last Jacobian."""
-    f, r, _, energy, status = _work_arrays(q, dofs.shape[0])
+    final max |residual| without the springs); ``jac_out`` receives the last Jacobian;
+    ``colouring``: the column groups of the finite-difference Jacobian (:func:`_fd_jacobian`)."""
+    f, r, _, energy, status, _ = _work_arrays(q, dofs.shape[0])
     total = 0
     k_anchor = 2000.0
     for outer in range(40):
         anchor = q.copy()
         it, res_a = _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter,
-                                    jac_out, anchor, k_anchor)
+                                    jac_out, anchor, k_anchor, colouring)
         total += it
         _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status)
         res = np.max(np.abs(r))
@@ -162,7 +195,7 @@ def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out
 
 
 @njit(cache=True, nogil=True)
-def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac):
+def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac, colouring):
     """Solve the net force of the free DOFs ``dofs`` to zero from a start close to the solution
     (a warm start): Newton's chord method with the Jacobian ``jac`` of a nearby configuration
     (the nominal seated state of :func:`static_solve`), each iteration one force evaluation
@@ -175,7 +208,7 @@ def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac):
     max |residual|); the caller falls back to :func:`static_solve` when the residual is above
     ``tol``."""
     n = dofs.shape[0]
-    f, r, r2, energy, status = _work_arrays(q, n)
+    f, r, r2, energy, status, work = _work_arrays(q, n)
     jw = jac.copy()
     _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status)
     res = np.max(np.abs(r))
@@ -200,7 +233,8 @@ def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac):
         if not accepted:
             q[:, :] = q_save
             if not fresh and refresh < 6:
-                _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jw, r2, energy, status)
+                _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jw, r2, energy, status,
+                             colouring, work)
                 refresh += 1
                 fresh = True
             elif damp < 1.0:
