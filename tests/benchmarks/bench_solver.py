@@ -374,7 +374,9 @@ threads (set-ups in a thread pool, one `prange` kernel call per 16 variants) hel
 every set-up, channel and result assembly. On one core the variants are integrated in lockstep
 (`kernels/batch.run_variants`, history arrays reused from chunk to chunk). Results pickle without
 their drawing (`prepared.LazyDrawing`), so a helper no longer describes the drawing of every
-variant it hands back. Every variant is bit-identical to `simulate` with the same arguments (the
+variant it hands back. The seating solve's finite-difference Jacobian perturbs groups of columns
+that no residual row sees together (seating.jacobian_colouring: 21 groups for 39 DOFs),
+bit-identical to one column at a time. Every variant is bit-identical to `simulate` with the same arguments (the
 two equality rows; tests/test_solver_batch.py). `warm_start=True` starts a parameter variant's
 seating solve from the nominal seated state: its seated state then differs from the cold solve's
 within the solve's tolerance (1e-3 N), which changes its outputs (up to a few % of a channel's

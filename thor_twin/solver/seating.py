@@ -4,7 +4,9 @@ their pretension and neck cables at their preload, as a test engineer sets a dum
 Cold: Newton from the design posture (:func:`kernels.static.static_solve`). Warm (parameter
 variants, ``warm_start``): the nominal configuration's seating displacement applied to the
 variant's design posture and solved with the nominal's last Jacobian (chord iterations, one
-force evaluation each), a full solve from there if that stalls.
+force evaluation each), a full solve from there if that stalls. Both take their
+finite-difference Jacobians by groups of columns that no residual row sees together
+(:func:`jacobian_colouring`), bit-identical to one column at a time.
 """
 from __future__ import annotations
 
