@@ -11,7 +11,7 @@ element is conservative up to its damping and hysteresis.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "a942f0bf68cf6cb9"
+SOURCES_STAMP = "7a58bec01d1d40f1"
 
 import math
 

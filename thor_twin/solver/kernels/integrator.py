@@ -12,7 +12,7 @@ of their tables, then BODY for a diverged body).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "a942f0bf68cf6cb9"
+SOURCES_STAMP = "7a58bec01d1d40f1"
 
 import math
 
@@ -184,13 +184,17 @@ def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, 
             fz_old = field_z[k - 1] + (field_z[k] - field_z[k - 1]) * w_old
             fx_new = field_x[k - 1] + (field_x[k] - field_x[k - 1]) * w_new
             fz_new = field_z[k - 1] + (field_z[k] - field_z[k - 1]) * w_new
-            # central difference update of the free bodies, external work of the field
+            # central difference update of the free bodies, external work of the field (summed
+            # in a local in the same order as into energy[]: the array may alias any other, so
+            # its load and store would stay in the chain of every term; 2.5 % of a run)
+            fs = first_step[0]
+            ext = energy[ENERGY_EXTERNAL]
             for b in range(nb):
                 if kind[b] != FREE:
                     continue
                 for c in range(3):
                     a = f[b, c] * inv_mass[b, c]
-                    if first_step[0]:
+                    if fs:
                         v[b, c] = v[b, c] + 0.5 * dt * a
                     else:
                         v[b, c] = v[b, c] + dt * a
@@ -198,9 +202,10 @@ def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, 
                     q[b, c] += dq
                     if c == 0:
                         if inv_mass[b, 0] > 0.0:
-                            energy[ENERGY_EXTERNAL] += 0.5 * (fx_old + fx_new) * dq / inv_mass[b, 0]
+                            ext += 0.5 * (fx_old + fx_new) * dq / inv_mass[b, 0]
                     elif c == 1:
-                        energy[ENERGY_EXTERNAL] += 0.5 * (fz_old + fz_new) * dq / inv_mass[b, 1]
+                        ext += 0.5 * (fz_old + fz_new) * dq / inv_mass[b, 1]
+            energy[ENERGY_EXTERNAL] = ext
             first_step[0] = False
             # prescribed bodies follow the rig input
             for i in range(npres):
