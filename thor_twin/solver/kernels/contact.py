@@ -10,7 +10,7 @@ through deformation. Contact energy (penalty storage, damping and friction) goes
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "7a58bec01d1d40f1"
+SOURCES_STAMP = "e66ed60aa4f0cef1"
 
 import math
 
