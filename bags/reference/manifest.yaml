@@ -14,8 +14,8 @@ lab_effects:
 - belt_slack
 - sensor_mount_resonance
 sensors: thor_twin.instrumentation.SensorConfig.lab(seed)
-model_hash: 442a10b48e406ad6
-total_bytes: 29651192
+model_hash: 3f42f574ea0f9711
+total_bytes: 29632178
 max_bytes: 32000000
 bags:
 - bag: hia_6g_40ms_lab
@@ -28,8 +28,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 64dafeeb118b38be
-  model_hash: 442a10b48e406ad6
+  config_hash: a21c46b8d843d384
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -57,7 +57,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1173987
+  bytes: 1169040
 - bag: hia_6g_70ms_lab
   test: hia_6g_70ms
   rig: hia
@@ -68,8 +68,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 63d07e8236be7967
-  model_hash: 442a10b48e406ad6
+  config_hash: 7b51773a04df1227
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -97,7 +97,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1428660
+  bytes: 1427403
 - bag: hia_6g_100ms_lab
   test: hia_6g_100ms
   rig: hia
@@ -108,8 +108,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 3edf4e8cf888bb0d
-  model_hash: 442a10b48e406ad6
+  config_hash: 23bde5b27614cb98
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -137,7 +137,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1760939
+  bytes: 1759324
 - bag: hia_8g_40ms_lab
   test: hia_8g_40ms
   rig: hia
@@ -148,8 +148,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: a38d3771e37c735a
-  model_hash: 442a10b48e406ad6
+  config_hash: a0af4c47dc414fab
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -177,7 +177,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1179745
+  bytes: 1178357
 - bag: hia_8g_70ms_lab
   test: hia_8g_70ms
   rig: hia
@@ -188,8 +188,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 232ec0683b9c033f
-  model_hash: 442a10b48e406ad6
+  config_hash: 3ebf44215c574eda
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -217,7 +217,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1441033
+  bytes: 1439788
 - bag: hia_8g_100ms_lab
   test: hia_8g_100ms
   rig: hia
@@ -228,8 +228,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: e7afa2ae89974572
-  model_hash: 442a10b48e406ad6
+  config_hash: 9a86802b90704984
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -257,7 +257,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1773542
+  bytes: 1774155
 - bag: hia_10g_40ms_lab
   test: hia_10g_40ms
   rig: hia
@@ -268,8 +268,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: eedadf842ea64caf
-  model_hash: 442a10b48e406ad6
+  config_hash: 62c6499619685708
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -297,7 +297,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1184770
+  bytes: 1182659
 - bag: hia_10g_70ms_lab
   test: hia_10g_70ms
   rig: hia
@@ -308,8 +308,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 10f235843ae81702
-  model_hash: 442a10b48e406ad6
+  config_hash: ec62efa387dbcb69
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -337,7 +337,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1444012
+  bytes: 1444143
 - bag: hia_10g_100ms_lab
   test: hia_10g_100ms
   rig: hia
@@ -348,8 +348,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: cc4058ce900711a5
-  model_hash: 442a10b48e406ad6
+  config_hash: 1e606ffcda2693a5
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -377,7 +377,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1786718
+  bytes: 1788447
 - bag: vdt_6g_40ms_lab
   test: vdt_6g_40ms
   rig: vdt
@@ -388,8 +388,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 0447f46e481da692
-  model_hash: 442a10b48e406ad6
+  config_hash: 77af1b903da2f564
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -417,7 +417,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1153192
+  bytes: 1152652
 - bag: vdt_6g_70ms_lab
   test: vdt_6g_70ms
   rig: vdt
@@ -428,8 +428,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 33dc05786bd87f3b
-  model_hash: 442a10b48e406ad6
+  config_hash: 761de7ecfbf50160
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -457,7 +457,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1398816
+  bytes: 1396745
 - bag: vdt_6g_100ms_lab
   test: vdt_6g_100ms
   rig: vdt
@@ -468,8 +468,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 4d472e07d143982e
-  model_hash: 442a10b48e406ad6
+  config_hash: ed6cf715e3a87f96
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -497,7 +497,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1715013
+  bytes: 1718282
 - bag: vdt_8g_40ms_lab
   test: vdt_8g_40ms
   rig: vdt
@@ -508,8 +508,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 1ed9c2ee14ef0d73
-  model_hash: 442a10b48e406ad6
+  config_hash: e7e17067b7b1358b
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -537,7 +537,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1174440
+  bytes: 1169948
 - bag: vdt_8g_70ms_lab
   test: vdt_8g_70ms
   rig: vdt
@@ -548,8 +548,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 864da7a01bb36a73
-  model_hash: 442a10b48e406ad6
+  config_hash: e720ea7bb663fbc3
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -577,7 +577,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1411049
+  bytes: 1414982
 - bag: vdt_8g_100ms_lab
   test: vdt_8g_100ms
   rig: vdt
@@ -588,8 +588,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 844fe9e257099428
-  model_hash: 442a10b48e406ad6
+  config_hash: dbe8b6adadb297b3
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -617,7 +617,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1728255
+  bytes: 1726733
 - bag: vdt_10g_40ms_lab
   test: vdt_10g_40ms
   rig: vdt
@@ -628,8 +628,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: d9d23abbfe9feb6f
-  model_hash: 442a10b48e406ad6
+  config_hash: 68cde7a20d62af39
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -657,7 +657,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1181092
+  bytes: 1178593
 - bag: vdt_10g_70ms_lab
   test: vdt_10g_70ms
   rig: vdt
@@ -668,8 +668,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.245
-  config_hash: 65fa717d45139ae0
-  model_hash: 442a10b48e406ad6
+  config_hash: 591ac13da6a69971
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -697,7 +697,7 @@ bags:
   channels: 36
   samples: 2450
   rate_hz: 10000.0
-  bytes: 1430538
+  bytes: 1431136
 - bag: vdt_10g_100ms_lab
   test: vdt_10g_100ms
   rig: vdt
@@ -708,8 +708,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.305
-  config_hash: 3708f2ca15da3934
-  model_hash: 442a10b48e406ad6
+  config_hash: 7f09328631151f62
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -737,7 +737,7 @@ bags:
   channels: 36
   samples: 3050
   rate_hz: 10000.0
-  bytes: 1734170
+  bytes: 1729956
 - bag: drop_trapezoid_a_lab
   test: drop_trapezoid_a
   rig: drop_tower
@@ -750,8 +750,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 19658c388a9709f8
-  model_hash: 442a10b48e406ad6
+  config_hash: c228abdfe5ea4b5e
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -779,7 +779,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1176613
+  bytes: 1175252
 - bag: drop_trapezoid_b_lab
   test: drop_trapezoid_b
   rig: drop_tower
@@ -792,8 +792,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 9edc63a70a9cb6b5
-  model_hash: 442a10b48e406ad6
+  config_hash: a44d3adc35325d25
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -821,7 +821,7 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1193495
+  bytes: 1193284
 - bag: drop_halfsine_orion_lab
   test: drop_halfsine_orion
   rig: drop_tower
@@ -832,8 +832,8 @@ bags:
     onset_s: 0.005
     unit: g
   duration_s: 0.2
-  config_hash: 70492c5ca1d6c5a3
-  model_hash: 442a10b48e406ad6
+  config_hash: 1a28de70140d165e
+  model_hash: 3f42f574ea0f9711
   effects:
     pelvis_foam_rate:
       coefficient: 5000.0
@@ -861,4 +861,4 @@ bags:
   channels: 36
   samples: 2000
   rate_hz: 10000.0
-  bytes: 1181113
+  bytes: 1181299
