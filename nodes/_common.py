@@ -46,6 +46,8 @@ CHECK_PERIOD_S = 0.02
 # on 2 cores) says so on /lab/ready every HEARTBEAT_S; the pulse generator waits for such a node
 # up to its compile_timeout_s, and takes it for stuck once no heartbeat came for HEARTBEAT_LAPSE_S.
 HEARTBEAT_S = 1.0
+#: the most a node process waits for its DDS teardown before it exits anyway (_bounded_teardown)
+TEARDOWN_S = 3.0
 HEARTBEAT_LAPSE_S = 15.0
 BLOCKED_GAP_S = 1.0  # a gap between two start checks this long: the checker itself was blocked
 
@@ -584,11 +586,29 @@ def _run(node_cls, args) -> int:
     finally:
         for s, h in previous.items():
             signal.signal(s, h)
+        _bounded_teardown(name, executor, node, context)
+    return code
+
+
+def _bounded_teardown(name: str, executor, node, context, limit_s: float = TEARDOWN_S) -> bool:
+    """Leave the DDS graph politely (peers see the participant go) but never wait on it for
+    more than ``limit_s``: the process ends with os._exit right after, and a teardown stuck in
+    DDS (seen: about 1 run_lab.sh in 10 on the quiet machine, a node that had finished its work
+    never exited, and run_lab.sh failed after its 120 s stop timeout) must not keep it alive.
+    False (and a log line) when the teardown did not finish in time."""
+    def teardown():
         executor.remove_node(node)
         executor.shutdown()
         node.destroy_node()
         context.try_shutdown()
-    return code
+
+    worker = threading.Thread(target=teardown, name=f"{name}-teardown", daemon=True)
+    worker.start()
+    worker.join(limit_s)
+    if worker.is_alive():
+        print(f"{name}: DDS teardown did not finish within {limit_s:.0f} s; exiting without it", file=sys.stderr)
+        return False
+    return True
 
 
 def spin(executor, node, stop: list[int], nodes=None, deadline: float | None = None) -> bool:

@@ -89,21 +89,22 @@ def main(argv=None) -> int:
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, _interrupt)
     fastdds_shm.main([])  # dead participants' shared-memory ports would block the new graph
-    # What the nodes need is imported once, here, before the fork. Nodes that need no more than
-    # LabNode.preload (pulse generator, recorder) are forked first and start up on the other
-    # core while this process sets up numba for the rest (solver, instrumentation, rating).
+    # What the nodes need is imported once, here, before the fork (numba for the solver,
+    # instrumentation and rating too).
     t0 = time.monotonic()
     LabNode.preload()
-    first = [(n, a) for n, a in nodes if classes[n].preload is LabNode.preload]
-    rest = [(n, a) for n, a in nodes if classes[n].preload is not LabNode.preload]
     _log(f"common imports done in {time.monotonic() - t0:.2f} s (cpu {time.process_time():.2f} s)")
     pids: dict[int, str] = {}
-    fork(first, classes, logs, pids)
     try:
-        for cls in {id(classes[n]): classes[n] for n, _ in rest}.values():
-            cls.preload()
+        for cls in {id(classes[n]): classes[n] for n, _ in nodes}.values():
+            if cls.preload is not LabNode.preload:
+                cls.preload()
         _log(f"numba and the nodes' libraries ready in {time.monotonic() - t0:.2f} s (cpu {time.process_time():.2f} s)")
-        fork(rest, classes, logs, pids)
+        # All five in one go, after every preload: forking the pulse generator and recorder ~1 s
+        # before the other three (to start them earlier) delayed the first test message by ~3 s
+        # (measured: run_lab.sh 7.2-8.0 s two-stage vs 4.9-5.8 s one-stage, side by side, quiet
+        # machine) -- a late-joining participant's discovery, not the CPU.
+        fork(nodes, classes, logs, pids)
         with open(os.path.join(logs, "pids.partial"), "w") as fh:
             fh.write("".join(f"{name} {pid}\n" for pid, name in pids.items()))
         for s in (signal.SIGINT, signal.SIGTERM):
