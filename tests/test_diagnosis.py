@@ -132,6 +132,8 @@ def test_json_schema(helmet_case):
     step = v["steps"][0]
     assert step["name"] == v["name"] == "helmet_mass" and step["kind"] == v["kind"] == "effect"
     assert step["parts"] == ["head"] and step["explained"] and set(step["params"]) == {"mass", "cg_dx", "cg_dz", "inertia"}
+    # the paired step floor (from the lab-nuisance replicas) is part of the step's floor
+    assert isinstance(step["paired_floor"], float) and 0.003 <= step["paired_floor"] <= step["noise_floor"]
     assert sum(st["shrink"] for st in v["steps"]) == pytest.approx(v["shrink"])
     assert v["steps"][-1]["gap_after"] == pytest.approx(v["gap_after"])
     frac = (v["gap_before"] - v["gap_after"]) / (v["gap_before"] - j["nuisance_gap"])

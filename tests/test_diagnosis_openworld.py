@@ -268,7 +268,7 @@ def test_nuisance_floor_is_the_scatter_of_replica_gaps():
     assert _noise_floor(None, _FakeCampaign([0.03, 0.05]), val, val, [None, None], 1, 0)[3] is None
 
 
-def _search_fixture(gap_before, results, nuisance_gap, nuisance_floor, max_steps=1):
+def _search_fixture(gap_before, results, nuisance_gap, nuisance_floor, max_steps=1, paired=None):
     from types import SimpleNamespace
 
     from thor_twin.diagnosis.candidates import make_candidate
@@ -281,7 +281,7 @@ def _search_fixture(gap_before, results, nuisance_gap, nuisance_floor, max_steps
     units = {ci: np.full((2, 2), r.gap_validation) for ci, r in results.items()}
     v = SimpleNamespace(results=results, val_units=units)
     return _stepwise(s, b, None, v, _rank(results), None, None, 0, "proxy", max_steps, SimulationCount(),
-                     nuisance_gap=nuisance_gap, nuisance_floor=nuisance_floor), s
+                     nuisance_gap=nuisance_gap, nuisance_floor=nuisance_floor, paired=paired), s
 
 
 def _res(name, kind, gap, before=0.1, raw=None):
@@ -354,3 +354,60 @@ def test_a_value_at_a_bound_is_a_compensation_when_validation_needs_it():
     assert flags[1] == (["slack"], [])                # at its off end: a small belt slack
     assert len(camp.jobs) == 2 and all(j[0] == "val" for j in camp.jobs) and sims == 4
     assert camp.jobs[0][1]["helmet_mass.mass"] == pytest.approx(2.99 - 0.3)
+
+
+def test_paired_floor_is_the_scatter_of_replica_improvements():
+    """Issue 11: the paired step floor is the nuisance floor's formula on the paired difference
+    (the same step rated against each lab-nuisance replica), one group per validation test."""
+    from thor_twin.diagnosis.core import _PairedFloor, paired_floor, replica_seeds
+    from thor_twin.diagnosis.core import SimulationCount
+    from thor_twin.diagnosis.noise import MIN_FLOOR, Z_FLOOR
+    from types import SimpleNamespace
+
+    per_test = [[0.010, 0.014, 0.018], [-0.004, 0.000, 0.004]]      # std 0.004 in each test, mean 0.007
+    assert paired_floor(per_test, 2) == pytest.approx(0.007 + Z_FLOOR * 0.004 / np.sqrt(2))
+    # a step that worsens nuisance-only labs on average: the scatter alone
+    assert paired_floor([[-0.03, -0.026], [-0.02, -0.024]], 2) == pytest.approx(Z_FLOOR * np.sqrt(0.000008) / np.sqrt(2))
+    assert paired_floor([[0.01], [0.02]], 2) is None                  # one replica: no scatter
+    assert paired_floor([[0.0, 0.0], [0.0, 0.0]], 2) == pytest.approx(MIN_FLOOR)
+    assert replica_seeds(7, 3) == [10_700, 10_701, 10_702]
+    work = SimpleNamespace(val=SimpleNamespace(records=[1, 2]))
+    camp, sims = _FakeCampaign(per_test), SimulationCount()
+    floor = _PairedFloor(work, camp, [5, 6, 7], sims)({"a": 1.0}, {"a": 2.0})
+    assert floor == pytest.approx(0.007 + Z_FLOOR * 0.004 / np.sqrt(2))
+    assert [j[0] for j in camp.jobs] == ["paired", "paired"]
+    assert camp.jobs[1][1] == (1, [5, 6, 7], {"a": 1.0}, {"a": 2.0}) and sims.total == 2 * (2 + 3)
+
+
+def test_a_step_must_beat_the_paired_floor_not_the_nuisance_floor():
+    """Issue 11 (seeds 3001-3005): 9 of 11 misses had the true cause first but blocked, partly
+    because a step's improvement (a paired comparison) had to beat the unpaired nuisance floor.
+    With replicas, the step floor is the paired floor (and the bootstrap floor); the band still
+    holds nulls back, and the rival tolerance of an ambiguous step stays at the nuisance floor."""
+    calls = []
+
+    def paired(before, after):
+        calls.append((dict(before), dict(after)))
+        return 0.004
+
+    # improvement 0.008 < nuisance floor 0.009 but > paired floor 0.004 (and bootstrap 0.004)
+    results = {0: _res("model:thighs.mass", "model", 0.052, before=0.060, raw={"x": 1.0})}
+    search, _ = _search_fixture(0.060, results, nuisance_gap=0.036, nuisance_floor=0.009, paired=paired)
+    (step,) = search.steps
+    assert step.floor == pytest.approx(0.004) and step.paired_floor == pytest.approx(0.004)
+    assert calls == [({}, {"x": 1.0})] and search.floor == pytest.approx(0.004)
+    # below the paired floor: no step, and the reason names it
+    search, _ = _search_fixture(0.060, results, nuisance_gap=0.036, nuisance_floor=0.009,
+                                paired=lambda b, a: 0.010)
+    assert search.steps == [] and "paired floor 0.0100" in search.stop_reason
+    # within the band: the paired floor is never asked
+    calls.clear()
+    search, _ = _search_fixture(0.041, {0: _res("model:thighs.mass", "model", 0.030, before=0.041)},
+                                nuisance_gap=0.036, nuisance_floor=0.006, paired=paired)
+    assert search.steps == [] and "within the nuisance band" in search.stop_reason and calls == []
+    # a rival 0.006 behind: beyond the paired floor but within the nuisance floor -> ambiguous
+    hyst = {"pelvis_foam_hysteresis.fraction": 0.3, "pelvis_foam_hysteresis.rate_ref": 0.5}
+    results = {0: _res("pelvis_foam_hysteresis", "effect", 0.050, raw=hyst),
+               1: _res("model:pelvis_flesh.friction", "model", 0.056)}
+    search, _ = _search_fixture(0.1, results, nuisance_gap=0.02, nuisance_floor=0.009, paired=paired)
+    assert search.steps[0].alternatives == [1]

@@ -59,8 +59,10 @@ REFINE_TOP = 5
 # Extra CMA-ES generations beyond the optimizer's minimum budget.
 FIT_EXTRA_GENERATIONS = 1
 CMA_SIGMA0 = 0.15
-# Lab-nuisance replicas per validation test for the nuisance gap (when there are no repeats).
-REPLICAS = 4
+# Lab-nuisance replicas per validation test for the nuisance gap and the paired step floor (when
+# there are no repeats); 4 gave a pooled std of ~6 degrees of freedom over 2 validation tests, whose
+# scatter made one round's nuisance floor 3x another's (issue 11, seeds 3001-3005).
+REPLICAS = 8
 # Share of bootstrap resamples that must show an improvement for a verdict.
 P_IMPROVE = 0.95
 # Step 1 rates the VALIDATE_TOP best-screened candidates on the validation tests (a rating costs
@@ -161,6 +163,9 @@ def _job(work: _Work, job):
     if kind == "replica":
         index, seed = payload
         return _replica_gap(work, index, seed)
+    if kind == "paired":
+        index, seeds, before, after = payload
+        return _paired_improvements(work, index, seeds, before, after)
     raise ConfigError(f"unknown diagnosis job {kind!r}")
 
 
@@ -274,6 +279,74 @@ def _replica_gap(work: _Work, index: int, seed: int) -> float:
     replica = simulate(spec, lab=True, seed=seed, **kwargs).to_record(name=f"{record.name}@replica{seed}")
     rating = rate_tests(replica, ideal, metric=obj.metric, channels=work.codes, channel_map=obj.channel_map)
     return 1.0 - float(rating.total)
+
+
+def _replica_record(work: _Work, index: int, seed: int):
+    """A lab-nuisance replica of the baseline twin of validation test ``index`` (the twin's own
+    configuration, ``simulate(lab=True, seed=seed)``) in the test's reference axes, as
+    :meth:`ReplayObjective.replay_one` gives the twin: a lab that differs from the twin by the
+    lab's nuisance only. Cached per worker (the same replicas serve every step)."""
+    from ..calibration.objective import in_reference_axes
+    from ..solver import simulate
+
+    cache = work.__dict__.setdefault("_replicas", {})
+    key = (index, seed)
+    if key not in cache:
+        obj = work.val
+        record = obj.records[index]
+        spec, effects, params = obj.configuration({}, index)
+        result = simulate(spec, effects=effects or None, params=params or None, duration=record.duration_s,
+                          output_rate=record.rate_hz, input=record, lab=True, seed=seed)
+        cache[key] = in_reference_axes(result.to_record(name=f"{record.name}@replica{seed}"), result, record)
+    return cache[key]
+
+
+def _paired_improvements(work: _Work, index: int, seeds, before: dict, after: dict) -> list[float]:
+    """The paired step floor's data (issue 11): for each lab-nuisance replica ``seed`` of
+    validation test ``index``, the improvement ``gap(replica, twin at before) - gap(replica, twin
+    at after)`` — the same step (the model before it and after it) rated against a lab that
+    differs from the twin by nuisance only. How much this moves from one replica to the next is
+    how much the lab's nuisance alone moves a paired improvement."""
+    from ..rating import rate_tests
+
+    obj = work.val
+    twins = [obj.replay_one(before, index), obj.replay_one(after, index)]
+    out = []
+    for seed in seeds:
+        rep = _replica_record(work, index, seed)
+        gaps = [1.0 - float(rate_tests(rep, t, metric=obj.metric, channels=work.codes, weights=obj.channel_weights,
+                                       channel_map=obj.channel_map).total) for t in twins]
+        out.append(gaps[0] - gaps[1])
+    return out
+
+
+def paired_floor(per_test: list[list[float]], n_validation: int) -> float | None:
+    """The paired step floor from :func:`_paired_improvements` of every validation test: the
+    upper bound of the improvement that the same step gets on nuisance-only labs, where there is
+    nothing to explain: the mean replica improvement (when positive: the step absorbs something
+    systematic of the lab's nuisance) plus ``Z_FLOOR`` x the pooled per-test std of the replica
+    improvements / sqrt(n_validation) (the nuisance floor's formula, on the paired difference
+    instead of the unpaired gap); never below MIN_FLOOR; None without two replicas of a test."""
+    s = _noise.pooled_std(per_test)
+    if s is None:
+        return None
+    mean = float(np.mean([float(np.mean(g)) for g in per_test if len(g)]))
+    return max(_noise.MIN_FLOOR, max(mean, 0.0) + _noise.Z_FLOOR * s / math.sqrt(n_validation))
+
+
+class _PairedFloor:
+    """``floor(before, after)``: the paired step floor of one step (the model at ``before``
+    -> at ``after``) from the diagnosis's lab-nuisance replicas; counts its simulations."""
+
+    def __init__(self, work: _Work, campaign, seeds, sims):
+        self.work, self.campaign, self.seeds, self.sims = work, campaign, list(seeds), sims
+
+    def __call__(self, before: dict, after: dict) -> float | None:
+        n = len(self.work.val.records)
+        jobs = [("paired", (i, self.seeds, dict(before), dict(after))) for i in range(n)]
+        per_test = self.campaign.map(_job, jobs, context=self.work, desc="paired floor")
+        self.sims.add(n * (2 + len(self.seeds)))   # replicas are cached per worker: an upper bound
+        return paired_floor([list(g) for g in per_test], n)
 
 
 class SimulationCount:
@@ -461,13 +534,21 @@ class _Validation:
 
 
 def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked, repeat_floor, campaign,
-              seed, fit_on, max_steps, sims: SimulationCount, nuisance_gap=None, nuisance_floor=None) -> _Search:
+              seed, fit_on, max_steps, sims: SimulationCount, nuisance_gap=None, nuisance_floor=None,
+              paired=None) -> _Search:
     """Step 7: accept step 1 when it beats the noise floor, then add candidates refitted
     jointly with those before it while each step does. Nothing is accepted while the gap is
     within the nuisance band (the nuisance gap plus the nuisance floor: the lab's own per-test
-    nuisance, :func:`_noise_floor`), and a step's validated improvement must beat the nuisance
-    floor too. A step whose validation gap another candidate matches within the step's floor
-    carries those candidates as ``alternatives`` (an ambiguous step)."""
+    nuisance, :func:`_noise_floor`): the band is an unpaired comparison (the lab's gap against
+    the gaps of nuisance-only labs) and it is what keeps nulls out. A step's validated
+    improvement is a *paired* comparison (the same data rated with and without the step), and
+    it must beat its own bootstrap floor and the **paired floor** ``paired(before, after)``
+    (:class:`_PairedFloor`: the scatter of the same step's improvement over lab-nuisance
+    replicas); without replicas (``paired`` None, or it gives None) the nuisance floor stands
+    in for it. A step whose validation gap another candidate matches within the step's floor
+    — never less than the nuisance floor: naming one cause where another matches it needs a
+    margin that the lab's nuisance cannot make — carries those candidates as ``alternatives``
+    (an ambiguous step)."""
     results = v.results
     chosen = _choose(ranked, results, repeat_floor)
     floor = max(_floor([results[chosen]], repeat_floor), nuisance_floor or 0.0)
@@ -495,17 +576,28 @@ def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked
                 break
         improvement = prev_gap - candidate.gap
         p = candidate.improvement.get("p_improve", 0.0)
-        step_floor = max(_floor_of(candidate.improvement, repeat_floor), nuisance_floor or 0.0)
+        pf = None
+        if paired is not None and repeat_floor is None:
+            pf = paired(steps[-1].values if steps else {}, candidate.values)
+        candidate.paired_floor = pf
+        step_floor = max(_floor_of(candidate.improvement, repeat_floor),
+                         pf if pf is not None else (nuisance_floor or 0.0))
+        if k == 0:
+            floor = step_floor
         if not (improvement > step_floor and p >= P_IMPROVE):
             why = (f"improvement {improvement:.4f} <= noise floor {step_floor:.4f}" if improvement <= step_floor
                    else f"improves in only {p * 100:.0f} % of bootstrap resamples (< {P_IMPROVE * 100:.0f} %)")
+            if pf is not None:
+                why += f" (paired floor {pf:.4f})"
             stop_reason = (f"{'no candidate beats the noise floor' if k == 0 else f'step {k + 1} stops'}: "
                            f"best {s.cands[candidate.ci].name} — {why}")
             break
         candidate.floor = step_floor
-        # rivals: improve by more than the floor too and reach a validation gap within the floor
+        # rivals: improve by more than the floor too and reach a validation gap within the
+        # rival tolerance (the step floor, never less than the nuisance floor)
+        tol = max(step_floor, nuisance_floor or 0.0)
         candidate.alternatives = [ci for ci, g in candidate.rivals
-                                  if g - candidate.gap <= step_floor and prev_gap - g > step_floor]
+                                  if g - candidate.gap <= tol and prev_gap - g > step_floor]
         steps.append(candidate)
         prev_gap, prev_units = candidate.gap, candidate.units
         if k + 1 < max_steps:
@@ -597,8 +689,10 @@ def diagnose(calibration, validation, candidates="all", metric: str = "iso18571"
         timed("validate", t0)
         t0 = time.perf_counter()
         ranked = _rank(v.results)
+        paired = (_PairedFloor(s.work, campaign, replica_seeds(seed, replicas), sims)
+                  if nuisance_floor is not None else None)
         search = _stepwise(s, b, sc, v, ranked, repeat_floor, campaign, seed, fit_on, max_steps, sims,
-                           nuisance_gap=nuisance_gap, nuisance_floor=nuisance_floor)
+                           nuisance_gap=nuisance_gap, nuisance_floor=nuisance_floor, paired=paired)
         timing["steps"] = time.perf_counter() - t0
         verdict = _conclude(s, b, v, search, nuisance_gap, campaign, sims)
         stage.update(1)
@@ -828,15 +922,22 @@ def _noise_floor(work, campaign, records, validation, ratings, replicas, seed):
         return None, "paired bootstrap over validation (test, channel) units", None, None
     if replicas >= 100:
         raise ConfigError(f"replicas = {replicas}: at most 99 lab-nuisance replicas per validation test")
-    jobs = [("replica", (i, 10_000 + seed * 100 + k)) for i in range(len(validation)) for k in range(replicas)]
+    jobs = [("replica", (i, k)) for i in range(len(validation)) for k in replica_seeds(seed, replicas)]
     gaps = campaign.map(_job, jobs, context=work, desc="noise replicas")
     per_test = [gaps[i * replicas:(i + 1) * replicas] for i in range(len(validation))]
     s = _noise.pooled_std(per_test)
     nuisance_floor = None if s is None else _noise.floor_from_scatter(s, len(validation))
     method = (f"paired bootstrap over validation (test, channel) units; nuisance gap from {replicas} "
               f"lab-nuisance replica(s) per validation test"
-              + ("" if s is None else f" (pooled per-test std {s:.4g}, nuisance floor {nuisance_floor:.4g})"))
+              + ("" if s is None else f" (pooled per-test std {s:.4g}, nuisance floor {nuisance_floor:.4g}); "
+                 "each step's paired floor from the same replicas"))
     return None, method, float(np.mean(gaps)), nuisance_floor
+
+
+def replica_seeds(seed: int, replicas: int) -> list[int]:
+    """The lab-nuisance seeds of the replicas of every validation test (nuisance gap, nuisance
+    floor, paired floor)."""
+    return [10_000 + seed * 100 + k for k in range(replicas)]
 
 
 def _floor_of(improvement: dict, repeat_floor) -> float:
@@ -934,6 +1035,7 @@ class _Accepted:
     sig: list | None = None  # decimated calibration twins at values (next step's screening)
     rivals: list = field(default_factory=list)        # [(candidate index, validation gap)] rated beside it
     alternatives: list = field(default_factory=list)  # rivals within the step's floor (ambiguous step)
+    paired_floor: float | None = None                 # the step's paired floor (None: no replicas)
 
 
 def _joint_candidate(cands, cis) -> Candidate:
@@ -1077,8 +1179,10 @@ def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisan
         rivals = [cands[ci] for ci in s.alternatives]
         ambiguous = bool(rivals) and not compensation
         imp = prev - s.gap
+        pf = "" if s.paired_floor is None else f" (paired floor {s.paired_floor:.4f})"
         why = (f"validation gap {prev:.4f} -> {s.gap:.4f}: improvement {imp:.4f} > noise floor "
-               f"{s.floor:.4f}, improves in {s.improvement.get('p_improve', 0.0) * 100:.0f} % of bootstrap resamples")
+               f"{s.floor:.4f}{pf}, improves in {s.improvement.get('p_improve', 0.0) * 100:.0f} % of bootstrap "
+               "resamples")
         change = _change(c, own) if c.kind in ("calibration", "model") else []
         parts = list(c.parts)
         if compensation:
@@ -1102,7 +1206,7 @@ def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisan
                               at_bound=flagged, gap_after=s.gap,
                               shrink=(prev - s.gap) / gap_before if gap_before > 0 else 0.0,
                               explained=not (compensation or ambiguous), improvement=s.improvement,
-                              noise_floor=s.floor, change=change, reason=why,
+                              noise_floor=s.floor, paired_floor=s.paired_floor, change=change, reason=why,
                               alternatives=[r.name for r in rivals] if ambiguous else []))
         prev = s.gap
     gap_after = steps[-1].gap

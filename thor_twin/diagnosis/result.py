@@ -124,6 +124,7 @@ class Step:
     explained: bool                # beats the noise floor, rests on no bound, not ambiguous
     improvement: dict = field(default_factory=dict)   # paired bootstrap vs the step before
     noise_floor: float = float("nan")
+    paired_floor: float | None = None  # the paired floor of this step (issue 11), None: no replicas
     change: list[dict] = field(default_factory=list)  # model / calibration: how the part must change
     reason: str = ""
     alternatives: list[str] = field(default_factory=list)  # ambiguous: the candidates as good as it
@@ -133,6 +134,7 @@ class Step:
                 "parts": list(self.parts), "params": {k: _f(v) for k, v in self.params.items()},
                 "at_bound": list(self.at_bound), "gap_after": _f(self.gap_after), "shrink": _f(self.shrink),
                 "explained": bool(self.explained), "noise_floor": _f(self.noise_floor),
+                "paired_floor": _f(self.paired_floor),
                 "improvement": {k: _f(v) for k, v in self.improvement.items()},
                 "change": [{k: (_f(v) if isinstance(v, float) else v) for k, v in c.items()} for c in self.change],
                 "reason": self.reason, "alternatives": list(self.alternatives)}

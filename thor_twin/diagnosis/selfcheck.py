@@ -247,6 +247,8 @@ class CaseResult:
     steps: list = field(default_factory=list)        # [(name, kind, parts)] of the accepted steps
     truth_parts: list = field(default_factory=list)  # the parts the withheld cause acts on
     explained_fraction: float | None = None
+    nuisance_floor: float | None = None  # the band's width (the band: nuisance gap + nuisance floor)
+    reason: str = ""                     # the verdict's reason (why the search stopped, each step's floors)
 
     @property
     def oracle_shrink(self) -> float | None:
@@ -265,7 +267,8 @@ class CaseResult:
                    draws=d.get("draws", 0), signature_gap=d.get("signature_gap"), klass=d.get("class", "a"),
                    explained=bool(d.get("explained")), kind=d.get("kind", "unexplained"),
                    steps=[(st["name"], st["kind"], tuple(st["parts"])) for st in d.get("steps", [])],
-                   truth_parts=list(d.get("truth_parts", [])), explained_fraction=d.get("explained_fraction"))
+                   truth_parts=list(d.get("truth_parts", [])), explained_fraction=d.get("explained_fraction"),
+                   nuisance_floor=d.get("nuisance_floor"), reason=d.get("reason", ""))
 
     @property
     def first_parts(self) -> list:
@@ -305,7 +308,8 @@ class CaseResult:
                 "explained": self.explained, "kind": self.kind, "truth_parts": list(self.truth_parts),
                 "steps": [{"name": n, "kind": k, "parts": list(pp)} for n, k, pp in self.steps],
                 "first_parts": self.first_parts, "explained_fraction": self.explained_fraction,
-                "other_effect_explained": self.other_effect_explained if self.klass == "c" else None}
+                "other_effect_explained": self.other_effect_explained if self.klass == "c" else None,
+                "nuisance_floor": self.nuisance_floor, "reason": self.reason}
 
 
 @dataclass(kw_only=True)
@@ -538,7 +542,8 @@ def _case_result(klass: str, seed: int, lab: _Lab, d, oracle, seconds: float) ->
                       nuisance_gap=d.nuisance_gap, draws=lab.draws,
                       signature_gap=lab.signature_gap if lab.truth != NULL else None, klass=klass,
                       explained=bool(v.explained), kind=v.kind, steps=steps,
-                      truth_parts=lab.parts, explained_fraction=v.explained_fraction)
+                      truth_parts=lab.parts, explained_fraction=v.explained_fraction,
+                      nuisance_floor=d.nuisance_floor, reason=v.reason)
 
 
 def self_check(effects=None, seeds: int = 3, null_cases: int = 5, candidates="all",
