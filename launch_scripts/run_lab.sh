@@ -10,6 +10,13 @@
 # 5 s and leave no complete-looking bag. Exit status: 0 ok, 2 bad input / failed run, 130 / 143
 # interrupted.
 #
+# A node whose part of the test is over but that does not exit (seen: about 1 run in 10, a node
+# stuck leaving the DDS graph) never holds the run up: the node process ends itself within ~7 s
+# of its work (its exit watchdog: exit status 142, every thread's stack in its log), and once the
+# test is closed every node left gets EXIT_BOUND_S more before it is stopped. Either way it is
+# named with its last log line ("run_lab: warning: ..."); with the bag complete and checked the
+# run still exits 0, else 2.
+#
 # A node that is still loading (numba compiling its kernels on a cold cache) says so on
 # /lab/ready and is waited for; a node that dies is named at once with its last log line, one
 # that stops answering within the pulse generator's timeouts (msg_configs/nodes.yaml).
@@ -163,14 +170,35 @@ report_last_lines() {  # the last log line of every node but $1: where each one 
 # compile_timeout_s); this outer bound only catches a graph that hangs as a whole.
 declare -A RC=()
 START_BOUND=1000
+# s: how long the nodes still running may take to exit once the test is closed (the pulse
+# generator exits last but one: after every node reported done); each node's own exit
+# watchdog (nodes/_common.py, ~7 s) should end a stuck one first
+EXIT_BOUND_S=10
+EXIT_WATCHDOG=142  # a node process ended by its exit watchdog (128 + SIGALRM)
+HUNG=()  # nodes whose work was over but that did not exit by themselves
 running=""
 deadline=$(( SECONDS + START_BOUND ))
+exit_deadline=""
+log_before_dump() {  # the node's last log line before its exit watchdog's stack dump
+  local line last="(no output)"
+  while IFS= read -r line; do
+    [[ "$line" == Timeout\ \(* ]] && break
+    [[ -n "$line" ]] && last="$line"
+  done <"$LOGS/$1.log"
+  echo "$last"
+}
 while (( ${#RC[@]} < ${#PID[@]} )); do
   for n in "${NODES[@]}"; do
     [[ -n "${RC[$n]:-}" ]] && continue
     if ! kill -0 "${PID[$n]}" 2>/dev/null; then
       node_rc "$n"; RC[$n]=$?
       mark "exit_$n"
+      if (( RC[$n] == EXIT_WATCHDOG )); then  # its work was over (judged with the bag below)
+        echo "run_lab: warning: node $n did not exit after its part of the test; ended by its exit" \
+             "watchdog (stack of each thread: $LOGS/$n.log); its last log line: $(log_before_dump "$n")" >&2
+        HUNG+=("$n")
+        continue
+      fi
       if (( RC[$n] != 0 )); then
         echo "run_lab: error: node $n failed (exit ${RC[$n]}):" >&2
         errors="$(grep -E 'ERROR|error:' "$LOGS/$n.log" | tail -5)"
@@ -186,6 +214,19 @@ while (( ${#RC[@]} < ${#PID[@]} )); do
   polls=$(( ${polls:-0} + 1 ))
   if [[ -z "$running" ]] && (( polls % 10 == 0 )) && grep -q '\]: running: ' "$LOGS/pulse_generator.log" 2>/dev/null; then
     running=1; deadline=$(( SECONDS + TIMEOUT ))
+  fi
+  if [[ -z "$exit_deadline" && "${RC[pulse_generator]:-}" == 0 ]]; then  # the test is closed
+    exit_deadline=$(( SECONDS + EXIT_BOUND_S ))
+  fi
+  if [[ -n "$exit_deadline" ]] && (( SECONDS > exit_deadline )); then
+    for n in "${NODES[@]}"; do
+      [[ -n "${RC[$n]:-}" ]] && continue
+      echo "run_lab: warning: node $n did not exit within $EXIT_BOUND_S s of the test's close;" \
+           "stopping it; its last log line: $(last_line "$n")" >&2
+      HUNG+=("$n"); RC[$n]=-1
+    done
+    stop_nodes INT
+    break
   fi
   if (( SECONDS > deadline )); then
     if [[ -n "$running" ]]; then what="within $TIMEOUT s of the test start"; else what="start within $START_BOUND s"; fi

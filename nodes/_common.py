@@ -8,6 +8,7 @@ one logs it, tells the graph (``/test/status`` aborted where it owns it), and ex
 """
 from __future__ import annotations
 
+import faulthandler
 import importlib
 import os
 import signal
@@ -48,6 +49,11 @@ CHECK_PERIOD_S = 0.02
 HEARTBEAT_S = 1.0
 #: the most a node process waits for its DDS teardown before it exits anyway (_bounded_teardown)
 TEARDOWN_S = 3.0
+#: s beyond TEARDOWN_S after which a node process whose work is over is ended by the kernel
+#: (arm_exit_watchdog: SIGALRM, exit status 142), with every thread's stack in its log
+EXIT_WATCHDOG_MARGIN_S = 1.5
+#: the exit status of a node process ended by its exit watchdog (128 + SIGALRM, as a shell says)
+EXIT_WATCHDOG = 128 + signal.SIGALRM
 HEARTBEAT_LAPSE_S = 15.0
 BLOCKED_GAP_S = 1.0  # a gap between two start checks this long: the checker itself was blocked
 
@@ -140,6 +146,7 @@ class LabNode(Node):
         self.end_timeout_s = self.params["end_timeout_s"]
         self.compile_timeout_s = self.params["compile_timeout_s"]
         self.close_grace_s = 2.0
+        self.exit_watchdog = False  # set by _run for a node that is its process (not in-process tests)
         self._done_at = None
         self.finished = False
         self.exit_code = 0
@@ -442,6 +449,8 @@ class LabNode(Node):
             self._done_at = time.monotonic()
             self._progress_pub.publish(String(data=pipeline.dumps(
                 {"node": self.get_name(), "samples": self._progress, "done": True})))
+            if self.exit_watchdog:  # from here to the end of the process: bounded
+                arm_exit_watchdog(self.close_grace_s + 2 * CHECK_PERIOD_S + TEARDOWN_S + EXIT_WATCHDOG_MARGIN_S)
 
     def _closing(self):
         if self._done_at is None or self.finished:
@@ -495,10 +504,23 @@ def run(node_cls, args=None) -> int:
     program (``args`` None: ``python -m``, ``ros2 run``), it ends the process with that status
     once the node is shut down cleanly, skipping the interpreter's teardown (0.5-2 s of module
     finalisation with numba, scipy and rclpy loaded, on every node of every run)."""
-    code = _run(node_cls, args)
+    code = _run(node_cls, args, own_process=args is None)
     if args is None:
         _exit_process(node_cls.node_name, code)
     return code
+
+
+def arm_exit_watchdog(limit_s: float) -> None:
+    """End this process within ``limit_s`` whatever it is stuck in, with every thread's Python
+    stack in its log first: for a node process whose work is over (reported done, failed or
+    stopped), which only has to leave the DDS graph and exit. Neither part needs the GIL, so a
+    thread blocked in DDS while holding it (where a Python watchdog thread would wait too)
+    cannot stop them: faulthandler's C thread writes the stacks at ``limit_s``, and the kernel
+    ends the process on SIGALRM (default action) EXIT_WATCHDOG_MARGIN_S later -- exit status
+    EXIT_WATCHDOG (142), which run_lab.sh names. Calling it again re-arms it."""
+    faulthandler.dump_traceback_later(limit_s, exit=False, file=sys.stderr)
+    signal.signal(signal.SIGALRM, signal.SIG_DFL)
+    signal.setitimer(signal.ITIMER_REAL, limit_s + 0.5)
 
 
 def _exit_process(name: str, code: int):
@@ -535,14 +557,16 @@ def run_child(node_cls, argv: list[str], log_path: str):
         os.dup2(fd, 1)
         os.dup2(fd, 2)
         os.close(fd)
-        _exit_process(node_cls.node_name, _run(node_cls, argv))
+        _exit_process(node_cls.node_name, _run(node_cls, argv, own_process=True))
     except BaseException:  # noqa: BLE001 - a forked child must never return into the launcher
         traceback.print_exc()
         sys.stderr.flush()
         os._exit(1)
 
 
-def _run(node_cls, args) -> int:
+def _run(node_cls, args, own_process: bool = False) -> int:
+    """The node's life in this process; ``own_process``: the process ends right after (its
+    end is then bounded by arm_exit_watchdog)."""
     from rclpy.experimental import EventsExecutor
 
     name = node_cls.node_name
@@ -563,6 +587,7 @@ def _run(node_cls, args) -> int:
         print(f"{name}: error: cannot start: {type(exc).__name__}: {exc}", file=sys.stderr)
         context.try_shutdown()
         return EXIT_ERROR
+    node.exit_watchdog = own_process
     stop: list[int] = []
 
     def on_signal(signum, _frame):
@@ -586,6 +611,8 @@ def _run(node_cls, args) -> int:
     finally:
         for s, h in previous.items():
             signal.signal(s, h)
+        if own_process:
+            arm_exit_watchdog(TEARDOWN_S + EXIT_WATCHDOG_MARGIN_S)
         _bounded_teardown(name, executor, node, context)
     return code
 

@@ -21,7 +21,7 @@ from thor_twin import pipeline  # noqa: E402
 from thor_twin.io import bag as bagio  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-DOMAIN = dds_domain(5)  # this file's graphs: slots 5-8 (conftest.dds_domain)
+DOMAIN = dds_domain(5)  # this file's graphs: slots 5-9 (conftest.dds_domain)
 
 
 def _env(runs, domain):
@@ -125,6 +125,65 @@ def test_sigint_mid_test_stops_every_node_and_leaves_no_bag(tmp_path):
     assert "bag:" not in out and "interrupted" in err
     assert not [p for p in runs.iterdir() if p.is_dir() and (p / "metadata.yaml").exists()]
     assert not [p for p in runs.iterdir() if ".partial" in p.name]
+
+
+# Injected into the forked node processes of one run (sitecustomize on PYTHONPATH, after the
+# fork): the named nodes' DDS teardown blocks in C with the GIL held -- the way a teardown stuck
+# in DDS freezes a whole node process, so that no Python-level timeout in it can run.
+_STUCK_TEARDOWN = """
+import os
+
+def _stick():
+    import ctypes, faulthandler, signal, sys
+    common = sys.modules.get("thor_twin_nodes._common")
+    if common is None:
+        return
+    stuck = os.environ.get("TEST_STUCK_NODES", "").split(",")
+    deaf = os.environ.get("TEST_DEAF_NODES", "").split(",")  # ... and their exit watchdog is off
+    teardown = common._bounded_teardown
+    def bounded_teardown(name, *args, **kwargs):
+        if name in deaf:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+            faulthandler.cancel_dump_traceback_later()
+        if name in stuck:
+            print(f"{name}: test: teardown stuck with the GIL held", file=sys.stderr, flush=True)
+            ctypes.PyDLL(None).sleep(600)
+        return teardown(name, *args, **kwargs)
+    common._bounded_teardown = bounded_teardown
+
+os.register_at_fork(after_in_child=_stick)
+"""
+
+
+@pytest.mark.slow
+def test_a_node_stuck_after_its_work_is_ended_and_named_and_the_run_succeeds(tmp_path):
+    """A finished node that never exits (seen: ~1 run_lab.sh in 10, a node stuck leaving the DDS
+    graph, and run_lab.sh failed after its 120 s timeout) holds the run up for seconds, not
+    minutes: the recorder ends itself by its exit watchdog (exit 142, its threads' stacks in its
+    log), the rating node, whose watchdog is switched off here, is stopped by run_lab.sh
+    EXIT_BOUND_S after the test's close; both are named with their last log line, and the run,
+    whose bag is complete and checked, exits 0."""
+    hook = tmp_path / "hook"
+    hook.mkdir()
+    (hook / "sitecustomize.py").write_text(_STUCK_TEARDOWN)
+    runs = tmp_path / "runs"
+    env = {**_env(runs, DOMAIN + 4), "TEST_STUCK_NODES": "recorder,rating", "TEST_DEAF_NODES": "rating",
+           "PYTHONPATH": os.pathsep.join(p for p in (str(hook), os.environ.get("PYTHONPATH", "")) if p)}
+    t0 = time.monotonic()
+    r = subprocess.run(["bash", "launch_scripts/run_lab.sh"], cwd=REPO, env=env, capture_output=True, text=True,
+                       timeout=300)
+    took = time.monotonic() - t0
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert r.stdout.startswith("bag: ") and "0 lost, 0 duplicated, 0 reordered" in r.stdout
+    logs = Path(r.stdout.splitlines()[0].removeprefix("bag: ") + ".logs")
+    recorder_log = (logs / "recorder.log").read_text()
+    assert "test: teardown stuck" in recorder_log and "Timeout (" in recorder_log  # the stacks
+    assert (logs / "recorder.rc").read_text().strip() == "142"
+    assert "warning: node recorder did not exit after its part of the test; ended by its exit watchdog" in r.stderr
+    assert "its last log line: recorder: test: teardown stuck" in r.stderr
+    assert "warning: node rating did not exit within 10 s of the test's close; stopping it; its last log " \
+           "line: rating: test: teardown stuck" in r.stderr, r.stderr[-3000:]
+    assert took < 90, took  # a normal run plus the ~10 s bound and the 4 s stop, not 120 s more
 
 
 def _default_interrupt_signals():
