@@ -596,6 +596,7 @@ def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked
         # rivals: improve by more than the floor too and reach a validation gap within the
         # rival tolerance (the step floor, never less than the nuisance floor)
         tol = max(step_floor, nuisance_floor or 0.0)
+        candidate.tolerance = tol
         candidate.alternatives = [ci for ci, g in candidate.rivals
                                   if g - candidate.gap <= tol and prev_gap - g > step_floor]
         steps.append(candidate)
@@ -1036,6 +1037,7 @@ class _Accepted:
     rivals: list = field(default_factory=list)        # [(candidate index, validation gap)] rated beside it
     alternatives: list = field(default_factory=list)  # rivals within the step's floor (ambiguous step)
     paired_floor: float | None = None                 # the step's paired floor (None: no replicas)
+    tolerance: float = math.nan                       # rivals within it make the step ambiguous
 
 
 def _joint_candidate(cands, cis) -> Candidate:
@@ -1190,8 +1192,10 @@ def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisan
                     "explanation")
         elif ambiguous:
             parts = _shared_parts([c] + rivals)
-            why += (f"; ambiguous: {', '.join(r.name for r in rivals)} reach(es) a validation gap within the "
-                    f"noise floor {s.floor:.4f} of this one, so the data do not tell them apart; "
+            tol = s.tolerance if math.isfinite(s.tolerance) else s.floor
+            why += (f"; ambiguous: {', '.join(r.name for r in rivals)} reach(es) a validation gap within "
+                    f"{tol:.4f} of this one (the step floor, at least the nuisance floor), so the data do not "
+                    "tell them apart; "
                     + (f"the part they share: {', '.join(parts)}" if set(parts) <= set(c.parts)
                        and all(set(parts) <= set(r.parts) for r in rivals) else
                        f"they share no part; the parts they act on: {', '.join(parts) or '-'}"))
