@@ -373,7 +373,9 @@ def test_paired_floor_is_the_scatter_of_replica_improvements():
     assert replica_seeds(7, 3) == [10_700, 10_701, 10_702]
     work = SimpleNamespace(val=SimpleNamespace(records=[1, 2]))
     camp, sims = _FakeCampaign(per_test), SimulationCount()
-    floor = _PairedFloor(work, camp, [5, 6, 7], sims)({"a": 1.0}, {"a": 2.0})
+    pf = _PairedFloor(work, camp, [5, 6, 7], sims)
+    floor = pf({"a": 1.0}, {"a": 2.0})
+    assert pf.describe() == "replica improvement mean +0.0070, pooled std 0.0040"
     assert floor == pytest.approx(0.007 + Z_FLOOR * 0.004 / np.sqrt(2))
     assert [j[0] for j in camp.jobs] == ["paired", "paired"]
     assert camp.jobs[1][1] == (1, [5, 6, 7], {"a": 1.0}, {"a": 2.0}) and sims.total == 2 * (2 + 3)

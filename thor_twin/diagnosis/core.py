@@ -344,9 +344,15 @@ class _PairedFloor:
     def __call__(self, before: dict, after: dict) -> float | None:
         n = len(self.work.val.records)
         jobs = [("paired", (i, self.seeds, dict(before), dict(after))) for i in range(n)]
-        per_test = self.campaign.map(_job, jobs, context=self.work, desc="paired floor")
+        per_test = [list(g) for g in self.campaign.map(_job, jobs, context=self.work, desc="paired floor")]
         self.sims.add(n * (2 + len(self.seeds)))   # replicas are cached per worker: an upper bound
-        return paired_floor([list(g) for g in per_test], n)
+        sd = _noise.pooled_std(per_test)
+        self.last = (float(np.mean([np.mean(g) for g in per_test if g])), sd)   # for the reason
+        return paired_floor(per_test, n)
+
+    def describe(self) -> str:
+        mean, sd = getattr(self, "last", (math.nan, None))
+        return "" if sd is None else f"replica improvement mean {mean:+.4f}, pooled std {sd:.4f}"
 
 
 class SimulationCount:
@@ -579,6 +585,7 @@ def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked
         pf = None
         if paired is not None and repeat_floor is None:
             pf = paired(steps[-1].values if steps else {}, candidate.values)
+            candidate.paired_info = paired.describe() if hasattr(paired, "describe") else ""
         candidate.paired_floor = pf
         step_floor = max(_floor_of(candidate.improvement, repeat_floor),
                          pf if pf is not None else (nuisance_floor or 0.0))
@@ -588,7 +595,8 @@ def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked
             why = (f"improvement {improvement:.4f} <= noise floor {step_floor:.4f}" if improvement <= step_floor
                    else f"improves in only {p * 100:.0f} % of bootstrap resamples (< {P_IMPROVE * 100:.0f} %)")
             if pf is not None:
-                why += f" (paired floor {pf:.4f})"
+                extra = paired.describe() if hasattr(paired, "describe") else ""
+                why += f" (paired floor {pf:.4f}{': ' + extra if extra else ''})"
             stop_reason = (f"{'no candidate beats the noise floor' if k == 0 else f'step {k + 1} stops'}: "
                            f"best {s.cands[candidate.ci].name} — {why}")
             break
@@ -1038,6 +1046,7 @@ class _Accepted:
     alternatives: list = field(default_factory=list)  # rivals within the step's floor (ambiguous step)
     paired_floor: float | None = None                 # the step's paired floor (None: no replicas)
     tolerance: float = math.nan                       # rivals within it make the step ambiguous
+    paired_info: str = ""                             # the paired floor's mean and std, for the reason
 
 
 def _joint_candidate(cands, cis) -> Candidate:
@@ -1181,7 +1190,8 @@ def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisan
         rivals = [cands[ci] for ci in s.alternatives]
         ambiguous = bool(rivals) and not compensation
         imp = prev - s.gap
-        pf = "" if s.paired_floor is None else f" (paired floor {s.paired_floor:.4f})"
+        pf = ("" if s.paired_floor is None else
+              f" (paired floor {s.paired_floor:.4f}{': ' + s.paired_info if s.paired_info else ''})")
         why = (f"validation gap {prev:.4f} -> {s.gap:.4f}: improvement {imp:.4f} > noise floor "
                f"{s.floor:.4f}{pf}, improves in {s.improvement.get('p_improve', 0.0) * 100:.0f} % of bootstrap "
                "resamples")
