@@ -28,32 +28,67 @@
 # (extra --ros-args for every node).
 set -uo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-"$ROOT/launch_scripts/setup.sh" || exit $?
-PY="${THOR_TWIN_VENV:-$ROOT/.venv}/bin/python"
-export AMENT_PREFIX_PATH="${THOR_TWIN_VENV:-$ROOT/.venv}${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
-export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
-export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( 100 + $$ % 100 ))}"
-export PYTHONUNBUFFERED=1
-# one BLAS thread per node: OpenBLAS's worker threads spin-wait after each call, on 2 cores
-# shared by five node processes that is CPU taken from the others (the nodes' arrays are small)
-export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
-# The ROS wheels' start-up hook re-executes every interpreter once to set the library path
-# (DESIGN.md section 4): set it here, once, for all seven interpreters of a run.
-if [[ -z "${_ROS_WHEELS_BOOTSTRAP_COMPLETE:-}" ]]; then
-  libs="$(dirname "$PY")/../lib"
-  for d in "$libs"/python3*/site-packages/ros_*.libs; do [[ -d "$d" ]] && libs="$libs:$(cd "$d" && pwd)"; done
-  export LD_LIBRARY_PATH="$libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" _ROS_WHEELS_BOOTSTRAP_COMPLETE=1
-fi
+if [[ $# -gt 1 ]]; then echo "usage: run_lab.sh [TEST]" >&2; exit 2; fi
+VENV="${THOR_TWIN_VENV:-$ROOT/.venv}"
+PY="$VENV/bin/python"
+ros_env() {  # the environment of every interpreter of the run (needs the venv)
+  export AMENT_PREFIX_PATH="${THOR_TWIN_VENV:-$ROOT/.venv}${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"
+  export ROS_AUTOMATIC_DISCOVERY_RANGE="${ROS_AUTOMATIC_DISCOVERY_RANGE:-LOCALHOST}"
+  export ROS_DOMAIN_ID="${ROS_DOMAIN_ID:-$(( 100 + $$ % 100 ))}"
+  export PYTHONUNBUFFERED=1
+  # one BLAS thread per node: OpenBLAS's worker threads spin-wait after each call, on 2 cores
+  # shared by five node processes that is CPU taken from the others (the nodes' arrays are small)
+  export OPENBLAS_NUM_THREADS="${OPENBLAS_NUM_THREADS:-1}"
+  # The ROS wheels' start-up hook re-executes every interpreter once to set the library path
+  # (DESIGN.md section 4): set it here, once, for all seven interpreters of a run.
+  if [[ -z "${_ROS_WHEELS_BOOTSTRAP_COMPLETE:-}" ]]; then
+    libs="$(dirname "$PY")/../lib"
+    for d in "$libs"/python3*/site-packages/ros_*.libs; do [[ -d "$d" ]] && libs="$libs:$(cd "$d" && pwd)"; done
+    export LD_LIBRARY_PATH="$libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}" _ROS_WHEELS_BOOTSTRAP_COMPLETE=1
+  fi
+}
 TIMEOUT="${THOR_TWIN_RUN_TIMEOUT:-120}"
 NODES=(recorder rating instrumentation dummy_solver pulse_generator)
 
-if [[ $# -gt 1 ]]; then echo "usage: run_lab.sh [TEST]" >&2; exit 2; fi
 # pause S: wait S seconds without starting a process (a read that times out on a pipe nobody
 # writes to): the waiting loops below poll 20-50 times a second, and an external `sleep` plus a
 # `grep` per poll cost 0.065 s of CPU per second of run (0.33 s per 100 polls, measured), taken
 # from the nodes on these 2 cores
 exec {PAUSE_FD}<> <(:)
 pause() { read -rt "$1" -u "$PAUSE_FD" _ || true; }
+
+# How the node processes start: `ros2 run thor_twin NODE` each when ros2 is on PATH; else forked
+# from one interpreter that imported rclpy, numpy and the node modules once (thor_twin_nodes.lab:
+# five separate node processes without five interpreter start-ups); THOR_TWIN_FORK=0: one
+# `python -m thor_twin_nodes.NODE` each.
+FORK=""
+if ! command -v ros2 >/dev/null 2>&1 && [[ "${THOR_TWIN_FORK:-1}" != 0 ]]; then FORK=1; fi
+# The forking launcher starts first, with its arguments (which need the test resolved) to follow
+# in LAB_ARGS_FILE: its imports (~1.3 s of CPU before any node exists) then overlap setup.sh's
+# check and the resolve on the other core. Only when the environment is set up already; should
+# setup.sh (re)install it meanwhile (its stamp newer than the launcher), the launcher starts again.
+LAUNCHER=""
+LAB_ARGS_FILE="${TMPDIR:-/tmp}/thor_twin_lab.$$.$RANDOM"
+start_launcher() {
+  "$PY" -P -m thor_twin_nodes.lab --args-file "$LAB_ARGS_FILE" >"$LAB_ARGS_FILE.log" 2>&1 &
+  LAUNCHER=$!
+}
+cleanup() {  # on every exit: a launcher still waiting for its arguments, its files
+  [[ -n "$LAUNCHER" && ! -f "${LOGS:-/nonexistent}/pids" ]] && kill -TERM "$LAUNCHER" 2>/dev/null
+  rm -f -- "$LAB_ARGS_FILE" "$LAB_ARGS_FILE.partial" "$LAB_ARGS_FILE.log"
+}
+trap cleanup EXIT
+STAMP="$VENV/.thor_twin_setup"
+if [[ -n "$FORK" && -x "$PY" && ( -n "${THOR_TWIN_VENV:-}" || -f "$STAMP" ) ]]; then
+  ros_env
+  start_launcher
+fi
+"$ROOT/launch_scripts/setup.sh" || exit $?
+if [[ -z "$LAUNCHER" ]]; then
+  ros_env
+elif [[ -f "$STAMP" && "$STAMP" -nt "$LAB_ARGS_FILE.log" ]]; then  # set up anew meanwhile
+  kill -TERM "$LAUNCHER" 2>/dev/null; wait "$LAUNCHER" 2>/dev/null; LAUNCHER=""
+fi
 T0="${EPOCHREALTIME/,/.}"
 line="$("$PY" -P -m thor_twin.pipeline_cli resolve "${1:-}")" || exit $?
 IFS=$'\t' read -r TEST BAG PARAMS <<<"$line"
@@ -65,15 +100,8 @@ mark() { echo "$1 ${EPOCHREALTIME/,/.}" >>"$LOGS/timing"; }
 echo "setup_done $T0" >"$LOGS/timing"
 echo "run_lab: test $TEST, domain $ROS_DOMAIN_ID, logs in $LOGS" >&2
 
-# How the node processes start: `ros2 run thor_twin NODE` each when ros2 is on PATH; else forked
-# from one interpreter that imported rclpy, numpy and the node modules once (thor_twin_nodes.lab:
-# five separate node processes without five interpreter start-ups); THOR_TWIN_FORK=0: one
-# `python -m thor_twin_nodes.NODE` each.
-FORK=""
-if ! command -v ros2 >/dev/null 2>&1 && [[ "${THOR_TWIN_FORK:-1}" != 0 ]]; then FORK=1; fi
 declare -A PID=()
 LAB_ARGS=()
-LAUNCHER=""
 start_node() {  # NODE [ros args...]
   local node="$1"; shift
   # shellcheck disable=SC2206
@@ -86,11 +114,12 @@ start_node() {  # NODE [ros args...]
 }
 start_forked() {  # the launcher forks every node queued by start_node; wait for their pids
   [[ -n "$FORK" ]] || return 0
-  "$PY" -P -m thor_twin_nodes.lab --logs "$LOGS" "${LAB_ARGS[@]}" >"$LOGS/lab.log" 2>&1 &
-  LAUNCHER=$!
+  [[ -n "$LAUNCHER" ]] || start_launcher
+  printf '%s\0' --logs "$LOGS" "${LAB_ARGS[@]}" >"$LAB_ARGS_FILE.partial" && mv -f -- "$LAB_ARGS_FILE.partial" "$LAB_ARGS_FILE"
   while [[ ! -f "$LOGS/pids" ]]; do
     if ! kill -0 "$LAUNCHER" 2>/dev/null; then
-      echo "run_lab: error: the node launcher failed:" >&2; tail -5 "$LOGS/lab.log" >&2
+      local log="$LOGS/lab.log"; [[ -f "$log" ]] || log="$LAB_ARGS_FILE.log"
+      echo "run_lab: error: the node launcher failed:" >&2; tail -5 "$log" >&2
       echo "run_lab: no bag written for $TEST (logs: $LOGS)" >&2
       exit 2
     fi
@@ -171,8 +200,8 @@ report_last_lines() {  # the last log line of every node but $1: where each one 
 declare -A RC=()
 START_BOUND=1000
 # s: how long the nodes still running may take to exit once the test is closed (the pulse
-# generator exits last but one: after every node reported done); each node's own exit
-# watchdog (nodes/_common.py, ~7 s) should end a stuck one first
+# generator exits after every node reported done) and the recorder checked the bag; each
+# node's own exit watchdog (nodes/_common.py, ~7 s) should end a stuck one first
 EXIT_BOUND_S=10
 EXIT_WATCHDOG=142  # a node process ended by its exit watchdog (128 + SIGALRM)
 HUNG=()  # nodes whose work was over but that did not exit by themselves
@@ -215,13 +244,14 @@ while (( ${#RC[@]} < ${#PID[@]} )); do
   if [[ -z "$running" ]] && (( polls % 10 == 0 )) && grep -q '\]: running: ' "$LOGS/pulse_generator.log" 2>/dev/null; then
     running=1; deadline=$(( SECONDS + TIMEOUT ))
   fi
-  if [[ -z "$exit_deadline" && "${RC[pulse_generator]:-}" == 0 ]]; then  # the test is closed
+  # the test is closed (every node reported done) and the bag checked: what is left only exits
+  if [[ -z "$exit_deadline" && "${RC[pulse_generator]:-}" == 0 && -s "$LOGS/summary.txt" ]]; then
     exit_deadline=$(( SECONDS + EXIT_BOUND_S ))
   fi
   if [[ -n "$exit_deadline" ]] && (( SECONDS > exit_deadline )); then
     for n in "${NODES[@]}"; do
       [[ -n "${RC[$n]:-}" ]] && continue
-      echo "run_lab: warning: node $n did not exit within $EXIT_BOUND_S s of the test's close;" \
+      echo "run_lab: warning: node $n did not exit within $EXIT_BOUND_S s of the test's close and the bag check;" \
            "stopping it; its last log line: $(last_line "$n")" >&2
       HUNG+=("$n"); RC[$n]=-1
     done

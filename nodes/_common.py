@@ -148,6 +148,7 @@ class LabNode(Node):
         self.close_grace_s = 2.0
         self.exit_watchdog = False  # set by _run for a node that is its process (not in-process tests)
         self._done_at = None
+        self._done_reported = False
         self.finished = False
         self.exit_code = 0
         self.error: BaseException | None = None
@@ -447,10 +448,19 @@ class LabNode(Node):
             return
         if self._done_at is None:
             self._done_at = time.monotonic()
-            self._progress_pub.publish(String(data=pipeline.dumps(
-                {"node": self.get_name(), "samples": self._progress, "done": True})))
+            self.report_done()
             if self.exit_watchdog:  # from here to the end of the process: bounded
                 arm_exit_watchdog(self.close_grace_s + 2 * CHECK_PERIOD_S + TEARDOWN_S + EXIT_WATCHDOG_MARGIN_S)
+
+    def report_done(self) -> None:
+        """Tell the graph that this node's part is done (the producers and the pulse generator
+        wait for that), once; ``finish`` does it too. A node with work of its own left, which no
+        other node waits for (the recorder reading its closed bag back), calls it first, and the
+        others close the test and exit meanwhile."""
+        if not self._done_reported:
+            self._done_reported = True
+            self._progress_pub.publish(String(data=pipeline.dumps(
+                {"node": self.get_name(), "samples": self._progress, "done": True})))
 
     def _closing(self):
         if self._done_at is None or self.finished:

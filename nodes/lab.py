@@ -8,6 +8,8 @@ kernels — are still loaded by the one child that needs them, in parallel.)
 
     python -m thor_twin_nodes.lab --logs DIR --node NAME [ARGS...] --node NAME [ARGS...] ...
 
+    python -m thor_twin_nodes.lab --args-file PATH   (the same arguments in PATH, see _await_args)
+
 ARGS are the node's command line (``--ros-args --params-file F -p k:=v``). The parent writes
 ``DIR/pids`` (``NAME PID`` per line) once every child is forked, and ``DIR/NAME.rc`` (the exit
 status) when a child ends; it ignores SIGINT / SIGTERM (run_lab.sh signals the nodes themselves)
@@ -79,27 +81,73 @@ def fork(nodes, classes, logs: str, pids: dict[int, str]) -> None:
     _log(f"forked {', '.join(n for n, _ in nodes)}")
 
 
+#: s between two looks for the arguments file (``--args-file``): what the nodes wait for
+ARGS_POLL_S = 0.005
+#: s the launcher waits for its arguments at most (run_lab.sh writes them within a second)
+ARGS_TIMEOUT_S = 600.0
+
+
+def _await_args(path: str) -> tuple[str, list[tuple[str, list[str]]]]:
+    """``--args-file PATH``: run_lab.sh starts this launcher before its own set-up check and the
+    test's resolve, so that the imports above overlap them; the node command lines follow in
+    PATH (NUL-separated, the usual ``--logs DIR --node NAME ARGS ...``), written once complete
+    (renamed into place). Output moves to ``DIR/lab.log`` (with what was printed so far: the
+    early log, PATH + ".log"). Gives up when run_lab.sh is gone or after ARGS_TIMEOUT_S."""
+    parent, deadline = os.getppid(), time.monotonic() + ARGS_TIMEOUT_S
+    waited = time.monotonic()
+    while not os.path.exists(path):
+        if os.getppid() != parent:
+            raise SystemExit("thor_twin_nodes.lab: run_lab.sh is gone; not starting the nodes")
+        if time.monotonic() > deadline:
+            raise SystemExit(f"thor_twin_nodes.lab: no arguments in {path} within {ARGS_TIMEOUT_S:g} s")
+        time.sleep(ARGS_POLL_S)
+    with open(path, "rb") as fh:
+        argv = [a.decode() for a in fh.read().split(b"\0") if a]
+    logs, nodes = parse(argv)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    fd = os.open(os.path.join(logs, "lab.log"), os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+    try:
+        with open(path + ".log", "rb") as early:
+            os.write(fd, early.read())
+    except OSError:
+        pass
+    os.dup2(fd, 1)
+    os.dup2(fd, 2)
+    os.close(fd)
+    _log(f"arguments after {time.monotonic() - waited:.2f} s of waiting")
+    return logs, nodes
+
+
 def main(argv=None) -> int:
-    logs, nodes = parse(list(sys.argv[1:] if argv is None else argv))
-    classes = {name: getattr(importlib.import_module(f"thor_twin_nodes.{name}"), NODE_MODULES[name])
-               for name, _ in nodes}
+    argv = list(sys.argv[1:] if argv is None else argv)
+    args_file = None
+    if argv[:1] == ["--args-file"] and len(argv) == 2:
+        args_file = argv[1]
+    else:
+        logs, nodes = parse(argv)
     # Until the pids file lists the nodes, run_lab.sh can only signal this process: a signal
     # then stops the nodes forked so far and the start-up (_Interrupted); afterwards run_lab.sh
     # signals the nodes themselves and this process ignores SIGINT / SIGTERM.
     for s in (signal.SIGINT, signal.SIGTERM):
         signal.signal(s, _interrupt)
-    fastdds_shm.main([])  # dead participants' shared-memory ports would block the new graph
-    # What the nodes need is imported once, here, before the fork (numba for the solver,
-    # instrumentation and rating too).
-    t0 = time.monotonic()
-    LabNode.preload()
-    _log(f"common imports done in {time.monotonic() - t0:.2f} s (cpu {time.process_time():.2f} s)")
     pids: dict[int, str] = {}
     try:
-        for cls in {id(classes[n]): classes[n] for n, _ in nodes}.values():
+        fastdds_shm.main([])  # dead participants' shared-memory ports would block the new graph
+        # What the nodes need is imported once, here, before the fork (numba for the solver,
+        # instrumentation and rating too).
+        t0 = time.monotonic()
+        LabNode.preload()
+        _log(f"common imports done in {time.monotonic() - t0:.2f} s (cpu {time.process_time():.2f} s)")
+        names = list(NODE_MODULES) if args_file else [name for name, _ in nodes]
+        classes = {name: getattr(importlib.import_module(f"thor_twin_nodes.{name}"), NODE_MODULES[name])
+                   for name in names}
+        for cls in {id(c): c for c in classes.values()}.values():
             if cls.preload is not LabNode.preload:
                 cls.preload()
         _log(f"numba and the nodes' libraries ready in {time.monotonic() - t0:.2f} s (cpu {time.process_time():.2f} s)")
+        if args_file:
+            logs, nodes = _await_args(args_file)
         # All five in one go, after every preload: forking the pulse generator and recorder ~1 s
         # before the other three (to start them earlier) delayed the first test message by ~3 s
         # (measured: run_lab.sh 7.2-8.0 s two-stage vs 4.9-5.8 s one-stage, side by side, quiet

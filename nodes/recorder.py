@@ -182,6 +182,9 @@ class Recorder(LabNode):
         self.inner.rmdir()
         self.stack.close()  # renames the folder into place
         self.get_logger().info(f"bag complete: {self.path}")
+        # done for the others: they close the test and exit while this node reads the bag back
+        # (a bag that fails the check still fails this node, and with it the run)
+        self.report_done()
         if self.params["summary_path"]:
             self.write_summary(Path(self.params["summary_path"]))
         self.finish(0)

@@ -181,7 +181,7 @@ def test_a_node_stuck_after_its_work_is_ended_and_named_and_the_run_succeeds(tmp
     assert (logs / "recorder.rc").read_text().strip() == "142"
     assert "warning: node recorder did not exit after its part of the test; ended by its exit watchdog" in r.stderr
     assert "its last log line: recorder: test: teardown stuck" in r.stderr
-    assert "warning: node rating did not exit within 10 s of the test's close; stopping it; its last log " \
+    assert "warning: node rating did not exit within 10 s of the test's close and the bag check; stopping it; its last log " \
            "line: rating: test: teardown stuck" in r.stderr, r.stderr[-3000:]
     assert took < 90, took  # a normal run plus the ~10 s bound and the 4 s stop, not 120 s more
 
