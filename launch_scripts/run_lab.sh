@@ -86,7 +86,8 @@ fi
 "$ROOT/launch_scripts/setup.sh" || exit $?
 if [[ -z "$LAUNCHER" ]]; then
   ros_env
-elif [[ -f "$STAMP" && "$STAMP" -nt "$LAB_ARGS_FILE.log" ]]; then  # set up anew meanwhile
+elif [[ -f "$STAMP" && "$STAMP" -nt "$LAB_ARGS_FILE.log" ]] || ! kill -0 "$LAUNCHER" 2>/dev/null; then
+  # set up anew meanwhile, or the launcher gave up waiting (a kernel compile of many minutes)
   kill -TERM "$LAUNCHER" 2>/dev/null; wait "$LAUNCHER" 2>/dev/null; LAUNCHER=""
 fi
 T0="${EPOCHREALTIME/,/.}"

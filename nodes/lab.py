@@ -83,8 +83,10 @@ def fork(nodes, classes, logs: str, pids: dict[int, str]) -> None:
 
 #: s between two looks for the arguments file (``--args-file``): what the nodes wait for
 ARGS_POLL_S = 0.005
-#: s the launcher waits for its arguments at most (run_lab.sh writes them within a second)
-ARGS_TIMEOUT_S = 600.0
+#: s the launcher waits for its arguments at most (run_lab.sh writes them right after setup.sh,
+#: which compiles the kernels first on a cold cache: minutes; run_lab.sh starts a new launcher
+#: if this one gave up)
+ARGS_TIMEOUT_S = 3600.0
 
 
 def _await_args(path: str) -> tuple[str, list[tuple[str, list[str]]]]:
