@@ -9,7 +9,8 @@ Phases (from run_lab's <bag>.logs/timing marks and the node logs, wall clock):
   setup      script start -> setup.sh done (venv and kernel-cache checks)
   resolve    -> test name and bag path known (one small interpreter)
   processes  -> the pulse generator constructed (interpreter start, imports — once, in the
-             launcher that forks the five node processes, unless THOR_TWIN_FORK=0 — rclpy
+             launcher that forks the five node processes, unless THOR_TWIN_FORK=0; the launcher
+             starts before setup.sh, so part of its imports lies before "resolve" — rclpy
              init; the other four start at the same time on the same 2 cores)
   kernels    the solver's and the rating's numba kernels loaded from the cache (in parallel, inside
              start-up)
@@ -19,7 +20,7 @@ Phases (from run_lab's <bag>.logs/timing marks and the node logs, wall clock):
              every sample to rating and recorder)
   rating     all received -> report written (record, CFC, injury criteria)
   bag        report -> recorder 'bag checked' (results recorded, bag closed and renamed, read back
-             by rosbags and the mcap reader)
+             by rosbags and the mcap reader; the other nodes exit meanwhile)
   exit       -> every node exited (close handshake, node shutdown)
   print      -> summary printed by run_lab.sh
 CPU: user + system seconds of each node (its own exit line) and of the whole run (every process
@@ -55,6 +56,8 @@ NODES = ("pulse_generator", "dummy_solver", "instrumentation", "rating", "record
 TICK = os.sysconf("SC_CLK_TCK")
 LAUNCHER_RE = {"launcher_common_s": re.compile(r"common imports done in ([\d.]+) s \(cpu ([\d.]+) s\)"),
                "launcher_numba_s": re.compile(r"numba and the nodes' libraries ready in ([\d.]+) s \(cpu ([\d.]+) s\)")}
+#: the launcher started before setup.sh waited this long for its arguments (0: it was the later one)
+LAUNCHER_WAIT_RE = re.compile(r"arguments after ([\d.]+) s of waiting")
 LOG_RE = re.compile(r"\[(\d+\.\d+)\] \[(\w+)\]: (.*)")
 
 
@@ -119,6 +122,9 @@ def one_run(runs: Path, domain: int, fork: bool = True, repo: Path = REPO, env_e
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     out = {"rc": r.returncode, "wall_s": wall,
            "cpu_run_s": (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)}
+    # a node that did not exit by itself after its work (its exit watchdog or run_lab's exit
+    # bound ended it): the run still counts as ok (bag checked), the hang is counted apart
+    out["stuck"] = r.stderr.count("did not exit")
     if r.returncode != 0:
         out["error"] = r.stderr[-1500:]
         return out
@@ -132,6 +138,9 @@ def one_run(runs: Path, domain: int, fork: bool = True, repo: Path = REPO, env_e
             out[f"cpu_{m.group(1)}_s"] = float(m.group(2)) + float(m.group(3))
         for m in KERNELS_RE.finditer(text_all):
             out[f"kernels_{m.group(1)}_s"] = float(m.group(2))
+        m = LAUNCHER_WAIT_RE.search(text_all)
+        if m:
+            out["launcher_wait_s"] = float(m.group(1))
         for key, pattern in LAUNCHER_RE.items():
             m = pattern.search(text_all)
             if m:
@@ -208,14 +217,17 @@ def table(rows: list[dict], title: str) -> list[str]:
     ok = [r for r in rows if r["rc"] == 0]
     lost = sum(r.get("lost", 0) for r in ok)
     loads = [r["load"] for r in rows if "load" in r]
-    lines = [f"{title}: {len(ok)}/{len(rows)} runs ok, {lost} samples lost"
+    stuck = sum(r.get("stuck", 0) for r in rows)
+    lines = [f"{title}: {len(ok)}/{len(rows)} runs ok, {lost} samples lost, {stuck} node(s) stuck at exit"
              + (f"; 1-min load average {min(loads):.1f}-{max(loads):.1f} during the runs" if loads else "")
              + (f" (failures: {[r.get('error', '')[-200:] for r in rows if r['rc'] != 0]})" if len(ok) < len(rows) else ""),
              "", "| phase | median s | min s | max s |", "|---|---|---|---|"]
     for key, name in (("wall_s", "whole run_lab.sh"), ("setup_s", "setup.sh"), ("resolve_s", "resolve"),
                       ("startup_s", "start-up (-> test running)"),
-                      ("launcher_common_s", "&nbsp;&nbsp;of it: launcher, common imports (-> pulse generator, recorder forked)"),
-                      ("launcher_numba_s", "&nbsp;&nbsp;of it: launcher, numba set up (-> solver, instrumentation, rating forked)"),
+                      ("launcher_common_s", "&nbsp;&nbsp;launcher: rclpy, rosbags, the pipeline imported (from its start: "
+                                            "before setup.sh when the environment is set up)"),
+                      ("launcher_numba_s", "&nbsp;&nbsp;launcher: + numba and the node libraries (-> ready to fork)"),
+                      ("launcher_wait_s", "&nbsp;&nbsp;launcher: then waited for run_lab's arguments"),
                       ("processes_s", "&nbsp;&nbsp;of it: processes up (-> pulse generator constructed)"),
                       ("kernels_solver_s", "&nbsp;&nbsp;of it: solver kernels loaded"),
                       ("kernels_rating_s", "&nbsp;&nbsp;of it: rating kernels loaded"),
