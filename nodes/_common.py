@@ -639,12 +639,15 @@ def _bounded_teardown(name: str, executor, node, context, limit_s: float = TEARD
         node.destroy_node()
         context.try_shutdown()
 
+    t0 = time.monotonic()
     worker = threading.Thread(target=teardown, name=f"{name}-teardown", daemon=True)
     worker.start()
     worker.join(limit_s)
     if worker.is_alive():
         print(f"{name}: DDS teardown did not finish within {limit_s:.0f} s; exiting without it", file=sys.stderr)
         return False
+    if time.monotonic() - t0 > 1.0:  # for the record: how close a slow one came to the limit
+        print(f"{name}: DDS teardown took {time.monotonic() - t0:.1f} s", file=sys.stderr)
     return True
 
 

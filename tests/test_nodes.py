@@ -298,3 +298,25 @@ def test_a_node_that_stops_answering_while_compiling_is_named(monkeypatch):
     finally:
         proc.kill()
         proc.wait()
+
+
+def test_exit_watchdog_ends_a_process_stuck_with_the_gil_held_and_dumps_its_stacks():
+    """A node process whose work is over ends within the watchdog's bound even when a thread is
+    blocked in C with the GIL held (a DDS teardown stuck so: no Python-level timeout can run),
+    with exit status 142 (run_lab.sh names it) and every thread's stack on stderr first."""
+    import subprocess
+    import sys
+
+    code = ("import ctypes, threading\n"
+            "from thor_twin_nodes._common import arm_exit_watchdog\n"
+            "arm_exit_watchdog(0.5)\n"
+            "threading.Thread(target=lambda: ctypes.PyDLL(None).sleep(60), daemon=True).start()\n"
+            "threading.Event().wait(60)\n")
+    t0 = time.monotonic()
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    took = time.monotonic() - t0
+    from thor_twin_nodes._common import EXIT_WATCHDOG
+
+    assert r.returncode == -14 and EXIT_WATCHDOG == 142, (r.returncode, r.stderr[-2000:])  # SIGALRM
+    assert "Timeout (0:00:00.500000)!" in r.stderr and "in <lambda>" in r.stderr, r.stderr[-2000:]
+    assert took < 20, took  # the import (rclpy) plus ~1 s, not the 60 s the thread sleeps
