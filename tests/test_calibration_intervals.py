@@ -199,3 +199,87 @@ def test_lab_replicates_of_the_twin_are_residuals_of_the_fit_units():
     assert all(np.array_equal(rep[k], again[k]) for k in rep)
     louder = [np.sqrt(np.mean(rep[k] ** 2)) > np.sqrt(np.mean(own[k] ** 2)) for k in own]
     assert np.mean(louder) > 0.8
+
+
+def _shifted_replicate(objective, values, seeds):
+    """A noise-free replicate of the Curves data at ``values`` whose nuisance moves the decay rate
+    by ``seeds[0] / 1000`` (the refit shift it causes is known exactly)."""
+    import copy
+
+    rep = copy.copy(objective)
+    rep.data = objective.model({**values, "a.k": values["a.k"] + seeds[0] / 1000.0})
+    return rep
+
+
+def test_lab_refit_follows_a_nonlinear_shift_that_one_step_misses():
+    """A replicate whose nuisance moves the decay rate by 0.6 (17 % of its range, where the
+    exponential is far from linear): the Gauss-Newton refit with the fit's Jacobian ends within
+    0.1 % of the range of the exact shift; the one-step shift is further off."""
+    from thor_twin.calibration.intervals import (LAB_REFIT_STEPS, ResidualProblem, lab_refit_job,
+                                                 polish)
+
+    space = _space("a.k", "a.g")
+    obj = Curves({"a.k": 1.7, "a.g": 1.25}, 0.002, seed=4)
+    problem = ResidualProblem(obj, space, job=curve_residuals)
+    u, _ = polish(problem, space.to_unit({"a.k": 1.6, "a.g": 1.3}))
+    j = problem.jacobian(u, central=True)
+    gain = -np.linalg.pinv(j.T @ j) @ j.T
+    out = lab_refit_job(obj, (space, u, [600], gain, dict(problem.weights), LAB_REFIT_STEPS, curve_residuals,
+                              _shifted_replicate))
+    exact = 0.6 / 3.5
+    assert out["shift"][0] == pytest.approx(exact, abs=1e-3)
+    assert abs(out["shift"][1]) < 1e-3                       # the gain is not moved
+    assert abs(out["linear"][0] - exact) > 3 * abs(out["shift"][0] - exact)
+    assert out["evaluations"] == LAB_REFIT_STEPS + 1 and len(out["chi2"]) == LAB_REFIT_STEPS + 1
+    assert out["chi2"][0] > 100 * min(out["chi2"][1:])
+
+
+def test_lab_shifts_with_a_bias_move_the_interval_against_it():
+    """Refit shifts of mean +0.08 and SD 0.02 (unit cube): the fit is biased upwards by the
+    nuisance, so the interval is about u - 0.08 +- 1.96 x 0.02 and need not hold u + 0.08."""
+    from thor_twin.calibration.intervals import ResidualProblem, least_squares_intervals, polish
+
+    space = _space("a.k", "a.g")
+    obj = Curves({"a.k": 1.7, "a.g": 1.25}, 0.002, seed=4)
+    problem = ResidualProblem(obj, space, job=curve_residuals)
+    u, _ = polish(problem, space.to_unit({"a.k": 1.6, "a.g": 1.3}))
+    rng = np.random.default_rng(3)
+    shifts = np.column_stack([rng.normal(0.08, 0.02, 400), np.zeros(400)])
+    iv = least_squares_intervals(problem, u, shifts=shifts)
+    assert iv["lab_bias"][0] == pytest.approx(0.08, abs=0.005)
+    assert iv["lab_spread"][0] == pytest.approx(0.02, rel=0.15)
+    assert iv["lo"][0] == pytest.approx(u[0] - 0.08 - 1.96 * 0.02, abs=0.01)
+    assert iv["hi"][0] < u[0] + 0.01          # u itself is held (the reported value), u + 0.08 is not
+    assert iv["hi"][0] >= u[0]
+    assert iv["noise_hi"][0] - iv["noise_lo"][0] < 0.01
+
+
+def test_converged_intervals_with_lab_draws_report_their_cost_and_bias():
+    """calibrate's path with lab replicates on the Curves objective: every replicate is refitted,
+    the cost (residual evaluations) is counted, the bias and spread are reported per parameter,
+    and a parameter the nuisance moves by far more than 20 % of its range is not identifiable."""
+    from thor_twin.calibration.intervals import LAB_REFIT_STEPS, converged_intervals
+    from thor_twin.calibration.objective import fit
+
+    space = _space("a.k", "a.g")
+    obj = Curves({"a.k": 1.7, "a.g": 1.25}, 0.002, seed=4)
+    f = fit(obj, space, budget=40, seed=0)
+    res = converged_intervals(obj, space, f, job=curve_residuals, lab_draws=20, seed=1,
+                              replicate=_spread_replicate)
+    pol = res["polish"]
+    assert pol["lab_residual_evaluations"] == 20 * (LAB_REFIT_STEPS + 1)
+    assert len(pol["lab_shifts"]) == len(pol["lab_linear_shifts"]) == 20
+    k, g = res["uncertainty"]["a.k"], res["uncertainty"]["a.g"]
+    assert k["lab_spread"] > 0.1 and not k["identifiable"]
+    assert abs(g["lab_bias"]) < 0.01 and g["identifiable"]
+    assert k["interval"][0] < 1.7 - 0.7 and k["interval"][1] > 1.7 + 0.7     # about ±1.96 × 0.5
+    assert k["noise_interval"][1] - k["noise_interval"][0] < 0.05
+    assert g["interval"][1] - g["interval"][0] < 0.01
+    level = pol["lab_chi2_threshold"]                 # the profile thresholds: large for a.k only
+    assert level[0] > 1e4 and level[1] < 100
+
+
+def _spread_replicate(objective, values, seeds):
+    """A replicate whose nuisance moves the decay rate by N(0, 0.5) drawn from its seed."""
+    shift = 0.5 * np.random.default_rng(seeds[0]).standard_normal()
+    return _shifted_replicate(objective, values, [1000.0 * shift])

@@ -102,16 +102,55 @@ def bench_intervals(truths: int, budget: int = 300, nuisance: bool = True, truth
                        "polished": bool(st.polish.get("adopted")),
                        "residual_evaluations": st.polish.get("residual_evaluations"),
                        "sigma_pct": 100 * res.uncertainty[p.name]["sigma"],
+                       "noise_interval": res.uncertainty[p.name].get("noise_interval"),
+                       "lab_bias_pct": _pct(res.uncertainty[p.name].get("lab_bias")),
+                       "lab_spread_pct": _pct(res.uncertainty[p.name].get("lab_spread")),
+                       "lab_residual_evaluations": st.polish.get("lab_residual_evaluations"),
+                       "lab_refit_converged": st.polish.get("lab_refit_converged"),
+                       "one_step_interval": _one_step_interval(res, st, space, p),
                        "max_abs_correlation": max([abs(c) for c in res.uncertainty[p.name]["correlation"].values()],
                                                   default=0.0)}
+                one = row["one_step_interval"]
+                row["one_step_covered"] = None if one is None else bool(one[0] <= true[p.name] <= one[1])
                 rows.append(row)
                 print(json.dumps(row), flush=True)
         where = campaign.where
     cov = sum(r["covered"] for r in rows) / len(rows)
     ok5 = all(r["off_5pct_flagged_or_covered"] for r in rows)
-    return {"rows": rows, "coverage": cov, "off_by_5pct_rule": ok5, "wall_s": time.perf_counter() - t0,
+    one = [r["one_step_covered"] for r in rows if r["one_step_covered"] is not None]
+    return {"rows": rows, "coverage": cov, "off_by_5pct_rule": ok5,
+            "coverage_one_step": (sum(one) / len(one)) if one else None,
+            "flagged": sum(not r["identifiable"] for r in rows),
+            "off_5pct": sum(r["error_pct"] > 5 for r in rows), "wall_s": time.perf_counter() - t0,
             "truths": truths, "truth_seeds": list(seeds), "budget": budget, "where": where, "nuisance": nuisance,
-            "synthetic": True, "interval_method": res.uncertainty_note, "lab_draws": lab_draws}
+            "synthetic": True, "interval_method": res.uncertainty_note, "lab_draws": lab_draws,
+            "lab_method": res.stages[0].polish.get("lab_method", "")}
+
+
+def _pct(x):
+    return None if x is None else 100 * x
+
+
+def _one_step_interval(res, st, space, p):
+    """The interval that the one-step (linear) refit shifts of the same replicates would give (the
+    method before the Gauss-Newton refits; same rule: noise interval joined with the polished value
+    minus the shifts' 2.5-97.5 % quantiles and mean +- 1.96 SD), in the parameter's units; None
+    without lab draws."""
+    import numpy as np
+
+    from thor_twin.calibration.intervals import LEVEL, Z
+
+    lin = st.polish.get("lab_linear_shifts")
+    if not lin:
+        return None
+    i = space.names.index(p.name)
+    d = np.array(lin)[:, i]
+    u = space.to_unit(st.polish["values_polished"])[i]
+    q_lo, q_hi = np.quantile(d, [(1 - LEVEL) / 2, (1 + LEVEL) / 2])
+    m, sd = d.mean(), d.std(ddof=1)
+    lo_u, hi_u = u - max(q_hi, m + Z * sd), u - min(q_lo, m - Z * sd)
+    nlo, nhi = res.uncertainty[p.name]["noise_interval"]
+    return [min(nlo, p.at(float(np.clip(lo_u, 0, 1)))), max(nhi, p.at(float(np.clip(hi_u, 0, 1))))]
 
 
 def calibrate_score(cal, space, values, campaign) -> float:
@@ -138,7 +177,7 @@ def write_intervals(r: dict) -> None:
              f"{len(r['rows'])} parameter cases, {r['wall_s']:.0f} s.", "",
              f"Coverage of the 95 % intervals: **{r['coverage'] * 100:.0f} %** (target >= 90 %); every parameter "
              f"off by more than 5 % of its range flagged or covered: **{'yes' if r['off_by_5pct_rule'] else 'no'}**.",
-             f"Method: {r.get('interval_method', '')}.",
+             f"Method: {r.get('interval_method', '')}." + (f" Lab part: {r['lab_method']}." if r.get("lab_method") else ""),
              "", "| truth | parameter | true | CMA-ES best (error % of range) | found | error (% of range) | "
              "95 % interval | width (% of range) | identifiable | covered | CORA CMA-ES / found / true |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]

@@ -62,11 +62,21 @@ ADOPT_TOLERANCE = 1e-4         # rating points: the polished point replaces the 
 POLISH_EVALS = (30, 12)        # residual evaluations of the two least-squares rounds (Jacobians not counted)
 PROFILE_STEPS = 2              # outward moves of each interval end checked on chi2
 LAB_DRAWS_MIN = 20             # lab replicates: fewest that give 2.5 / 97.5 % quantiles at all
+LAB_REFIT_STEPS = 3            # Gauss-Newton (chord) steps of each lab replicate's refit
+LAB_FD_STEP = 1e-2             # central-difference step of the Jacobian the lab refits use (share of the range)
+LAB_PROFILE_STEPS = 4          # outward moves of each end on the nuisance-calibrated chi2 threshold
+LAB_SCAN = 6                   # points of each profile path scanned beyond its end, up to the range bound
 METHOD = ("95 % interval of a weighted nonlinear least-squares fit of the raw channels (each rated "
           "channel scaled by its residual RMS and autocorrelation time), after a bounded least-squares "
           "polish of the optimizer's best; Gauss-Newton covariance, ends checked on the objective along "
           f"the profile path; identifiable = interval <= {IDENTIFIABLE_WIDTH:.0%} of the search range and "
           f"|correlation| <= {MAX_CORRELATION}")
+LAB_METHOD = (f"lab nuisance: K twin-made lab replicates at the polished point (simulate(lab=True), one seed "
+              f"per test), each refitted by {LAB_REFIT_STEPS} Gauss-Newton steps with a secant Jacobian (step "
+              f"{LAB_FD_STEP:g} of the range); the interval also spans the polished value minus their refit "
+              "shifts (2.5-97.5 % quantiles or mean +- 1.96 SD, whichever is wider: spread and bias), and its "
+              "ends are moved out along each parameter's profile path until chi2 rises by the 95 % quantile "
+              "of the replicates' squared shifts in sigmas (the nuisance-calibrated threshold)")
 
 
 # ---------------------------------------------------------------------------------------------
@@ -92,32 +102,79 @@ def residual_job(objective, values: dict) -> dict:
     return out
 
 
-def lab_replicate_job(objective, job: tuple) -> dict:
-    """Campaign job: the residuals (as :func:`residual_job`) of a twin-made lab replicate of every
-    test of a ReplayObjective at ``values``: each test's own rig input replayed with the twin's lab
-    nuisance (``simulate(lab=True, seed)``: sensor gain, bias, noise, ADC and response of every
-    channel, the rig input's too, part-to-part, posture and trigger scatter; every value the
-    objective sets is held at ``values``), then the twin at ``values`` replayed from the
-    replicate's own measured rig input and compared with it, as the fit compares the real tests."""
-    import copy
-
+def lab_replicates(objective, values: dict, seeds) -> list:
+    """Twin-made lab replicates of every test of a ReplayObjective at ``values``: each test's own
+    rig input replayed with the twin's lab nuisance (``simulate(lab=True, seed)``: sensor gain,
+    bias, noise, ADC and response of every channel, the rig input's too, part-to-part, posture and
+    trigger scatter; every value the objective sets is held at ``values``). ``seeds``: one for
+    every test (each test of a lab series is a run of its own), or a single seed for all."""
     from ..solver import simulate
 
-    values, seed = job
+    seeds = [int(seeds)] * len(objective.records) if np.ndim(seeds) == 0 else [int(x) for x in seeds]
+    if len(seeds) != len(objective.records):
+        raise ConfigError(f"{len(seeds)} lab seeds for {len(objective.records)} tests")
     replicates = []
     for i, record in enumerate(objective.records):
         spec, effects, params = objective.configuration(values, i)
         sim = simulate(spec, effects=effects or None, params=params or None, duration=record.duration_s,
-                       output_rate=record.rate_hz, lab=True, seed=int(seed), input=record)
+                       output_rate=record.rate_hz, lab=True, seed=seeds[i], input=record)
         rep = sim.to_record(name=record.name)
         for code in ("test", "test_spec", "input_channels", "accel_frames"):
             if code in record.metadata:
                 rep.metadata[code] = record.metadata[code]
         replicates.append(rep)
+    return replicates
+
+
+def _on_records(objective, records):
+    import copy
+
     twin = copy.copy(objective)
-    twin.records = replicates
+    twin.records = records
     twin._memo = {}
-    return residual_job(twin, values)
+    return twin
+
+
+def lab_replicate_job(objective, job: tuple) -> dict:
+    """Campaign job: the residuals (as :func:`residual_job`) of a twin-made lab replicate
+    (:func:`lab_replicates`; ``job = (values, seed or seeds)``) of the tests: the twin at
+    ``values`` replayed from the replicate's own measured rig input and compared with it, as the
+    fit compares the real tests."""
+    values, seeds = job
+    return residual_job(_on_records(objective, lab_replicates(objective, values, seeds)), values)
+
+
+def replicate_objective(objective, values: dict, seeds):
+    """A copy of a ReplayObjective whose tests are twin-made lab replicates at ``values``
+    (:func:`lab_replicates`)."""
+    return _on_records(objective, lab_replicates(objective, values, seeds))
+
+
+def lab_refit_job(objective, job: tuple) -> dict:
+    """Campaign job: the refit shift of one lab replicate. ``job = (space, u, seeds, gain,
+    weights, steps, residuals, replicate)``: ``replicate(objective, values, seeds)`` the objective
+    on replicates of the tests at the unit point ``u`` (:func:`replicate_objective`: twin-made,
+    :func:`lab_replicates`), then ``steps`` Gauss-Newton steps of the weighted least-squares refit
+    on it from ``u`` with the fit's Jacobian held fixed (the chord method; ``gain = -(Jᵀ J)⁻¹ Jᵀ``
+    of the weighted Jacobian), bounded to the unit cube. ``residuals``: the job that gives the
+    residuals of an objective (:func:`residual_job`). Returns ``{"shift": the unit-cube shift of the
+    step with the lowest chi2, "linear": the first (one-step) shift, "chi2": chi2 at u and after
+    each step, "evaluations": residual evaluations}``."""
+    space, u, seeds, gain, weights, steps, residuals, replicate = job
+    from .objective import _clean
+
+    twin = replicate(objective, _clean(space.from_unit(u)), seeds)
+    x = np.asarray(u, dtype=np.float64)
+    chi2, points = [], []
+    for m in range(steps + 1):
+        v = _stack(residuals(twin, _clean(space.from_unit(x))), weights)
+        chi2.append(float(v @ v))
+        points.append(x - u)
+        if m == steps:
+            break
+        x = np.clip(x + gain @ v, 0.0, 1.0)
+    best = 1 + int(np.argmin(chi2[1:]))
+    return {"shift": points[best], "linear": points[1], "chi2": chi2, "evaluations": steps + 1}
 
 
 def autocorrelation_time(r: np.ndarray) -> float:
@@ -199,10 +256,12 @@ class ResidualProblem:
     def chi2(self, units: list[np.ndarray]) -> np.ndarray:
         return np.array([float(v @ v) for v in self.vectors(units)])
 
-    def jacobian(self, u: np.ndarray, central: bool = False) -> np.ndarray:
-        """d(weighted residual)/du by differences of step FD_STEP (backward at the upper bound)."""
+    def jacobian(self, u: np.ndarray, central: bool = False, step: float | None = None) -> np.ndarray:
+        """d(weighted residual)/du by differences of step ``step`` (default FD_STEP; backward at
+        the upper bound)."""
         n = u.size
-        h = np.where(u + FD_STEP <= 1.0, FD_STEP, -FD_STEP)
+        fd = FD_STEP if step is None else float(step)
+        h = np.where(u + fd <= 1.0, fd, -fd)
         plus = [u + h[i] * np.eye(n)[i] for i in range(n)]
         minus = [u - h[i] * np.eye(n)[i] for i in range(n)] if central else []
         vs = self.vectors([u] + plus + minus)
@@ -238,17 +297,53 @@ def polish(problem: ResidualProblem, u0: np.ndarray) -> tuple[np.ndarray, str]:
 # Intervals at a polished point
 
 
+def _profile_ends(problem, u, chi0, cov, sigma, live, threshold, steps) -> dict:
+    """Ends ``{(i, ±1): t}`` (in sigmas of ``cov``) of every live parameter along its linearised
+    profile path ``u + t cov[:, i] / sigma_i``, started at ±Z and moved out together (secant on
+    ``sqrt(Δchi2)``, at most ``steps`` times, never inward, at most 10× a move) while ``chi2``
+    rises by less than ``threshold`` (one number, or one per parameter)."""
+    level = np.broadcast_to(np.asarray(threshold, dtype=np.float64), (u.size,))
+    t = {(i, sign): sign * Z for i in live for sign in (-1.0, 1.0)}
+    path = {i: cov[:, i] / sigma[i] for i in live}  # unit-cube change per sigma of i, the others following
+    active = [k for k in t if 0.0 < u[k[0]] + t[k] * sigma[k[0]] < 1.0]
+    for _ in range(steps):
+        if not active:
+            break
+        rise = problem.chi2([u + t[k] * path[k[0]] for k in active]) - chi0
+        moved = []
+        for k, d in zip(active, rise):
+            if np.isfinite(d) and d < level[k[0]]:
+                root = Z if level[k[0]] == Z * Z else math.sqrt(level[k[0]])  # Z itself: as before the lab thresholds
+                t[k] *= min(root / math.sqrt(max(float(d), 1e-12)), 10.0)
+                if 0.0 < u[k[0]] + t[k] * sigma[k[0]] < 1.0:
+                    moved.append(k)
+        active = moved
+    return t
+
+
 def least_squares_intervals(problem: ResidualProblem, u: np.ndarray, value: np.ndarray | None = None,
-                            replicates: list[dict] | None = None) -> dict:
+                            replicates: list[dict] | None = None, shifts: np.ndarray | None = None,
+                            threshold: float | None = None, path_cov: np.ndarray | None = None) -> dict:
     """Intervals (unit coordinates) at the polished point ``u`` with ``problem``'s weights.
 
     ``value``: the reported value (unit coordinates), which the intervals always hold (default
     ``u``). ``replicates``: residuals at ``u`` of twin-made lab replicates of the tests
     (:func:`lab_replicate_job`, units as ``problem``'s): each one's refit shift ``delta_k`` (one Gauss-Newton step from
     ``u``) is what the lab's nuisance does to the fit, and the interval also spans ``u - delta``
-    between its 2.5 and 97.5 % quantiles (the basic bootstrap). Returns ``{"lo", "hi", "width",
-    "sigma", "step", "correlation", "chi2", "dof", "lab_shift_sd"}`` (arrays over the
-    parameters; ``correlation`` n × n; ``lab_shift_sd`` None without replicates)."""
+    between its 2.5 and 97.5 % quantiles and its mean +- Z SD, whichever reaches further (the
+    basic bootstrap; the mean is the bias the nuisance puts into the fit). ``shifts``: those
+    refit shifts given directly (K × n, unit cube; :func:`lab_refit_job`'s, several steps) instead
+    of ``replicates``. ``threshold``: per parameter, the rise of ``chi2`` along its profile that
+    the lab nuisance makes (:func:`converged_intervals`: the 95 % quantile of the replicates'
+    squared refit shifts in sigmas of ``path_cov``; used where above Z²): each end is also moved
+    out along the profile path of ``path_cov`` (default the fit's covariance) until ``chi2`` rises
+    by that much (at most LAB_PROFILE_STEPS moves), so that a flat or curved valley widens the
+    interval beyond the linear shifts, and each path is then scanned at LAB_SCAN points from its end
+    to the range bound: the end moves to the furthest one below the threshold (a second valley
+    beyond a ridge). Returns ``{"lo", "hi", "width", "sigma", "step", "correlation", "chi2",
+    "dof", "lab_shift_sd", "lab_bias", "lab_spread"}`` (arrays over the parameters;
+    ``correlation`` n × n; ``lab_shift_sd`` the shifts' RMS, ``lab_bias`` their mean,
+    ``lab_spread`` their SD: None without replicates)."""
     n = u.size
     value = u if value is None else np.asarray(value, dtype=np.float64)
     r0 = problem.vectors([u])[0]
@@ -265,26 +360,40 @@ def least_squares_intervals(problem: ResidualProblem, u: np.ndarray, value: np.n
         corr = cov / np.outer(np.where(dead, np.nan, sigma), np.where(dead, np.nan, sigma))
     chi0 = float(r0 @ r0)
     live = [i for i in range(n) if not dead[i]]
-    # ends of every live parameter, t in sigmas along its profile path, moved out together
-    t = {(i, sign): sign * Z for i in live for sign in (-1.0, 1.0)}
-    path = {i: cov[:, i] / sigma[i] for i in live}  # unit-cube change per sigma of i, the others following
-    active = [k for k in t if 0.0 < u[k[0]] + t[k] * sigma[k[0]] < 1.0]
-    for _ in range(PROFILE_STEPS):
-        if not active:
-            break
-        rise = problem.chi2([u + t[k] * path[k[0]] for k in active]) - chi0
-        moved = []
-        for k, d in zip(active, rise):
-            if np.isfinite(d) and d < Z * Z:
-                t[k] *= min(Z / math.sqrt(max(float(d), 1e-12)), 10.0)
-                if 0.0 < u[k[0]] + t[k] * sigma[k[0]] < 1.0:
-                    moved.append(k)
-        active = moved
+    t = _profile_ends(problem, u, chi0, cov, sigma, live, Z * Z, PROFILE_STEPS)
     lo, hi = np.zeros(n), np.ones(n)
     for i in live:
         lo[i] = u[i] + t[(i, -1.0)] * sigma[i] - abs(step[i])
         hi[i] = u[i] + t[(i, 1.0)] * sigma[i] + abs(step[i])
-    lab_sd = None
+    noise_lo, noise_hi = lo.copy(), hi.copy()
+    lab_sd = lab_bias = lab_spread = None
+    if threshold is not None and np.any(np.asarray(threshold) > Z * Z):
+        # the profile with the nuisance-calibrated thresholds, along the lab Jacobian's paths
+        pcov = cov if path_cov is None else np.asarray(path_cov, dtype=np.float64)
+        psig = np.sqrt(np.clip(np.diag(pcov), 0.0, None))
+        level = np.maximum(np.broadcast_to(np.asarray(threshold, dtype=np.float64), (n,)), Z * Z)
+        plive = [i for i in live if np.isfinite(psig[i]) and psig[i] > 0 and level[i] > Z * Z]
+        tp = _profile_ends(problem, u, chi0, pcov, psig, plive, level, LAB_PROFILE_STEPS)
+        # a second valley beyond a ridge (the nuisance can move the fit into another minimum):
+        # scan each path from its end to the range bound, the end goes to the furthest point below
+        ends, scans = [], []
+        for (i, sign), tk in tp.items():
+            if i not in plive:
+                continue
+            dir_i = pcov[i, i] / psig[i] * sign          # unit-cube change of i per sigma, outward
+            t_bound = ((1.0 if sign > 0 else 0.0) - u[i]) / (pcov[i, i] / psig[i])
+            if abs(t_bound) <= abs(tk) or dir_i == 0:
+                continue
+            for f in np.linspace(0.0, 1.0, LAB_SCAN + 1)[1:]:
+                ends.append(((i, sign), tk + f * (t_bound - tk)))
+        if ends:
+            scans = problem.chi2([u + te * pcov[:, k[0]] / psig[k[0]] for k, te in ends]) - chi0
+            for (k, te), d in zip(ends, scans):
+                if np.isfinite(d) and d < level[k[0]] and abs(te) > abs(tp[k]):
+                    tp[k] = te
+        for i in plive:
+            lo[i] = min(lo[i], u[i] + tp[(i, -1.0)] * psig[i])
+            hi[i] = max(hi[i], u[i] + tp[(i, 1.0)] * psig[i])
     if replicates:
         shifts = []
         for rep in replicates:         # the replicate's residuals at u
@@ -292,30 +401,46 @@ def least_squares_intervals(problem: ResidualProblem, u: np.ndarray, value: np.n
             if missing:
                 raise InputDataError(f"lab replicate lacks channel(s) {', '.join(missing[:5])}")
             shifts.append(-cov @ (j.T @ _stack(rep, problem.weights)))
-        shifts = np.array(shifts)
+    if shifts is not None and len(shifts):
+        shifts = np.asarray(shifts, dtype=np.float64).reshape(len(shifts), n)
         q_lo, q_hi = np.quantile(shifts, [(1 - LEVEL) / 2, (1 + LEVEL) / 2], axis=0)
-        lo, hi = np.minimum(lo, u - q_hi), np.maximum(hi, u - q_lo)
+        lab_bias = shifts.mean(axis=0)
+        lab_spread = shifts.std(axis=0, ddof=1) if len(shifts) > 1 else np.zeros(n)
+        reach_hi = np.maximum(q_hi, lab_bias + Z * lab_spread)
+        reach_lo = np.minimum(q_lo, lab_bias - Z * lab_spread)
+        lo, hi = np.minimum(lo, u - reach_hi), np.maximum(hi, u - reach_lo)
         lab_sd = np.sqrt(np.mean(shifts ** 2, axis=0))
     half_min = 2 * FD_STEP
     lo = np.minimum(np.minimum(lo, u - half_min), value)
     hi = np.maximum(np.maximum(hi, u + half_min), value)
     lo, hi = np.clip(lo, 0.0, 1.0), np.clip(hi, 0.0, 1.0)
-    return {"lo": lo, "hi": hi, "width": hi - lo, "sigma": sigma, "step": step, "correlation": corr,
-            "chi2": chi0, "dof": int(r0.size - n), "lab_shift_sd": lab_sd}
+    noise_lo = np.clip(np.minimum(np.minimum(noise_lo, u - half_min), value), 0.0, 1.0)
+    noise_hi = np.clip(np.maximum(np.maximum(noise_hi, u + half_min), value), 0.0, 1.0)
+    return {"noise_lo": noise_lo, "noise_hi": noise_hi, "lo": lo, "hi": hi, "width": hi - lo, "sigma": sigma, "step": step, "correlation": corr,
+            "chi2": chi0, "dof": int(r0.size - n), "lab_shift_sd": lab_sd, "lab_bias": lab_bias,
+            "lab_spread": lab_spread}
 
 
 def converged_intervals(objective, space, fit_result, campaign=None, job=residual_job, lab_draws: int = 0,
-                        seed: int = 0) -> dict:
+                        seed: int = 0, replicate=replicate_objective) -> dict:
     """Polish a finished fit of a :class:`~thor_twin.calibration.objective.ReplayObjective` and
     draw its intervals. Returns ``{"values": {param: calibrated value}, "score": its rating,
     "polished": bool (the polished point was adopted), "uncertainty": {param: {"interval": [lo,
     hi], "width": share of range, "identifiable": bool, "sigma": share of range, "correlation":
     {other: corr}}}, "polish": {...}}``. ``job``: the residuals of ``objective`` (see
     :class:`ResidualProblem`). ``lab_draws``: that many twin-made lab replicates at the polished
-    point (:func:`lab_replicate_job`, seeds drawn from ``seed``, none of them a benchmark's data
-    seed below 10**9) widen the intervals by what the twin's lab nuisance does to the fit."""
+    point (:func:`lab_refit_job`: ``replicate(objective, values, seeds)``, default
+    :func:`replicate_objective`, one seed per test drawn from ``seed``, none of them a benchmark's
+    data seed below 10**9), each refitted by LAB_REFIT_STEPS Gauss-Newton steps, widen the
+    intervals by what the twin's lab nuisance does to the fit (spread and bias). Their cost:
+    ``polish["lab_residual_evaluations"]`` residual evaluations (each replays every test once)
+    and ``lab_draws`` × tests lab simulations."""
     from .objective import ObjectiveResult, evaluate_points
 
+    if not isinstance(lab_draws, int) or isinstance(lab_draws, bool) or lab_draws < 0:
+        raise ConfigError(f"lab draws {lab_draws!r} must be a whole number >= 0")
+    if 0 < lab_draws < LAB_DRAWS_MIN:
+        raise ConfigError(f"lab draws {lab_draws}: at least {LAB_DRAWS_MIN} for 2.5/97.5 % quantiles (or 0)")
     t0 = time.perf_counter()
     problem = ResidualProblem(objective, space, campaign, job)
     u_fit = space.to_unit(fit_result.values)
@@ -325,17 +450,28 @@ def converged_intervals(objective, space, fit_result, campaign=None, job=residua
     score = rated.total if isinstance(rated, ObjectiveResult) else float(rated)
     adopt = bool(np.isfinite(score) and score >= fit_result.score - ADOPT_TOLERANCE)
     value = u if adopt else u_fit
-    if not isinstance(lab_draws, int) or isinstance(lab_draws, bool) or lab_draws < 0:
-        raise ConfigError(f"lab draws {lab_draws!r} must be a whole number >= 0")
-    if 0 < lab_draws < LAB_DRAWS_MIN:
-        raise ConfigError(f"lab draws {lab_draws}: at least {LAB_DRAWS_MIN} for 2.5/97.5 % quantiles (or 0)")
-    replicates = None
+    shifts, refits, lab_evals, threshold, lab_cov = None, [], 0, None, None
     if lab_draws:
-        seeds = np.random.default_rng([int(seed), 29]).integers(10**9, 2 * 10**9, lab_draws)
-        jobs = [(polished_values, int(s)) for s in seeds]
-        replicates = (campaign.map(lab_replicate_job, jobs, context=objective, desc="lab replicates")
-                      if campaign is not None else [lab_replicate_job(objective, j) for j in jobs])
-    iv = least_squares_intervals(problem, u, value, replicates)
+        # a secant Jacobian over the scale of the nuisance's shifts (percent of the ranges, where
+        # the step-1e-5 one can straddle a kink of the response and overstate it many times)
+        jac = problem.jacobian(u, central=True, step=LAB_FD_STEP)
+        lab_cov = np.linalg.pinv(jac.T @ jac, rcond=1e-12, hermitian=True)
+        gain = -lab_cov @ jac.T
+        n_tests = len(getattr(objective, "records", None) or [None])
+        seeds = np.random.default_rng([int(seed), 29]).integers(10**9, 2 * 10**9, (lab_draws, n_tests))
+        jobs = [(space, u, [int(x) for x in row], gain, dict(problem.weights), LAB_REFIT_STEPS, job, replicate)
+                for row in seeds]
+        refits = (campaign.map(lab_refit_job, jobs, context=objective, desc="lab replicates")
+                  if campaign is not None else [lab_refit_job(objective, j) for j in jobs])
+        shifts = np.array([r["shift"] for r in refits])
+        # per parameter, the rise of its profile that the nuisance makes: linear in the shift, a
+        # shift of d is a rise of (d / sigma)² along the profile path
+        psig = np.sqrt(np.clip(np.diag(lab_cov), 1e-300, None))
+        threshold = np.maximum(Z * Z, np.quantile((shifts / psig) ** 2, LEVEL, axis=0))
+        lab_evals = sum(r["evaluations"] for r in refits)
+    before = problem.evaluations
+    iv = least_squares_intervals(problem, u, value, shifts=shifts, threshold=threshold, path_cov=lab_cov)
+    profile_evals = problem.evaluations - before
     out = {}
     for i, p in enumerate(space):
         others = {q.name: float(iv["correlation"][i, k]) for k, q in enumerate(space) if k != i}
@@ -343,13 +479,25 @@ def converged_intervals(objective, space, fit_result, campaign=None, job=residua
         trade = any(np.isfinite(c) and abs(c) > MAX_CORRELATION for c in others.values()) or \
             not np.isfinite(iv["sigma"][i])
         out[p.name] = {"interval": [p.at(float(iv["lo"][i])), p.at(float(iv["hi"][i]))], "width": width,
+                       "noise_interval": [p.at(float(iv["noise_lo"][i])), p.at(float(iv["noise_hi"][i]))],
                        "identifiable": bool(width <= IDENTIFIABLE_WIDTH and not trade),
                        "sigma": float(iv["sigma"][i]), "correlation": others,
-                       "lab_shift_sd": None if iv["lab_shift_sd"] is None else float(iv["lab_shift_sd"][i])}
+                       "lab_shift_sd": None if iv["lab_shift_sd"] is None else float(iv["lab_shift_sd"][i]),
+                       "lab_bias": None if iv["lab_bias"] is None else float(iv["lab_bias"][i]),
+                       "lab_spread": None if iv["lab_spread"] is None else float(iv["lab_spread"][i])}
     values = polished_values if adopt else dict(fit_result.values)
     return {"values": values, "score": score if adopt else fit_result.score, "polished": adopt,
             "uncertainty": out,
             "polish": {"adopted": adopt, "score_polished": score, "score_optimizer": fit_result.score,
                        "values_polished": polished_values, "residual_evaluations": problem.evaluations,
                        "chi2": iv["chi2"], "dof": iv["dof"], "stop": msg, "lab_draws": lab_draws,
+                       "lab_refit_steps": LAB_REFIT_STEPS if lab_draws else 0,
+                       "lab_method": LAB_METHOD if lab_draws else "",
+                       "lab_residual_evaluations": lab_evals,
+                       "interval_residual_evaluations": profile_evals,
+                       "lab_chi2_threshold": None if threshold is None else [float(x) for x in threshold],
+                       "lab_shifts": [[float(x) for x in r["shift"]] for r in refits],
+                       "lab_linear_shifts": [[float(x) for x in r["linear"]] for r in refits],
+                       "lab_refit_converged": (sum(r["chi2"][-1] <= 1.001 * min(r["chi2"][1:]) for r in refits)
+                                               if refits else None),
                        "wall_s": time.perf_counter() - t0}}
