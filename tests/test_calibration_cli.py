@@ -56,3 +56,34 @@ def test_calibrate_needs_parameters_and_existing_output(capsys, tmp_path):
     assert rc == 2 and "name the parameters to calibrate" in err
     rc, err = run(["calibrate", "--tests", str(tmp_path / "nobag"), "--params", "x", "--stages", "s.yaml"], capsys)
     assert rc == 2 and "not both" in err
+
+
+@pytest.mark.slow
+def test_calibrate_with_lab_draws_reports_bias_spread_and_cost(capsys, tmp_path):
+    """thor-twin calibrate --lab-draws on one twin-made lab test (whole lab nuisance, synthetic):
+    the JSON keeps intervals / identifiable and adds the lab bias, spread and cost; the report's
+    parameter table shows them."""
+    import json
+
+    from thor_twin.calibration.recovery import lab_record
+    from thor_twin.io.bag import write_test_bag
+
+    write_test_bag(tmp_path / "cal", lab_record("hia_8g_70ms", {"oc_joint.stiffness_scale": 0.8},
+                                                nuisance=True, seed=7))
+    js, rep = tmp_path / "cal.json", tmp_path / "report"
+    rc, err = run(["calibrate", "--tests", str(tmp_path / "cal"), "--params", "oc_joint.stiffness_scale:0.3:2.0",
+                   "--metric", "cora", "--budget", "13", "--lab-draws", "20", "--workers", "1", "--no-cache",
+                   "--json", str(js), "--report", str(rep)], capsys)
+    assert rc == 0, err
+    data = json.loads(js.read_text())
+    lo, hi = data["intervals"]["oc_joint.stiffness_scale"]
+    assert lo <= data["params"]["oc_joint.stiffness_scale"] <= hi
+    assert isinstance(data["identifiable"]["oc_joint.stiffness_scale"], bool)
+    pol = data["stages"][0]["polish"]
+    assert pol["lab_draws"] == 20 and pol["lab_residual_evaluations"] == 20 * (pol["lab_refit_steps"] + 1)
+    assert len(pol["lab_shifts"]) == 20 and pol["lab_method"]
+    one = pol["per_parameter"]["oc_joint.stiffness_scale"]
+    nlo, nhi = one["noise_interval"]
+    assert lo <= nlo <= nhi <= hi
+    assert one["lab_spread"] > 0 and one["lab_bias"] is not None
+    assert "lab bias / spread" in (rep / "index.html").read_text()

@@ -493,6 +493,11 @@ def converged_intervals(objective, space, fit_result, campaign=None, job=residua
                        "chi2": iv["chi2"], "dof": iv["dof"], "stop": msg, "lab_draws": lab_draws,
                        "lab_refit_steps": LAB_REFIT_STEPS if lab_draws else 0,
                        "lab_method": LAB_METHOD if lab_draws else "",
+                       # per parameter, for the JSON (the stage's polish): the noise-only interval,
+                       # the nuisance's bias and spread of the fit (shares of the range)
+                       "per_parameter": {k: {f: v[f] for f in ("noise_interval", "lab_bias", "lab_spread",
+                                                               "lab_shift_sd", "sigma")}
+                                         for k, v in out.items()},
                        "lab_residual_evaluations": lab_evals,
                        "interval_residual_evaluations": profile_evals,
                        "lab_chi2_threshold": None if threshold is None else [float(x) for x in threshold],

@@ -134,7 +134,10 @@ def write_calibration_report(out_dir, result, objective_factory, payload: dict, 
             prows.append([p.name, p.kind, p.unit, f"{p.lo:g} … {p.hi:g}", o, c,
                           f"{100 * (c - o) / o:+.1f} %" if o else "—",
                           f"[{u['interval'][0]:.6g}, {u['interval'][1]:.6g}]" if u else "—",
-                          ("yes" if u["identifiable"] else "NO") if u else "—", stage_of.get(p.name, "")])
+                          ("yes" if u["identifiable"] else "NO") if u else "—",
+                          (f"{100 * u['lab_bias']:+.2f} / {100 * u['lab_spread']:.2f}"
+                           if u and u.get("lab_bias") is not None else "—"), stage_of.get(p.name, "")])
+        lab_notes = sorted({s.polish.get("lab_method") for s in result.stages if s.polish and s.polish.get("lab_method")})
         srows = [[s.stage.name, ", ".join(s.stage.tests), ", ".join(s.stage.space.names), s.fit.optimizer,
                   str(s.fit.evaluations), s.fit.score_x0, s.fit.score,
                   s.polish["score_polished"] if s.polish else "—",
@@ -151,8 +154,9 @@ def write_calibration_report(out_dir, result, objective_factory, payload: dict, 
                               f"{va.total:.4f}." if vb else "No validation tests given."),
                   H.heading("Parameters: original vs calibrated"),
                   H.table(["parameter", "kind", "unit", "range", "original", "calibrated", "change",
-                           "95 % interval", "identifiable", "stage"], prows),
-                  H.paragraph(f"Intervals: {result.uncertainty_note}."),
+                           "95 % interval", "identifiable", "lab bias / spread (% of range)", "stage"], prows),
+                  H.paragraph(f"Intervals: {result.uncertainty_note}." +
+                              "".join(f" {n[0].upper()}{n[1:]}." for n in lab_notes)),
                   H.heading("Stages"),
                   H.table(["stage", "tests", "parameters", "optimizer", "evaluations", "start", "best",
                            "polished", "polished adopted"], srows),
