@@ -3,8 +3,8 @@ their pretension and neck cables at their preload, as a test engineer sets a dum
 
 Cold: Newton from the design posture (:func:`kernels.static.static_solve`). Warm (parameter
 variants, ``warm_start``): the nominal configuration's seating displacement applied to the
-variant's design posture and solved with the nominal's last Jacobian (chord iterations, one
-force evaluation each), a full solve from there if that stalls. Both take their
+variant's design posture, one Newton solve with weak springs to that start and one without
+(:func:`kernels.static.warm_solve`), a full solve from there if that fails. Both take their
 finite-difference Jacobians by groups of columns that no residual row sees together
 (:func:`jacobian_colouring`), bit-identical to one column at a time.
 """
@@ -18,11 +18,12 @@ import numpy as np
 from ..errors import SimulationError
 from .builder import Assembly
 from .kernels import layout as L
-from .kernels.static import chord_solve, static_solve
+from .kernels.static import static_solve, warm_solve
 
 STATIC_TOL_N = 1e-3
 STATIC_MAX_ITER = 400  # Newton iterations of one anchored solve
-CHORD_MAX_ITER = 60    # chord iterations of a warm-started seating solve before a full solve
+WARM_MAX_ITER = 60     # Newton iterations of each of the two solves of a warm start
+WARM_K_ANCHOR = 20.0   # N/m (0.2 N m/rad) springs to the warm start in its first solve
 
 
 @dataclass(kw_only=True, frozen=True)
@@ -153,11 +154,9 @@ def _solve(asm: Assembly, warm_from: SeatedState | None):
     if (warm_from is not None and warm_from.q_design.shape == q.shape
             and warm_from.jacobian.shape == jac.shape):
         q = q + (warm_from.q - warm_from.q_design)
-        it, res = chord_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N,
-                              CHORD_MAX_ITER, warm_from.jacobian, colouring)
-        if res <= STATIC_TOL_N:
-            jac = warm_from.jacobian
-        else:
+        it, res = warm_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N,
+                             WARM_MAX_ITER, jac, colouring, WARM_K_ANCHOR)
+        if not res <= STATIC_TOL_N:
             it = -1
     if it < 0:
         it, res = static_solve(q, asm.inv_mass, asm.kind, t, gx, gz, dofs, STATIC_TOL_N,

@@ -16,7 +16,7 @@ earlier ``tanh(rate / 0.01 m/s)`` made a stiff damper the explicit step overshot
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "e66ed60aa4f0cef1"
+SOURCES_STAMP = "599a3ac8f86ee49f"
 
 import math
 

@@ -14,7 +14,7 @@ in the sled frame — load cells are sums of these.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "e66ed60aa4f0cef1"
+SOURCES_STAMP = "599a3ac8f86ee49f"
 
 import math
 

@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "e66ed60aa4f0cef1"
+SOURCES_STAMP = "599a3ac8f86ee49f"
 
 import numpy as np
 from numba import njit
@@ -195,56 +195,28 @@ def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out
 
 
 @njit(cache=True, nogil=True)
-def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac, colouring):
+def warm_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out, colouring,
+               k_anchor):
     """Solve the net force of the free DOFs ``dofs`` to zero from a start close to the solution
-    (a warm start): Newton's chord method with the Jacobian ``jac`` of a nearby configuration
-    (the nominal seated state of :func:`static_solve`), each iteration one force evaluation
-    instead of the ``2 n`` of a finite-difference Jacobian; when a step fails to lower the
-    residual's 2-norm (backtracking) the Jacobian is recomputed here (up to 6 times), and when a
-    fresh one fails too its Levenberg-Marquardt damping grows (x100; it shrinks x10 after each
-    accepted step), which handles the near-mechanisms of the seated dummy that
-    :func:`static_solve` holds with anchor springs. Steps are shortened to at most 5 mm /
-    0.03 rad as in :func:`static_solve`. Returns (iterations,
-    max |residual|); the caller falls back to :func:`static_solve` when the residual is above
-    ``tol``."""
+    (a warm start: the nominal seated state's displacement applied to a variant's design
+    posture): first Newton on the net force plus weak springs ``k_anchor`` to the start (the
+    near-mechanisms of the seated dummy, a body held only by one-sided contacts and
+    constant-tension straps, get a little stiffness while the rest settles), then plain Newton
+    from there (:func:`_solve_anchored` with no springs); each iteration takes a fresh
+    finite-difference Jacobian and a backtracking line search, as :func:`static_solve` does.
+    Unlike the re-anchoring of :func:`static_solve` (a fixed-point iteration whose anchor
+    springs give way by a fraction per solve: 15-19 solves, 100-280 Newton iterations from the
+    design posture) the springs are dropped after one solve, since the start is near the
+    solution. Returns (iterations, max |residual| without springs); the caller falls back to
+    :func:`static_solve` when that is above ``tol``. ``jac_out`` receives the last Jacobian."""
     n = dofs.shape[0]
-    f, r, r2, energy, status, work = _work_arrays(q, n)
-    jw = jac.copy()
+    f, r, _, energy, status, _ = _work_arrays(q, n)
+    anchor = q.copy()
+    it1, _ = _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out,
+                             anchor, k_anchor, colouring)
+    it2, _ = _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out,
+                             anchor, 0.0, colouring)
     _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status)
     res = np.max(np.abs(r))
-    it = 0
-    refresh = 0
-    q_save = q.copy()
-    fresh = False
-    damp = 1e-9
-    while it < max_iter and res > tol:
-        it += 1
-        dx, step = _newton_step(jw, r, dofs, damp)
-        q_save[:, :] = q
-        accepted = False
-        for _ in range(12):
-            for j in range(n):
-                q[dofs[j, 0], dofs[j, 1]] = q_save[dofs[j, 0], dofs[j, 1]] + step * dx[j]
-            _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r2, energy, status)
-            if np.sum(r2 * r2) < np.sum(r * r):
-                accepted = True
-                break
-            step *= 0.5
-        if not accepted:
-            q[:, :] = q_save
-            if not fresh and refresh < 6:
-                _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jw, r2, energy, status,
-                             colouring, work)
-                refresh += 1
-                fresh = True
-            elif damp < 1.0:
-                damp *= 100.0
-            else:
-                break
-            continue
-        fresh = False
-        damp = max(damp * 0.1, 1e-9)
-        r[:] = r2
-        res = np.max(np.abs(r))
     _reset(tables)
-    return it, res
+    return it1 + it2, res
