@@ -142,13 +142,36 @@ def jacobian_colouring(asm: Assembly, dofs: np.ndarray):
     return group_start, group_cols, row_col
 
 
+_COLOURINGS: dict = {}
+_COLOURING_TABLES = (L.AXIAL_INTS, L.ROTATIONAL_INTS, L.BUSHING_INTS, L.BEAM_INTS, L.FOAM_INTS,
+                     L.CONTACT_INTS, L.BELT_INTS, L.BELT_PATH_START, L.BELT_PATH_BODY,
+                     L.MESH_TOP_NODES, L.MESH_INTS)
+
+
+def _colouring(asm: Assembly, dofs: np.ndarray):
+    """:func:`jacobian_colouring` of ``asm``, kept per element topology: the parameter variants
+    of one configuration share it (0.6-1 ms each). The key holds every integer table that
+    :func:`element_bodies` reads (whole, so any change of an element's bodies, surface kind or
+    path gives another key), the DOFs and the number of bodies. The kernels only read the
+    arrays (not flagged read-only: numba would compile the solves again for that type)."""
+    key = (asm.q0.shape[0], dofs.tobytes(),
+           tuple((asm.tables[i].shape, asm.tables[i].tobytes()) for i in _COLOURING_TABLES))
+    hit = _COLOURINGS.get(key)
+    if hit is None:
+        hit = jacobian_colouring(asm, dofs)
+        if len(_COLOURINGS) >= 64:
+            _COLOURINGS.clear()
+        _COLOURINGS[key] = hit
+    return hit
+
+
 def _solve(asm: Assembly, warm_from: SeatedState | None):
     """(q, Jacobian, iterations, max residual) of the static solve, warm or cold."""
     t = asm.tables
     q = asm.q0.copy()
     gx, gz = asm.gravity
     dofs = np.argwhere(asm.static_dof_mask).astype(np.int64)
-    colouring = jacobian_colouring(asm, dofs)
+    colouring = _colouring(asm, dofs)
     jac = np.zeros((len(dofs), len(dofs)))
     it = -1
     if (warm_from is not None and warm_from.q_design.shape == q.shape

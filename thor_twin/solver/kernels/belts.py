@@ -16,7 +16,7 @@ earlier ``tanh(rate / 0.01 m/s)`` made a stiff damper the explicit step overshot
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "599a3ac8f86ee49f"
+SOURCES_STAMP = "2518202c9a70e12b"
 
 import math
 
@@ -47,13 +47,8 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
             wx[i] = q[b, 0] + rx
             wz[i] = q[b, 1] + rz
         length = 0.0
-        wrap = 0.0
         for i in range(npt - 1):
             length += math.sqrt((wx[i + 1] - wx[i]) ** 2 + (wz[i + 1] - wz[i]) ** 2)
-        for i in range(1, npt - 1):
-            ax_, az_ = wx[i] - wx[i - 1], wz[i] - wz[i - 1]
-            bx_, bz_ = wx[i + 1] - wx[i], wz[i + 1] - wz[i]
-            wrap += abs(math.atan2(ax_ * bz_ - az_ * bx_, ax_ * bx_ + az_ * bz_))
         d = length - flts[e, BELT_LENGTH0]
         if ints[e, BELT_MODE] == BELT_MODE_PRETENSION:
             t_el = flts[e, BELT_PRETENSION]
@@ -86,6 +81,13 @@ def belt_forces(q, f, tc, ts, ints, flts, st, out, pt_start, pt_body, pt_local, 
                     c_d *= d / flts[e, BELT_DAMPING_ENGAGE]
                 t_dis = c_d * rate
                 if flts[e, BELT_WRAP_FRICTION] > 0.0:
+                    # the summed turning angle of the path, only where it is used (an atan2
+                    # per guide point: the straps have no wrap friction)
+                    wrap = 0.0
+                    for i in range(1, npt - 1):
+                        ax_, az_ = wx[i] - wx[i - 1], wz[i] - wz[i - 1]
+                        bx_, bz_ = wx[i + 1] - wx[i], wz[i + 1] - wz[i]
+                        wrap += abs(math.atan2(ax_ * bz_ - az_ * bx_, ax_ * bx_ + az_ * bz_))
                     t_dis += t_el * flts[e, BELT_WRAP_FRICTION] * wrap * st[e, BELT_S_PSI]
                 if t_el + t_dis < 0.0:
                     t_dis = -t_el
