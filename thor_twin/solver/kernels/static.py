@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "2518202c9a70e12b"
+SOURCES_STAMP = "8377842ef2327b19"
 
 import numpy as np
 from numba import njit
@@ -71,15 +71,23 @@ def _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, st
     column by column. Bit-identical to the column-by-column Jacobian with ``2 G + 1`` instead of
     ``2 n`` evaluations (21 groups for the 39 DOFs of the seated dummy; the head-neck rigs have
     one column per group and need no extra one). ``work``: two rows of n."""
-    group_start, group_cols, row_col = colouring
-    n = dofs.shape[0]
-    r0 = work[0]
-    rm = work[1]
-    if group_start.shape[0] - 1 < n:
+    if colouring[0].shape[0] - 1 < dofs.shape[0]:
         # the unperturbed residual, for the rows that another column of their group moves
         # (with one column per group, as on the head-neck rigs, there are none)
-        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r0, energy, status, anchor,
+        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, work[0], energy, status, anchor,
                   k_anchor)
+    _fd_columns(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
+                work[0], work[1], anchor, k_anchor)
+
+
+@njit(cache=True, _nrt=False)
+def _fd_columns(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
+                r0, rm, anchor, k_anchor):
+    """The columns of :func:`_fd_jacobian` given the residual ``r0`` at ``q`` (the Newton
+    solves pass the one they hold: the same evaluation of the same state, anchor and springs,
+    so the same numbers, one force evaluation fewer per Jacobian); ``rm``: a row of n."""
+    group_start, group_cols, row_col = colouring
+    n = dofs.shape[0]
     for g in range(group_start.shape[0] - 1):
         for k in range(group_start[g], group_start[g + 1]):
             j = group_cols[k]
@@ -139,8 +147,9 @@ def _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_
     it = 0
     while it < max_iter and res > tol:
         it += 1
-        _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
-                     work, anchor, k_anchor)
+        # (r: the residual at q, of the first evaluation or of the accepted line-search step)
+        _fd_columns(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
+                    r, work[1], anchor, k_anchor)
         # Newton step, uniformly shortened to at most 5 mm / 0.03 rad (contacts that are still
         # open give the linearisation no stiffness), then backtracking on the 2-norm
         dx, step = _newton_step(jac, r, dofs, 1e-9)
