@@ -122,6 +122,29 @@ def test_warm_started_seating_is_an_equilibrium_near_the_cold_one():
     assert_same(r, simulate("vdt_10g_40ms", params=p, duration=DUR, warm_start=True))
 
 
+def test_warm_started_seating_converges_without_the_full_solve(monkeypatch):
+    """The warm start (two Newton solves from the nominal's seating displacement) settles
+    parameter draws on its own: the full re-anchored solve is never needed (the chord iteration
+    it replaced stalled on 7 of 20 draws and fell back to it)."""
+    from thor_twin.solver import seating
+    from thor_twin.solver.model import shared_model
+
+    SolverSession("vdt_10g_40ms")   # the nominal (cold) seated state first
+
+    def no_full_solve(*args, **kwargs):
+        raise AssertionError("warm-started seating fell back to the full static solve")
+
+    monkeypatch.setattr(seating, "static_solve", no_full_solve)
+    m = shared_model()
+    rng = np.random.default_rng(21)
+    names = sorted(m.calibration)
+    for _ in range(4):
+        p = {k: float(rng.uniform(m.specs[k].lo, m.specs[k].hi)) for k in names}
+        seated = SolverSession("vdt_10g_40ms", params=p, warm_start=True).prepared.seated
+        assert seated.residual_n <= seating.STATIC_TOL_N
+        assert seated.iterations <= 2 * seating.WARM_MAX_ITER
+
+
 def test_geometry_is_described_on_first_use_and_pickles():
     from thor_twin.solver.geometry import describe
 
