@@ -4,14 +4,18 @@ Run by path:
 
     git worktree add --detach /tmp/solver_base16 463ce8b     # the solver when issue 16 was filed
     git show 2d5de38:thor_twin/model/thor50m.yaml > /tmp/thor50m_main16.yaml
+    # + the five neck keys the solver requires since the issue-13 merges (ad6bd84), at neutral
+    #   values: puck_relaxation_stiffness 0 (off), puck_relaxation_time 0.05,
+    #   cable_front_scale 1, cable_rear_scale 1, cable_damping_engage 0:
+    .venv/bin/python tests/benchmarks/bench_solver.py --make-model /tmp/thor50m_bench16.yaml
     nice .venv/bin/python tests/benchmarks/bench_solver.py --baseline /tmp/solver_base16 \
-        --model /tmp/thor50m_main16.yaml [--runs 200] [--rounds 3] [--write]
+        --model /tmp/thor50m_bench16.yaml [--runs 200] [--rounds 3] [--write]
 
-The issue-16 baseline carries two local edits: ``copy.deepcopy`` restored in model.py (ebec166
-had carried this issue's model copy into it) and ``cable_friction_slip`` accepted in its neck
-schema, so that both trees read one model file (since e5b9ddc the new solver requires the key;
-the old one ignores it and keeps its tanh cable friction, so the two trees' results differ
-slightly and the batch rows check equality against this tree's own single runs).
+The issue-16 baseline carries local edits to its model.py: ``copy.deepcopy`` restored (ebec166
+had carried this issue's model copy into it) and ``cable_friction_slip`` plus those five neck keys
+accepted in its neck schema, so that both trees read one model file (the new solver requires
+the keys; the old one ignores them and keeps its tanh cable friction, so the two trees' results
+differ slightly and the batch rows check equality against this tree's own single runs).
 
 Every measurement runs in child processes of this script, one per tree (``--child``), with the
 same model file in both (``--model``: the neck work changes thor50m.yaml meanwhile), alternating
@@ -235,6 +239,29 @@ def family_costs(n_calls: int, repeats: int) -> dict:
     return {"cpu": out, "counts": counts, "steps": n_calls}
 
 
+NEUTRAL_NECK = {   # keys the solver requires since ad6bd84, at values that leave 2d5de38's physics
+    "puck_relaxation_stiffness": "{value: 0.0, unit: N*m/rad, range: [0.0, 1000.0], source: 'bench_solver: 0 = off, as in 2d5de38'}",
+    "puck_relaxation_time": "{value: 0.05, unit: s, range: [0.005, 0.5], source: 'bench_solver: unused while off'}",
+    "cable_front_scale": "{value: 1.0, unit: '1', range: [0.05, 3.0], source: 'bench_solver: 1 = the cable curve of 2d5de38'}",
+    "cable_rear_scale": "{value: 1.0, unit: '1', range: [0.05, 3.0], source: 'bench_solver: 1 = the cable curve of 2d5de38'}",
+    "cable_damping_engage": "{value: 0.0, unit: m, range: [0.0, 0.02], source: 'bench_solver: 0 = the plain dashpot of 2d5de38'}",
+}
+
+
+def make_model(out: Path) -> None:
+    """The benchmark's model file: 2d5de38's thor50m.yaml with :data:`NEUTRAL_NECK` added after
+    its ``cable_friction_slip`` line."""
+    src = subprocess.run(["git", "-C", str(ROOT), "show", "2d5de38:thor_twin/model/thor50m.yaml"],
+                         capture_output=True, text=True, check=True).stdout
+    lines = src.splitlines()
+    at = [i for i, line in enumerate(lines) if line.strip().startswith("cable_friction_slip:")]
+    if len(at) != 1:
+        raise SystemExit("2d5de38's model file has no single cable_friction_slip line")
+    indent = lines[at[0]][:len(lines[at[0]]) - len(lines[at[0]].lstrip())]
+    lines[at[0] + 1:at[0] + 1] = [f"{indent}{k}: {v}" for k, v in NEUTRAL_NECK.items()]
+    out.write_text("\n".join(lines) + "\n")
+
+
 # ------------------------------------------------------------------ parent side
 def run_child(tree: Path, model: Path, mode: str, n: int, threads: int = 1) -> dict:
     env = dict(os.environ, PYTHONPATH=str(tree), THOR_TWIN_BENCH_MODEL=str(model))
@@ -259,6 +286,7 @@ def main():
     ap.add_argument("--skip-batch", action="store_true")
     ap.add_argument("--families", action="store_true", help="also the per-family kernel costs")
     ap.add_argument("--write", action="store_true")
+    ap.add_argument("--make-model", type=Path, help="write the benchmark's model file and stop")
     ap.add_argument("--child")
     ap.add_argument("--n", type=int, default=15)
     ap.add_argument("--threads", type=int, default=1)
@@ -272,6 +300,9 @@ def main():
 
             solver_model.MODEL_FILE = Path(model)
         print(json.dumps(child(args.child, args.n, args.threads)))
+        return
+    if args.make_model:
+        make_model(args.make_model)
         return
     if args.baseline is None or args.model is None:
         raise SystemExit("give --baseline (a worktree of the previous solver) and --model")
@@ -376,11 +407,16 @@ every set-up, channel and result assembly. On one core the variants are integrat
 their drawing (`prepared.LazyDrawing`), so a helper no longer describes the drawing of every
 variant it hands back. The seating solve's finite-difference Jacobian perturbs groups of columns
 that no residual row sees together (seating.jacobian_colouring: 21 groups for 39 DOFs),
-bit-identical to one column at a time. Every variant is bit-identical to `simulate` with the same arguments (the
-two equality rows; tests/test_solver_batch.py). `warm_start=True` starts a parameter variant's
-seating solve from the nominal seated state: its seated state then differs from the cold solve's
-within the solve's tolerance (1e-3 N), which changes its outputs (up to a few % of a channel's
-peak on the near-slack neck cables), so it is off by default."""
+bit-identical to one column at a time; the colouring is kept per element topology, and the
+Newton solves hand the residual they hold to the Jacobian (one force evaluation fewer per
+iteration, same numbers). Every variant is bit-identical to `simulate` with the same arguments
+(the two equality rows; tests/test_solver_batch.py). `warm_start=True` starts a parameter
+variant's seating solve from the nominal seated state (since issue 16's second session: one
+Newton solve with 20 N/m springs to that start, one without, `kernels/static.warm_solve`, instead
+of chord iterations with the nominal's Jacobian, 7 of 20 of which stalled and fell back to the
+full solve): its seated state then differs from the cold solve's within the solve's tolerance
+(1e-3 N), which changes its outputs (up to a few % of a channel's peak on the near-slack neck
+cables), so it is off by default."""
 
 
 if __name__ == "__main__":
