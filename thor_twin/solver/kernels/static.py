@@ -9,7 +9,7 @@ pretension.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "e66ed60aa4f0cef1"
+SOURCES_STAMP = "8377842ef2327b19"
 
 import numpy as np
 from numba import njit
@@ -71,15 +71,23 @@ def _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, st
     column by column. Bit-identical to the column-by-column Jacobian with ``2 G + 1`` instead of
     ``2 n`` evaluations (21 groups for the 39 DOFs of the seated dummy; the head-neck rigs have
     one column per group and need no extra one). ``work``: two rows of n."""
-    group_start, group_cols, row_col = colouring
-    n = dofs.shape[0]
-    r0 = work[0]
-    rm = work[1]
-    if group_start.shape[0] - 1 < n:
+    if colouring[0].shape[0] - 1 < dofs.shape[0]:
         # the unperturbed residual, for the rows that another column of their group moves
         # (with one column per group, as on the head-neck rigs, there are none)
-        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r0, energy, status, anchor,
+        _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, work[0], energy, status, anchor,
                   k_anchor)
+    _fd_columns(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
+                work[0], work[1], anchor, k_anchor)
+
+
+@njit(cache=True, _nrt=False)
+def _fd_columns(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
+                r0, rm, anchor, k_anchor):
+    """The columns of :func:`_fd_jacobian` given the residual ``r0`` at ``q`` (the Newton
+    solves pass the one they hold: the same evaluation of the same state, anchor and springs,
+    so the same numbers, one force evaluation fewer per Jacobian); ``rm``: a row of n."""
+    group_start, group_cols, row_col = colouring
+    n = dofs.shape[0]
     for g in range(group_start.shape[0] - 1):
         for k in range(group_start[g], group_start[g + 1]):
             j = group_cols[k]
@@ -139,8 +147,9 @@ def _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_
     it = 0
     while it < max_iter and res > tol:
         it += 1
-        _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
-                     work, anchor, k_anchor)
+        # (r: the residual at q, of the first evaluation or of the accepted line-search step)
+        _fd_columns(q, f, inv_mass, kind, tables, gx, gz, dofs, jac, r2, energy, status, colouring,
+                    r, work[1], anchor, k_anchor)
         # Newton step, uniformly shortened to at most 5 mm / 0.03 rad (contacts that are still
         # open give the linearisation no stiffness), then backtracking on the 2-norm
         dx, step = _newton_step(jac, r, dofs, 1e-9)
@@ -195,56 +204,28 @@ def static_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out
 
 
 @njit(cache=True, nogil=True)
-def chord_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac, colouring):
+def warm_solve(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out, colouring,
+               k_anchor):
     """Solve the net force of the free DOFs ``dofs`` to zero from a start close to the solution
-    (a warm start): Newton's chord method with the Jacobian ``jac`` of a nearby configuration
-    (the nominal seated state of :func:`static_solve`), each iteration one force evaluation
-    instead of the ``2 n`` of a finite-difference Jacobian; when a step fails to lower the
-    residual's 2-norm (backtracking) the Jacobian is recomputed here (up to 6 times), and when a
-    fresh one fails too its Levenberg-Marquardt damping grows (x100; it shrinks x10 after each
-    accepted step), which handles the near-mechanisms of the seated dummy that
-    :func:`static_solve` holds with anchor springs. Steps are shortened to at most 5 mm /
-    0.03 rad as in :func:`static_solve`. Returns (iterations,
-    max |residual|); the caller falls back to :func:`static_solve` when the residual is above
-    ``tol``."""
+    (a warm start: the nominal seated state's displacement applied to a variant's design
+    posture): first Newton on the net force plus weak springs ``k_anchor`` to the start (the
+    near-mechanisms of the seated dummy, a body held only by one-sided contacts and
+    constant-tension straps, get a little stiffness while the rest settles), then plain Newton
+    from there (:func:`_solve_anchored` with no springs); each iteration takes a fresh
+    finite-difference Jacobian and a backtracking line search, as :func:`static_solve` does.
+    Unlike the re-anchoring of :func:`static_solve` (a fixed-point iteration whose anchor
+    springs give way by a fraction per solve: 15-19 solves, 100-280 Newton iterations from the
+    design posture) the springs are dropped after one solve, since the start is near the
+    solution. Returns (iterations, max |residual| without springs); the caller falls back to
+    :func:`static_solve` when that is above ``tol``. ``jac_out`` receives the last Jacobian."""
     n = dofs.shape[0]
-    f, r, r2, energy, status, work = _work_arrays(q, n)
-    jw = jac.copy()
+    f, r, _, energy, status, _ = _work_arrays(q, n)
+    anchor = q.copy()
+    it1, _ = _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out,
+                             anchor, k_anchor, colouring)
+    it2, _ = _solve_anchored(q, inv_mass, kind, tables, gx, gz, dofs, tol, max_iter, jac_out,
+                             anchor, 0.0, colouring)
     _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r, energy, status)
     res = np.max(np.abs(r))
-    it = 0
-    refresh = 0
-    q_save = q.copy()
-    fresh = False
-    damp = 1e-9
-    while it < max_iter and res > tol:
-        it += 1
-        dx, step = _newton_step(jw, r, dofs, damp)
-        q_save[:, :] = q
-        accepted = False
-        for _ in range(12):
-            for j in range(n):
-                q[dofs[j, 0], dofs[j, 1]] = q_save[dofs[j, 0], dofs[j, 1]] + step * dx[j]
-            _residual(q, f, inv_mass, kind, tables, gx, gz, dofs, r2, energy, status)
-            if np.sum(r2 * r2) < np.sum(r * r):
-                accepted = True
-                break
-            step *= 0.5
-        if not accepted:
-            q[:, :] = q_save
-            if not fresh and refresh < 6:
-                _fd_jacobian(q, f, inv_mass, kind, tables, gx, gz, dofs, jw, r2, energy, status,
-                             colouring, work)
-                refresh += 1
-                fresh = True
-            elif damp < 1.0:
-                damp *= 100.0
-            else:
-                break
-            continue
-        fresh = False
-        damp = max(damp * 0.1, 1e-9)
-        r[:] = r2
-        res = np.max(np.abs(r))
     _reset(tables)
-    return it, res
+    return it1 + it2, res
