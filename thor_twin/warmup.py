@@ -111,7 +111,7 @@ def _simulated(matrix, state: dict, test: str, key=None, **kw):
 def _variants(test):
     """Warm-up step: the command line's campaigns (calibrate, sensitivity, diagnose) run
     parameter variants of one test through simulate_many -> simulate_batch (the lockstep batch
-    kernel), and warm-started seating solves through the chord iteration."""
+    kernel), and warm-started seating solves (kernels/static.warm_solve)."""
     def run():
         from .solver import simulate_batch
         from .solver.effects import calibration_parameters
