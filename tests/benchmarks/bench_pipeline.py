@@ -125,6 +125,13 @@ def one_run(runs: Path, domain: int, fork: bool = True, repo: Path = REPO, env_e
     # a node that did not exit by itself after its work (its exit watchdog or run_lab's exit
     # bound ended it): the run still counts as ok (bag checked), the hang is counted apart
     out["stuck"] = r.stderr.count("did not exit")
+    if out["stuck"]:  # keep what it left (node logs with the watchdog's stacks) past the temporary folder
+        import shutil
+
+        keep = repo / "bags" / "runs" / "bench_stuck" / f"{runs.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+        shutil.copytree(runs, keep, ignore=shutil.ignore_patterns("*.mcap"), dirs_exist_ok=True)
+        out["stuck_lines"] = [line for line in r.stderr.splitlines() if "did not exit" in line] + [f"kept: {keep}"]
+        print("\n".join(out["stuck_lines"]), file=sys.stderr, flush=True)
     if r.returncode != 0:
         out["error"] = r.stderr[-1500:]
         return out
