@@ -30,11 +30,19 @@ far the data let a parameter move. The intervals come from the samples themselve
    the search range, never narrower than ``2 FD_STEP`` of the range (the Jacobian's own
    resolution), and always holds the reported value.
 4. **Lab nuisance** (``lab_draws`` K >= 20, optional). K twin-made lab replicates of the tests
-   at the polished point (``simulate(lab=True, seed)``: the twin's own, assumed model of the lab's
-   sensor, part-to-part, posture and trigger scatter) give the shift ``delta_k`` that a refit
-   would make (one Gauss-Newton step); the interval also spans ``θ - delta`` between its 2.5 and
-   97.5 % quantiles (the basic bootstrap). Without it the interval knows only the noise that the
-   residuals show, not a bias that the lab's scatter puts into the fitted values.
+   at the polished point (``simulate(lab=True, seed)``, one seed per test: the twin's own, assumed
+   model of the lab's sensor, part-to-part, posture and trigger scatter), each refitted from the
+   polished point by ``LAB_REFIT_STEPS`` Gauss-Newton steps with a secant Jacobian of step
+   ``LAB_FD_STEP`` (the nuisance moves the fit by percents of the ranges; the step-1e-5 Jacobian
+   can straddle a kink and overstate a slope many times), give the refit shifts ``delta_k``. The
+   interval also spans ``θ - delta`` between its 2.5 and 97.5 % quantiles or ``mean ± Z SD``,
+   whichever reaches further (the basic bootstrap: spread and bias), and each end is moved out
+   along the parameter's profile path (the secant Jacobian's) until ``chi2`` rises by the
+   nuisance-calibrated threshold, the 95 % quantile of ``(delta_k,i / sigma_i)²``, the path then
+   scanned up to the range bound. Without it the interval knows only the noise that the residuals
+   show, not the bias and scatter that the lab puts into the fitted values. Validated on hidden
+   truths with the whole lab nuisance: docs/BENCHMARKS.md "Calibration intervals (issue 11)"; a
+   second minimum far from the fitted point is not seen (flagged by the width, not bounded).
 5. **Identifiable** when the interval spans at most ``IDENTIFIABLE_WIDTH`` of the search range
    and the parameter does not trade off with another (``|corr| <= MAX_CORRELATION`` in ``C``).
 
