@@ -277,6 +277,9 @@ def test_converged_intervals_with_lab_draws_report_their_cost_and_bias():
     assert g["interval"][1] - g["interval"][0] < 0.01
     level = pol["lab_chi2_threshold"]                 # the profile thresholds: large for a.k only
     assert level[0] > 1e4 and level[1] < 100
+    # noise-free replicates refit to below the noisy data's chi2: consistent, ratio far below 1
+    assert pol["lab_consistency"] >= 0.9 and pol["lab_chi2_ratio"] < 0.1
+    assert len(pol["lab_chi2_replicates"]) == 20
 
 
 def _spread_replicate(objective, values, seeds):

@@ -509,6 +509,15 @@ def converged_intervals(objective, space, fit_result, campaign=None, job=residua
                        "lab_residual_evaluations": lab_evals,
                        "interval_residual_evaluations": profile_evals,
                        "lab_chi2_threshold": None if threshold is None else [float(x) for x in threshold],
+                       # does the data's misfit look like the lab model's? the share of replicates
+                       # whose refit ends with a chi2 at or below the data's own at the polished
+                       # point (about one half when the data carry that nuisance; near 0 when they
+                       # carry much less, and the lab part of the interval then overstates)
+                       "lab_chi2_replicates": [float(min(r["chi2"][1:])) for r in refits],
+                       "lab_consistency": (float(np.mean([min(r["chi2"][1:]) <= iv["chi2"] for r in refits]))
+                                           if refits else None),
+                       "lab_chi2_ratio": (float(np.median([min(r["chi2"][1:]) for r in refits]) / iv["chi2"])
+                                          if refits and iv["chi2"] > 0 else None),
                        "lab_shifts": [[float(x) for x in r["shift"]] for r in refits],
                        "lab_linear_shifts": [[float(x) for x in r["linear"]] for r in refits],
                        "lab_refit_converged": (sum(r["chi2"][-1] <= 1.001 * min(r["chi2"][1:]) for r in refits)
