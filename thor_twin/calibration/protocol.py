@@ -230,8 +230,10 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
             cache = {"dir": str(campaign.cache.root), "hits": campaign.cache.hits,
                      "corrupt_recomputed": campaign.cache.corrupt}
         if lab_draws:
-            notes.insert(0, f"widened by the refit shift on {lab_draws} twin-made lab replicates "
-                            "(simulate(lab=True): the twin's own lab nuisance model, assumed)")
+            notes.insert(0, f"widened by refits of {lab_draws} twin-made lab replicates (3 Gauss-Newton "
+                            "steps each; the shifts' spread and bias, ends moved out on each parameter's "
+                            "profile: polish.lab_method) (simulate(lab=True): the twin's own lab nuisance "
+                            "model, assumed)")
         notes.insert(0, INTERVAL_METHOD)
         return CalibrationResult(metric=metric, space=full, original=original, params=current, stages=results,
                                  before=before, after=after, validation_before=vb, validation_after=va,
