@@ -245,8 +245,10 @@ while (( ${#RC[@]} < ${#PID[@]} )); do
   if [[ -z "$running" ]] && (( polls % 10 == 0 )) && grep -q '\]: running: ' "$LOGS/pulse_generator.log" 2>/dev/null; then
     running=1; deadline=$(( SECONDS + TIMEOUT ))
   fi
-  # the test is closed (every node reported done) and the bag checked: what is left only exits
-  if [[ -z "$exit_deadline" && "${RC[pulse_generator]:-}" == 0 && -s "$LOGS/summary.txt" ]]; then
+  # the test is closed (every node reported done: the pulse generator exited, or every other
+  # node did) and the bag checked: what is left only exits
+  if [[ -z "$exit_deadline" && -s "$LOGS/summary.txt" ]] \
+     && { [[ "${RC[pulse_generator]:-}" == 0 ]] || (( ${#RC[@]} >= ${#PID[@]} - 1 )); }; then
     exit_deadline=$(( SECONDS + EXIT_BOUND_S ))
   fi
   if [[ -n "$exit_deadline" ]] && (( SECONDS > exit_deadline )); then
