@@ -2,7 +2,7 @@
 variants of one test, channels= selections, warm-started seating solves, lazy geometry.
 
 The tests that run the batch kernel are marked slow: on a cold numba cache its compile took 78 s
-and the chord solve's 16 s (2026-12-17, load 6-9); from the cache the file takes about 30 s."""
+and the seating solves' 16 s (2026-12-17, load 6-9); from the cache the file takes about 30 s."""
 import pickle
 
 import numpy as np

@@ -149,7 +149,7 @@ def lab_replicate_job(objective, job: tuple) -> dict:
     ``values`` replayed from the replicate's own measured rig input and compared with it, as the
     fit compares the real tests."""
     values, seeds = job
-    return residual_job(_on_records(objective, lab_replicates(objective, values, seeds)), values)
+    return residual_job(replicate_objective(objective, values, seeds), values)
 
 
 def replicate_objective(objective, values: dict, seeds):

@@ -24,7 +24,7 @@ from pathlib import Path
 from ..errors import ConfigError, UnknownNameError
 from ..pulses import spec_of_record
 from .campaign import Campaign
-from .intervals import LAB_DRAWS_MIN, METHOD as INTERVAL_METHOD, converged_intervals
+from .intervals import LAB_DRAWS_MIN, LAB_REFIT_STEPS, METHOD as INTERVAL_METHOD, converged_intervals
 from .objective import OPTIMIZERS, FitResult, ObjectiveResult, ReplayObjective, fit
 from .space import ParameterSpace, space_from_args
 
@@ -230,8 +230,8 @@ def calibrate(records, space: ParameterSpace | None = None, validation=None, *, 
             cache = {"dir": str(campaign.cache.root), "hits": campaign.cache.hits,
                      "corrupt_recomputed": campaign.cache.corrupt}
         if lab_draws:
-            notes.insert(0, f"widened by refits of {lab_draws} twin-made lab replicates (3 Gauss-Newton "
-                            "steps each; the shifts' spread and bias, ends moved out on each parameter's "
+            notes.insert(0, f"widened by refits of {lab_draws} twin-made lab replicates ({LAB_REFIT_STEPS} "
+                            "Gauss-Newton steps each; the shifts' spread and bias, ends moved out on each parameter's "
                             "profile: polish.lab_method) (simulate(lab=True): the twin's own lab nuisance "
                             "model, assumed)")
         notes.insert(0, INTERVAL_METHOD)

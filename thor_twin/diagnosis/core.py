@@ -112,6 +112,8 @@ class _Work:
         # the same, every DECIMATE-th sample, one (channel, sample) array per test
         self.ref_dec = [np.vstack([ref[c][::DECIMATE] for c in codes]).astype(np.float64) for ref in ref_cal]
         self.den_dec = [np.maximum((r * r).sum(axis=1), 1e-300) for r in self.ref_dec]
+        # {(validation test, lab seed): replica record}, filled per worker (_replica_record)
+        self.replica_records: dict = {}
 
     def evaluate(self, values) -> float:
         """The signal-space fit objective on the calibration tests (an
@@ -289,7 +291,7 @@ def _replica_record(work: _Work, index: int, seed: int):
     from ..calibration.objective import in_reference_axes
     from ..solver import simulate
 
-    cache = work.__dict__.setdefault("_replicas", {})
+    cache = work.replica_records
     key = (index, seed)
     if key not in cache:
         obj = work.val
@@ -327,11 +329,21 @@ def paired_floor(per_test: list[list[float]], n_validation: int) -> float | None
     systematic of the lab's nuisance) plus ``Z_FLOOR`` x the pooled per-test std of the replica
     improvements / sqrt(n_validation) (the nuisance floor's formula, on the paired difference
     instead of the unpaired gap); never below MIN_FLOOR; None without two replicas of a test."""
-    s = _noise.pooled_std(per_test)
-    if s is None:
+    return _paired_bound(*_paired_stats(per_test), n_validation)
+
+
+def _paired_stats(per_test: list[list[float]]) -> tuple[float, float | None]:
+    """(mean replica improvement, pooled per-test std or None) of :func:`paired_floor`'s data."""
+    sd = _noise.pooled_std(per_test)
+    if sd is None:
+        return math.nan, None
+    return float(np.mean([float(np.mean(g)) for g in per_test if len(g)])), sd
+
+
+def _paired_bound(mean: float, sd: float | None, n_validation: int) -> float | None:
+    if sd is None:
         return None
-    mean = float(np.mean([float(np.mean(g)) for g in per_test if len(g)]))
-    return max(_noise.MIN_FLOOR, max(mean, 0.0) + _noise.Z_FLOOR * s / math.sqrt(n_validation))
+    return max(_noise.MIN_FLOOR, max(mean, 0.0) + _noise.Z_FLOOR * sd / math.sqrt(n_validation))
 
 
 class _PairedFloor:
@@ -340,18 +352,18 @@ class _PairedFloor:
 
     def __init__(self, work: _Work, campaign, seeds, sims):
         self.work, self.campaign, self.seeds, self.sims = work, campaign, list(seeds), sims
+        self.last: tuple[float, float | None] = (math.nan, None)   # (mean, std) of the last step
 
     def __call__(self, before: dict, after: dict) -> float | None:
         n = len(self.work.val.records)
         jobs = [("paired", (i, self.seeds, dict(before), dict(after))) for i in range(n)]
         per_test = [list(g) for g in self.campaign.map(_job, jobs, context=self.work, desc="paired floor")]
         self.sims.add(n * (2 + len(self.seeds)))   # replicas are cached per worker: an upper bound
-        sd = _noise.pooled_std(per_test)
-        self.last = (float(np.mean([np.mean(g) for g in per_test if g])), sd)   # for the reason
-        return paired_floor(per_test, n)
+        self.last = _paired_stats(per_test)   # for the reason
+        return _paired_bound(*self.last, n)
 
     def describe(self) -> str:
-        mean, sd = getattr(self, "last", (math.nan, None))
+        mean, sd = self.last
         return "" if sd is None else f"replica improvement mean {mean:+.4f}, pooled std {sd:.4f}"
 
 
@@ -595,7 +607,7 @@ def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked
             why = (f"improvement {improvement:.4f} <= noise floor {step_floor:.4f}" if improvement <= step_floor
                    else f"improves in only {p * 100:.0f} % of bootstrap resamples (< {P_IMPROVE * 100:.0f} %)")
             if pf is not None:
-                extra = paired.describe() if hasattr(paired, "describe") else ""
+                extra = candidate.paired_info
                 why += f" (paired floor {pf:.4f}{': ' + extra if extra else ''})"
             stop_reason = (f"{'no candidate beats the noise floor' if k == 0 else f'step {k + 1} stops'}: "
                            f"best {s.cands[candidate.ci].name} — {why}")
@@ -919,8 +931,9 @@ def _noise_floor(work, campaign, records, validation, ratings, replicas, seed):
     ``simulate(lab=True)``): the shrink ceiling. With two or more replicas per validation test,
     the *nuisance floor* is how far the mean gap over the validation tests moves from one such
     lab to the next (``Z_FLOOR`` x the pooled per-test std / sqrt(n_validation)): a gap within
-    the nuisance gap plus that floor has nothing above the lab's nuisance to explain, and a
-    step's validated improvement must exceed it."""
+    the nuisance gap plus that floor has nothing above the lab's nuisance to explain (the band).
+    A step's validated improvement is held to the paired floor of the same replicas instead
+    (:class:`_PairedFloor`), and the nuisance floor only where there is none."""
     groups = _noise.repeat_groups(records)
     if groups:
         gap_of = {r.name: 1.0 - float(rt.total) for r, rt in zip(records, ratings)}
