@@ -129,10 +129,11 @@ def _spring_mass(k=2.0e4, m=3.0, x0=0.01, dt=2e-5, n_out=4000, rate=10_000.0):
     ho = np.zeros((n_out, ne, 6))
     he = np.zeros((n_out, 5))
     n_sub = round(1 / (rate * dt))
-    integ.initialize(q, v, f, inv, kind, t, dt, e, 0.0, 0.0, st, hq, hv, ha, ho, he)
+    no_trig = np.zeros((0, 2, nb))   # no trig history (as kernels/batch.py)
+    integ.initialize(q, v, f, inv, kind, t, dt, e, 0.0, 0.0, st, hq, hv, ha, ho, he, no_trig)
     done = integ.advance(q, v, f, inv, kind, t, dt, n_sub, e, np.zeros_like(q), np.zeros(n_out),
                          np.zeros(n_out), np.zeros(0, dtype=np.int64), np.zeros((n_out, 0, 3)), 1,
-                         np.array([True]), st, hq, hv, ha, ho, he)
+                         np.array([True]), st, hq, hv, ha, ho, he, no_trig)
     assert done == n_out - 1
     return np.arange(n_out) / rate, hq[:, body, 0] - 0.5, he
 
@@ -166,11 +167,18 @@ def test_free_flight_conserves_energy():
     hq, hv, ha = (np.zeros((n, 2, 3)) for _ in range(3))
     ho = np.zeros((n, 0, 6))
     he = np.zeros((n, 5))
+    ht = np.full((n, 2, 2), np.nan)
     g = -G0
-    integ.initialize(q, v, f, inv, kind, t, 5e-5, e, 0.0, g, st, hq, hv, ha, ho, he)
+    integ.initialize(q, v, f, inv, kind, t, 5e-5, e, 0.0, g, st, hq, hv, ha, ho, he, ht)
     integ.advance(q, v, f, inv, kind, t, 5e-5, 2, e, np.zeros_like(q), np.zeros(n), np.full(n, g),
                   np.zeros(0, dtype=np.int64), np.zeros((n, 0, 3)), 1, np.array([True]), st,
-                  hq, hv, ha, ho, he)
+                  hq, hv, ha, ho, he, ht)
+    # the trig history: cos / sin of every recorded body angle, bit for bit
+    for b_ in range(2):
+        phi = hq[:, b_, 2]
+        assert np.array_equal(ht[:, 0, b_].view(np.int64), np.cos(phi).view(np.int64))
+        assert np.array_equal(ht[:, 1, b_].view(np.int64), np.sin(phi).view(np.int64))
+        assert np.array_equal(ht[:, 0, b_], [math.cos(x) for x in phi])
     ke, w = he[:, 0], he[:, 4]
     err = np.max(np.abs(ke - ke[0] - w)) / np.max(np.abs(ke))
     assert err < 1e-6

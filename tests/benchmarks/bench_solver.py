@@ -25,6 +25,7 @@ With --write the results replace the "Solver" section of docs/BENCHMARKS.md.
 from __future__ import annotations
 
 import argparse
+import inspect
 import json
 import os
 import platform
@@ -94,6 +95,10 @@ class AdvanceTimer:
         nb, ne = self.session.q.shape[0], sum(len(f.names) for f in asm.families.values())
         self.hist = [np.zeros((m, nb, 3)), np.zeros((m, nb, 3)), np.zeros((m, nb, 3)),
                      np.zeros((m, ne, 6)), np.zeros((m, 5))]
+        from thor_twin.solver.kernels import integrator as integ
+
+        if "hist_t" in inspect.signature(integ.advance.py_func).parameters:
+            self.hist.append(np.zeros((m, 2, nb)))   # the trig history (issue 16 part C)
 
     def __call__(self) -> float:
         from thor_twin.solver import api
@@ -186,8 +191,10 @@ def _channel_assembly(s, hist, field, sled):
     from thor_twin.solver.outputs import channels_from_history, new_reference
 
     if hasattr(s, "prepared"):
+        # with the time loop's trig history where it records one (issue 16 part C)
+        trig = (None, hist[5]) if len(hist) > 5 else ()
         return lambda: channels_from_history(s.asm, s.prepared.sites, *hist[:4], field, sled, 1e-4,
-                                             new_reference(hist[0]))
+                                             new_reference(hist[0]), *trig)
     return lambda: channels_from_history(s.asm, *hist[:4], field, sled, 1e-4, new_reference(hist[0]))
 
 

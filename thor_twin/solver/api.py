@@ -4,6 +4,7 @@ lockstep: :mod:`batch` (simulate_batch); what a run starts from: :mod:`prepared`
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
 import json
 import math
@@ -53,12 +54,18 @@ class SimulationResult:
     truth: dict | None = None
     # the drawing is described on first use (``geometry``): a callable that gives it, or None
     _describe: object = field(default=None, repr=False, compare=False)
+    # the body tracks likewise (``bodies``): a callable that gives them, or None
+    _tracks: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         if self._describe is not None:
             # ``geometry`` becomes the lazily described drawing (describe takes 10-45 ms per
             # assembly, more than a run; campaigns never draw)
             self.__dict__.pop("geometry", None)
+        if self._tracks is not None:
+            # ``bodies`` too: the body-major copy of the position history was 5 % of a run, and
+            # only drawings, animations and head-angle comparisons read it
+            self.__dict__.pop("bodies", None)
 
     def __getattr__(self, name):
         if name == "geometry":
@@ -67,10 +74,19 @@ class SimulationResult:
             self.__dict__["geometry"] = geo
             self.__dict__["_describe"] = None
             return geo
+        if name == "bodies":
+            tracks = self.__dict__.get("_tracks")
+            bodies = tracks() if tracks is not None else {}
+            self.__dict__["bodies"] = bodies
+            self.__dict__["_tracks"] = None
+            return bodies
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def __getstate__(self):
         state = dict(self.__dict__)
+        if "bodies" not in state:
+            state["bodies"] = self.bodies
+        state["_tracks"] = None
         if "geometry" not in state and not isinstance(state.get("_describe"), LazyDrawing):
             state["geometry"] = self.geometry
         if "geometry" in state:
@@ -332,13 +348,16 @@ class SolverSession:
         ha_all = np.empty_like(hq_all)
         ho_all = np.empty((n + off, asm.n_elements, 6))
         he_all = np.empty((n + off, 5))
+        ht_all = np.empty((n + off, 2, nb))   # cos / sin of the body angles (channels)
         hq, hv, ha, ho, he = hq_all[off:], hv_all[off:], ha_all[off:], ho_all[off:], he_all[off:]
+        ht = ht_all[off:]
         start = 0
         if self.k == 0:
             if len(asm.presc_idx):
                 self.q[asm.presc_idx] = presc[0]
             ok = integ.initialize(self.q, self.v, self.f, asm.inv_mass, asm.kind, self.tables,
-                                  self.dt, self.energy, fx[0], fz[0], self.status, hq, hv, ha, ho, he)
+                                  self.dt, self.energy, fx[0], fz[0], self.status, hq, hv, ha, ho, he,
+                                  ht)
             if not ok:
                 self._raise(0)
             start = 1
@@ -353,13 +372,15 @@ class SolverSession:
             done = integ.advance(self.q, self.v, self.f, asm.inv_mass, asm.kind, self.tables, self.dt,
                                  self.n_sub, self.energy, self.fprev, fxa, fza, asm.presc_idx, pa,
                                  1, self.first_step, self.status, hq_all, hv_all, ha_all, ho_all,
-                                 he_all)
+                                 he_all, ht_all)
             if done < n + off - 1:
                 self._raise(self.k + start + done)
-        return self._collect(fx, fz, presc, sled, hq, hv, ha, ho, he)
+        return self._collect(fx, fz, presc, sled, hq, hv, ha, ho, he, ht, owned=True)
 
-    def _collect(self, fx, fz, presc, sled, hq, hv, ha, ho, he) -> dict:
-        """Channels of an integrated block (histories ``hq`` .. ``he``); the session moves on."""
+    def _collect(self, fx, fz, presc, sled, hq, hv, ha, ho, he, ht=None, owned=False) -> dict:
+        """Channels of an integrated block (histories ``hq`` .. ``he``, ``ht`` the trig history
+        or None); the session moves on. ``owned``: ``hq`` is this session's own (not a buffer
+        that its caller reuses, as simulate_batch does), so a result may keep it."""
         asm = self.asm
         n = hq.shape[0]
         self._last_field = (fx[-1], fz[-1])
@@ -368,8 +389,8 @@ class SolverSession:
             self._ref = new_reference(hq)
         ch = channels_from_history(asm, self.prepared.sites, hq, hv, ha, ho, (fx, fz), sled,
                                    1.0 / self.output_rate,
-                                   self._ref, self.want)
-        self._blocks.append((ch, hq, he))
+                                   self._ref, self.want, ht)
+        self._blocks.append((ch, hq, he, owned))
         self.k += n
         return ch
 
@@ -400,8 +421,9 @@ class SolverSession:
         if not self._blocks:
             raise SimulationError("finish: no samples were simulated")
         asm = self.asm
+        owned = True
         if take and len(self._blocks) == 1:
-            channels, hq, he = self._blocks[0]
+            channels, hq, he, owned = self._blocks[0]
         else:
             channels = {c: np.concatenate([b[0][c] for b in self._blocks]) for c in self._blocks[0][0]}
             hq = np.concatenate([b[1] for b in self._blocks])
@@ -442,8 +464,10 @@ class SolverSession:
             t=t, channels=channels, units=units,
             energy={"kinetic": ke, "internal": e_int, "damping": e_damp, "contact": e_con,
                     "external_work": w_ext, "balance_residual": residual},
-            energy_balance_error=err, metadata=meta, bodies=body_tracks(asm, hq),
-            truth=truth, _describe=LazyDrawing(self._prepare_key, self.prepared))
+            energy_balance_error=err, metadata=meta, truth=truth,
+            _describe=LazyDrawing(self._prepare_key, self.prepared),
+            bodies=None if owned else body_tracks(asm, hq),
+            _tracks=functools.partial(body_tracks, asm, hq) if owned else None)
 
     def config_hash(self, spec_dict: dict | None = None) -> str:
         blob = _freeze({"model": self.prepared.model_hash,

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..channels import load_channel_map
+from .kernels import channels as channel_kernels
 from .kernels import layout as L
 
 # channel rotation = ROTATION_SIGN * internal angle (internal angles are extension positive)
@@ -146,39 +147,61 @@ def produced_codes(sites: ChannelSites, sled_codes) -> list:
     return [c for c in sites.order if c in codes]
 
 
-class _BodyTrig:
-    """cos / sin of body angles over a block, each computed once (several channels use the
-    same body)."""
+def trig_history(hq, bodies):
+    """``(n, 2, nb)`` cos (row 0) and sin (row 1) of the angles of ``bodies`` over a block
+    (numpy's float64 cos / sin; the other bodies' entries are left unset): what the time loop
+    records itself (``integrator._record``, equal bit for bit) when its caller gives it a trig
+    history."""
+    trig = np.empty((hq.shape[0], 2, hq.shape[1]))
+    for b in bodies:
+        phi = hq[:, b, 2]
+        trig[:, 0, b] = np.cos(phi)
+        trig[:, 1, b] = np.sin(phi)
+    return trig
 
-    def __init__(self, q):
-        self.q = q
-        self.done: dict = {}
+
+def trig_bodies(sites: ChannelSites) -> set:
+    """The bodies whose angle's cos / sin the channels of ``sites`` use."""
+    used = {b for b, _, _ in sites.acc.values()}
+    used.update(fb for _, (fb, _, _) in sites.cells.values())
+    used.add(sites.t1[0])
+    if sites.chest is not None:
+        used.update((sites.chest[0][0], sites.chest[1][0]))
+    return used
+
+
+class _BodyTrig:
+    """cos / sin of body angles over a block: views of the trig history."""
+
+    def __init__(self, trig):
+        self.trig = trig
 
     def __call__(self, b):
-        if b not in self.done:
-            phi = self.q[:, b, 2]
-            self.done[b] = (np.cos(phi), np.sin(phi))
-        return self.done[b]
+        return self.trig[:, 0, b], self.trig[:, 1, b]
 
 
 def channels_from_history(asm, sites: ChannelSites, hq, hv, ha, ho, field, sled, dt_out, ref,
-                          want=None):
+                          want=None, trig=None):
     """All channel-map channels that this rig produces for a block of output samples:
     {code: values}; ``sites``: the assembly's :class:`ChannelSites`; ``want``: a set of codes
     to compute (None: all). ``ref`` (from :func:`new_reference` on the first block) carries the
-    t0 values (zero offsets, initial positions) and the last samples of the previous block."""
+    t0 values (zero offsets, initial positions) and the last samples of the previous block.
+    ``trig``: the block's trig history from the time loop (``(n, 2, nb)``, cos / sin of the body
+    angles), or None to compute it here (:func:`trig_history`, the same values)."""
     q, v, a = _body_kinematics(asm, hq, hv, ha, dt_out, ref)
     out = {code: np.asarray(values, dtype=np.float64) for code, values in sled.items()}
-    trig = _BodyTrig(q)
+    if trig is None:
+        trig = trig_history(hq, trig_bodies(sites))
+    bt = _BodyTrig(trig)
 
     def wanted(*codes):
         return want is None or any(c in want for c in codes)
 
-    _accelerometers(sites, q, v, a, field, ref, trig, wanted, out)
-    _head_and_t1(sites, q, v, a, ref["q0"], trig, wanted, out)
+    _accelerometers(sites, v, a, field, ref, trig, wanted, out)
+    _head_and_t1(sites, q, v, a, ref["q0"], bt, wanted, out)
     _load_cells(sites, q, ho, trig, wanted, out)
     if sites.chest is not None and wanted("11CHST0000THDSX0"):
-        out["11CHST0000THDSX0"] = _chest_deflection(sites, q, ref, trig)
+        out["11CHST0000THDSX0"] = _chest_deflection(sites, q, ref, bt)
     for code, row in sites.tensions.items():
         if want is None or code in want:
             out[code] = ho[:, row, L.OUT_SCALAR].copy()
@@ -186,24 +209,26 @@ def channels_from_history(asm, sites: ChannelSites, hq, hv, ha, ho, field, sled,
     return {c: out[c] for c in sites.order if c in out and (want is None or c in want)}
 
 
-def _accelerometers(sites, q, v, a, field, ref, trig, wanted, out) -> None:
+def _accelerometers(sites, v, a, field, ref, trig, wanted, out) -> None:
     """The accelerometers: specific force of the sensor point in the body-fixed J211 axes,
-    zeroed at t0."""
-    fx, fz = field
-    for stem, (b, lx, lz) in sites.acc.items():
-        if not wanted(stem + "ACX0", stem + "ACZ0"):
-            continue
-        w = v[:, b, 2]
-        al = a[:, b, 2]
-        c, s = trig(b)
-        rx, rz = _turn(lx, lz, c, s)
-        apx = a[:, b, 0] - al * rz - w * w * rx
-        apz = a[:, b, 1] + al * rx - w * w * rz
-        sfx, sfz = apx - fx, apz - fz                       # specific force, sled frame
-        lxs, lzs = _turn_back(sfx, sfz, c, s)               # body frame
-        zero = ref["acc0"].setdefault(stem, (lxs[0], lzs[0]))
-        out[stem + "ACX0"] = lxs - zero[0]
-        out[stem + "ACZ0"] = -(lzs - zero[1])
+    zeroed at t0 (:func:`kernels.channels.accelerometers`; the numpy expressions it evaluates
+    are in tests/test_solver_channels.py)."""
+    stems = [stem for stem in sites.acc if wanted(stem + "ACX0", stem + "ACZ0")]
+    if not stems:
+        return
+    bodies = np.array([sites.acc[st][0] for st in stems], dtype=np.int64)
+    lx = np.array([sites.acc[st][1] for st in stems], dtype=np.float64)
+    lz = np.array([sites.acc[st][2] for st in stems], dtype=np.float64)
+    acc0 = ref["acc0"]
+    have = np.array([st in acc0 for st in stems])
+    zero = np.array([acc0.get(st, (0.0, 0.0)) for st in stems], dtype=np.float64)
+    fx, fz = (np.ascontiguousarray(f, dtype=np.float64) for f in field)
+    vals = np.empty((2 * len(stems), v.shape[0]))
+    channel_kernels.accelerometers(v, a, trig, bodies, lx, lz, fx, fz, zero, have, vals)
+    for i, stem in enumerate(stems):
+        acc0.setdefault(stem, (zero[i, 0], zero[i, 1]))
+        out[stem + "ACX0"] = vals[2 * i]
+        out[stem + "ACZ0"] = vals[2 * i + 1]
 
 
 def _head_and_t1(sites, q, v, a, q0, trig, wanted, out) -> None:
@@ -227,23 +252,25 @@ def _head_and_t1(sites, q, v, a, q0, trig, wanted, out) -> None:
 
 
 def _load_cells(sites, q, ho, trig, wanted, out) -> None:
-    """Load cells: the loads of their elements summed about the cell point, in its frame."""
-    fx_, fz_, m_, x_, z_ = L.OUT_FX, L.OUT_FZ, L.OUT_M, L.OUT_X, L.OUT_Z
-    for stem, (rows, (fb, lx, lz)) in sites.cells.items():
-        if not wanted(stem + "FOX0", stem + "FOZ0", stem + "MOY0"):
-            continue
-        c, s = trig(fb)
-        rx, rz = _turn(lx, lz, c, s)
-        cx = q[:, fb, 0] + rx
-        cz = q[:, fb, 1] + rz
-        Fx = sum(ho[:, r, fx_] for r in rows)
-        Fz = sum(ho[:, r, fz_] for r in rows)
-        M = sum(ho[:, r, m_] + (ho[:, r, x_] - cx) * ho[:, r, fz_] - (ho[:, r, z_] - cz) * ho[:, r, fx_]
-                for r in rows)
-        flx, flz = _turn_back(Fx, Fz, c, s)
-        out[stem + "FOX0"] = flx
-        out[stem + "FOZ0"] = -flz
-        out[stem + "MOY0"] = M
+    """Load cells: the loads of their elements summed about the cell point, in its frame
+    (:func:`kernels.channels.load_cells`; its numpy expressions are in
+    tests/test_solver_channels.py)."""
+    stems = [stem for stem in sites.cells
+             if wanted(stem + "FOX0", stem + "FOZ0", stem + "MOY0")]
+    if not stems:
+        return
+    frames = np.array([sites.cells[st][1][0] for st in stems], dtype=np.int64)
+    lx = np.array([sites.cells[st][1][1] for st in stems], dtype=np.float64)
+    lz = np.array([sites.cells[st][1][2] for st in stems], dtype=np.float64)
+    rows = [sites.cells[st][0] for st in stems]
+    start = np.cumsum([0] + [len(r) for r in rows]).astype(np.int64)
+    flat = np.array([r for rs in rows for r in rs], dtype=np.int64)
+    vals = np.empty((3 * len(stems), q.shape[0]))
+    channel_kernels.load_cells(q, ho, trig, frames, lx, lz, start, flat, vals)
+    for i, stem in enumerate(stems):
+        out[stem + "FOX0"] = vals[3 * i]
+        out[stem + "FOZ0"] = vals[3 * i + 1]
+        out[stem + "MOY0"] = vals[3 * i + 2]
 
 
 def _chest_deflection(sites, q, ref, trig):

@@ -10,8 +10,9 @@ Arrays carry the variant as their leading axis (structure of arrays across varia
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "a3e5e93f69739003"
+SOURCES_STAMP = "42ac561a6ca527f4"
 
+import numpy as np
 from numba import njit, prange
 
 from .integrator import advance, initialize
@@ -33,6 +34,7 @@ def run_variants(q, v, f, fprev, inv_mass, kind, tabs, dt, n_sub, energy, field_
     1 .. n - 1 (``field_x[i]``, ``presc_q[i]``: its rig input on the output time base). ``done[i]``:
     the samples completed (n unless ``status[i]`` reports an instability, as for one run)."""
     n = field_x.shape[1]
+    no_trig = np.empty((0, 2, q.shape[1]))   # no trig history (integrator._record)
     for i in prange(q.shape[0]):
         # variant i's tables, in layout.TABLE_NAMES order (a tuple: numba needs literal indices)
         tables = (tabs[CURVE_X][i],
@@ -81,11 +83,11 @@ def run_variants(q, v, f, fprev, inv_mass, kind, tabs, dt, n_sub, energy, field_
                   tabs[MESH_OUT][i])
         ok = initialize(q[i], v[i], f[i], inv_mass[i], kind, tables, dt[i], energy[i],
                         field_x[i, 0], field_z[i, 0], status[i], hist_q[i], hist_v[i],
-                        hist_a[i], hist_o[i], hist_e[i])
+                        hist_a[i], hist_o[i], hist_e[i], no_trig)
         if not ok:
             done[i] = 0
             continue
         done[i] = 1 + advance(q[i], v[i], f[i], inv_mass[i], kind, tables, dt[i], n_sub[i],
                               energy[i], fprev[i], field_x[i], field_z[i], presc_idx, presc_q[i],
                               1, first_step[i], status[i], hist_q[i], hist_v[i], hist_a[i],
-                              hist_o[i], hist_e[i])
+                              hist_o[i], hist_e[i], no_trig)

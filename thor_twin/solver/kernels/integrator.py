@@ -12,7 +12,7 @@ of their tables, then BODY for a diverged body).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "a3e5e93f69739003"
+SOURCES_STAMP = "42ac561a6ca527f4"
 
 import math
 
@@ -26,9 +26,9 @@ from .mesh import mesh_forces
 from .layout import (AXIAL_OUT, BEAM_OUT, BELT_OUT, BUSHING_OUT, CONTACT_OUT, ENERGY_EXTERNAL,
                      FAM_AXIAL, FAM_BEAM, FAM_BELT, FAM_BODY, FAM_BUSHING, FAM_CONTACT, FAM_FOAM,
                      FAM_MESH, FAM_ROTATIONAL, FOAM_OUT, FREE, MESH_OUT, ROTATIONAL_OUT,
-                     SCRATCH_COS, SCRATCH_PATH_X, SCRATCH_PATH_Z, SCRATCH_SIN, STATUS_BAD_ELEMENT,
-                     STATUS_DIVERGED, STATUS_FAMILY, STATUS_INDEX, STATUS_KIND, STATUS_SAMPLE,
-                     STATUS_SUBSTEP, Family)
+                     SCRATCH, SCRATCH_COS, SCRATCH_PATH_X, SCRATCH_PATH_Z, SCRATCH_SIN,
+                     STATUS_BAD_ELEMENT, STATUS_DIVERGED, STATUS_FAMILY, STATUS_INDEX, STATUS_KIND,
+                     STATUS_SAMPLE, STATUS_SUBSTEP, Family)
 from .rigid import body_trig
 from .springs import axial_forces, bushing_forces, rotational_forces
 
@@ -124,9 +124,19 @@ def _copy_out(o, hist_o, k, row):
 
 @njit(cache=True, _nrt=False)
 def _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist_a, hist_o,
-            hist_e):
-    """Output sample k; ``dt`` is the half-step offset of v (0 at t0)."""
+            hist_e, hist_t):
+    """Output sample k; ``dt`` is the half-step offset of v (0 at t0). ``hist_t[k]`` (when it
+    has a row k: a caller that wants no trig history passes 0 rows) gets the cos (row 0) and
+    sin (row 1) of every body angle, those the force evaluation at this state computed
+    (``body_trig``: equal bit for bit to ``math.cos`` / ``math.sin`` of ``hist_q[k, :, 2]``),
+    so that the channel assembly does not compute them again."""
     nb = q.shape[0]
+    if hist_t.shape[0] > k:
+        tc = tables[SCRATCH][SCRATCH_COS]
+        ts = tables[SCRATCH][SCRATCH_SIN]
+        for b in range(nb):
+            hist_t[k, 0, b] = tc[b]
+            hist_t[k, 1, b] = ts[b]
     for b in range(nb):
         for j in range(3):
             hist_q[k, b, j] = q[b, j]
@@ -153,25 +163,28 @@ def _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist
 
 @njit(cache=True, _nrt=False, nogil=True)
 def initialize(q, v, f, inv_mass, kind, tables, dt, energy, fieldx0, fieldz0, status,
-               hist_q, hist_v, hist_a, hist_o, hist_e):
-    """Forces at t0 (element histories start here, no energy yet) and output sample 0."""
+               hist_q, hist_v, hist_a, hist_o, hist_e, hist_t):
+    """Forces at t0 (element histories start here, no energy yet) and output sample 0
+    (``hist_t``: see :func:`_record`)."""
     ok = compute_forces(q, f, inv_mass, kind, tables, dt, True, energy, fieldx0, fieldz0, status)
     if ok:
         _record(0, q, v, f, inv_mass, kind, 0.0, energy, tables, hist_q, hist_v, hist_a, hist_o,
-                hist_e)
+                hist_e, hist_t)
     return ok
 
 
 @njit(cache=True, _nrt=False, nogil=True)
 def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, field_z,
-            presc_idx, presc_q, k0, first_step, status, hist_q, hist_v, hist_a, hist_o, hist_e):
+            presc_idx, presc_q, k0, first_step, status, hist_q, hist_v, hist_a, hist_o, hist_e,
+            hist_t):
     """Advance from output sample k0 - 1 to samples k0 .. len(field_x) - 1.
 
     ``field_x/z[k]``: field acceleration (gravity - sled) at output sample k (sled frame);
     ``presc_q[k, i]``: position of prescribed body ``presc_idx[i]`` at sample k. Output rows are
-    written at index k of the history arrays. ``fprev`` holds the element forces on prescribed
-    bodies at the previous step (for the work the rig input does). Returns the number of
-    samples completed (less than requested when ``status`` reports an instability).
+    written at index k of the history arrays (``hist_t``: see :func:`_record`). ``fprev`` holds
+    the element forces on prescribed bodies at the previous step (for the work the rig input
+    does). Returns the number of samples completed (less than requested when ``status``
+    reports an instability).
     """
     nb = q.shape[0]
     n_total = field_x.shape[0]
@@ -238,5 +251,5 @@ def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, 
                         status[STATUS_SUBSTEP] = j
                         return k - k0
         _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist_a, hist_o,
-                hist_e)
+                hist_e, hist_t)
     return n_total - k0
