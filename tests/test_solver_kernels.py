@@ -130,10 +130,11 @@ def _spring_mass(k=2.0e4, m=3.0, x0=0.01, dt=2e-5, n_out=4000, rate=10_000.0):
     he = np.zeros((n_out, 5))
     n_sub = round(1 / (rate * dt))
     no_trig = np.zeros((0, 2, nb))   # no trig history (as kernels/batch.py)
-    integ.initialize(q, v, f, inv, kind, t, dt, e, 0.0, 0.0, st, hq, hv, ha, ho, he, no_trig)
+    integ.initialize(q, v, f, inv, kind, t, dt, e, 0.0, 0.0, st, hq, hv, ha, ho, he, no_trig,
+                     np.arange(ne))
     done = integ.advance(q, v, f, inv, kind, t, dt, n_sub, e, np.zeros_like(q), np.zeros(n_out),
                          np.zeros(n_out), np.zeros(0, dtype=np.int64), np.zeros((n_out, 0, 3)), 1,
-                         np.array([True]), st, hq, hv, ha, ho, he, no_trig)
+                         np.array([True]), st, hq, hv, ha, ho, he, no_trig, np.arange(ne))
     assert done == n_out - 1
     return np.arange(n_out) / rate, hq[:, body, 0] - 0.5, he
 
@@ -169,10 +170,11 @@ def test_free_flight_conserves_energy():
     he = np.zeros((n, 5))
     ht = np.full((n, 2, 2), np.nan)
     g = -G0
-    integ.initialize(q, v, f, inv, kind, t, 5e-5, e, 0.0, g, st, hq, hv, ha, ho, he, ht)
+    no_rows = np.zeros(0, dtype=np.int64)
+    integ.initialize(q, v, f, inv, kind, t, 5e-5, e, 0.0, g, st, hq, hv, ha, ho, he, ht, no_rows)
     integ.advance(q, v, f, inv, kind, t, 5e-5, 2, e, np.zeros_like(q), np.zeros(n), np.full(n, g),
                   np.zeros(0, dtype=np.int64), np.zeros((n, 0, 3)), 1, np.array([True]), st,
-                  hq, hv, ha, ho, he, ht)
+                  hq, hv, ha, ho, he, ht, no_rows)
     # the trig history: cos / sin of every recorded body angle, bit for bit
     for b_ in range(2):
         phi = hq[:, b_, 2]

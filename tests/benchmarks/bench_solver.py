@@ -97,8 +97,14 @@ class AdvanceTimer:
                      np.zeros((m, ne, 6)), np.zeros((m, 5))]
         from thor_twin.solver.kernels import integrator as integ
 
-        if "hist_t" in inspect.signature(integ.advance.py_func).parameters:
+        params = inspect.signature(integ.advance.py_func).parameters
+        if "hist_t" in params:
             self.hist.append(np.zeros((m, 2, nb)))   # the trig history (issue 16 part C)
+        if "out_cols" in params:
+            # the element output rows the channels read, as simulate records them (part C)
+            sites = self.session.prepared.sites
+            self.hist[3] = np.zeros((m, len(sites.out_rows), 6))
+            self.hist.append(sites.out_cols)
 
     def __call__(self) -> float:
         from thor_twin.solver import api

@@ -346,7 +346,8 @@ class SolverSession:
         hq_all = np.empty((n + off, nb, 3))
         hv_all = np.empty_like(hq_all)
         ha_all = np.empty_like(hq_all)
-        ho_all = np.empty((n + off, asm.n_elements, 6))
+        sites = self.prepared.sites
+        ho_all = np.empty((n + off, len(sites.out_rows), 6))   # the rows the channels read
         he_all = np.empty((n + off, 5))
         ht_all = np.empty((n + off, 2, nb))   # cos / sin of the body angles (channels)
         hq, hv, ha, ho, he = hq_all[off:], hv_all[off:], ha_all[off:], ho_all[off:], he_all[off:]
@@ -357,7 +358,7 @@ class SolverSession:
                 self.q[asm.presc_idx] = presc[0]
             ok = integ.initialize(self.q, self.v, self.f, asm.inv_mass, asm.kind, self.tables,
                                   self.dt, self.energy, fx[0], fz[0], self.status, hq, hv, ha, ho, he,
-                                  ht)
+                                  ht, sites.out_cols)
             if not ok:
                 self._raise(0)
             start = 1
@@ -372,7 +373,7 @@ class SolverSession:
             done = integ.advance(self.q, self.v, self.f, asm.inv_mass, asm.kind, self.tables, self.dt,
                                  self.n_sub, self.energy, self.fprev, fxa, fza, asm.presc_idx, pa,
                                  1, self.first_step, self.status, hq_all, hv_all, ha_all, ho_all,
-                                 he_all, ht_all)
+                                 he_all, ht_all, sites.out_cols)
             if done < n + off - 1:
                 self._raise(self.k + start + done)
         return self._collect(fx, fz, presc, sled, hq, hv, ha, ho, he, ht, owned=True)

@@ -11,7 +11,7 @@ is positive and flexion negative; NBDL volunteer data are converted to it on imp
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -86,6 +86,10 @@ class ChannelSites:
     tensions: dict
     order: list
     units: dict
+    # the element output rows the channels read (load cells, tensions), ascending: the time
+    # loop records only these (``out_cols``: column of each row in the history, -1 for none)
+    out_rows: tuple = ()
+    out_cols: np.ndarray = field(default=None, compare=False, repr=False)
 
 
 def channel_sites(asm) -> ChannelSites:
@@ -101,13 +105,17 @@ def channel_sites(asm) -> ChannelSites:
         if rows:
             cells[stem] = (rows, _local_point(asm, frame_body, point))
     hb, ntb = asm.body("head"), asm.body("neck_top")
+    tensions = {code: asm.rows[name] for code, name in TENSIONS.items() if name in asm.rows}
+    out_rows = sorted({r for rows, _ in cells.values() for r in rows} | set(tensions.values()))
+    out_cols = np.full(asm.n_elements, -1, dtype=np.int64)
+    out_cols[out_rows] = np.arange(len(out_rows))
     return ChannelSites(
         acc=acc, cells=cells, head=hb, neck_top=ntb, oc_theta0=asm.q0[hb, 2] - asm.q0[ntb, 2],
         t1=_local_point(asm, "thorax", "t1_accel"),
         chest=((_local_point(asm, "sternum", "sternum_accel"),
                 _local_point(asm, "thorax", "sternum_spine")) if asm.seated else None),
-        tensions={code: asm.rows[name] for code, name in TENSIONS.items() if name in asm.rows},
-        order=[s.code for s in cmap], units={s.code: s.unit for s in cmap})
+        tensions=tensions, order=[s.code for s in cmap], units={s.code: s.unit for s in cmap},
+        out_rows=tuple(int(r) for r in out_rows), out_cols=out_cols)
 
 
 def channel_units(sites: ChannelSites, codes) -> dict:
@@ -187,8 +195,17 @@ def channels_from_history(asm, sites: ChannelSites, hq, hv, ha, ho, field, sled,
     to compute (None: all). ``ref`` (from :func:`new_reference` on the first block) carries the
     t0 values (zero offsets, initial positions) and the last samples of the previous block.
     ``trig``: the block's trig history from the time loop (``(n, 2, nb)``, cos / sin of the body
-    angles), or None to compute it here (:func:`trig_history`, the same values)."""
+    angles), or None to compute it here (:func:`trig_history`, the same values). ``ho``: every
+    element output row (``asm.n_elements`` columns) or only ``sites.out_rows``, in that order
+    (what the time loop records with ``sites.out_cols``)."""
     q, v, a = _body_kinematics(asm, hq, hv, ha, dt_out, ref)
+    if ho.shape[1] == asm.n_elements:
+        col = None                        # every row (then out_cols is the identity too)
+    elif ho.shape[1] == len(sites.out_rows):
+        col = sites.out_cols
+    else:
+        raise ValueError(f"element output history with {ho.shape[1]} rows: expected "
+                         f"{asm.n_elements} or {len(sites.out_rows)}")
     out = {code: np.asarray(values, dtype=np.float64) for code, values in sled.items()}
     if trig is None:
         trig = trig_history(hq, trig_bodies(sites))
@@ -199,12 +216,12 @@ def channels_from_history(asm, sites: ChannelSites, hq, hv, ha, ho, field, sled,
 
     _accelerometers(sites, v, a, field, ref, trig, wanted, out)
     _head_and_t1(sites, q, v, a, ref["q0"], bt, wanted, out)
-    _load_cells(sites, q, ho, trig, wanted, out)
+    _load_cells(sites, q, ho, col, trig, wanted, out)
     if sites.chest is not None and wanted("11CHST0000THDSX0"):
         out["11CHST0000THDSX0"] = _chest_deflection(sites, q, ref, bt)
     for code, row in sites.tensions.items():
         if want is None or code in want:
-            out[code] = ho[:, row, L.OUT_SCALAR].copy()
+            out[code] = ho[:, row if col is None else col[row], L.OUT_SCALAR].copy()
     ref["q_prev"] = np.concatenate([ref["q_prev"], hq[-2:]], axis=0)[-2:]
     return {c: out[c] for c in sites.order if c in out and (want is None or c in want)}
 
@@ -251,7 +268,7 @@ def _head_and_t1(sites, q, v, a, q0, trig, wanted, out) -> None:
     out["11NECKUP00THANY0"] = ROTATION_SIGN * (q[:, hb, 2] - q[:, ntb, 2] - sites.oc_theta0)
 
 
-def _load_cells(sites, q, ho, trig, wanted, out) -> None:
+def _load_cells(sites, q, ho, col, trig, wanted, out) -> None:
     """Load cells: the loads of their elements summed about the cell point, in its frame
     (:func:`kernels.channels.load_cells`; its numpy expressions are in
     tests/test_solver_channels.py)."""
@@ -265,6 +282,8 @@ def _load_cells(sites, q, ho, trig, wanted, out) -> None:
     rows = [sites.cells[st][0] for st in stems]
     start = np.cumsum([0] + [len(r) for r in rows]).astype(np.int64)
     flat = np.array([r for rs in rows for r in rs], dtype=np.int64)
+    if col is not None:
+        flat = col[flat]
     vals = np.empty((3 * len(stems), q.shape[0]))
     channel_kernels.load_cells(q, ho, trig, frames, lx, lz, start, flat, vals)
     for i, stem in enumerate(stems):

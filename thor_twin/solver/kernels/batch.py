@@ -10,7 +10,7 @@ Arrays carry the variant as their leading axis (structure of arrays across varia
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "42ac561a6ca527f4"
+SOURCES_STAMP = "93dd0241bd448d6c"
 
 import numpy as np
 from numba import njit, prange
@@ -35,6 +35,7 @@ def run_variants(q, v, f, fprev, inv_mass, kind, tabs, dt, n_sub, energy, field_
     the samples completed (n unless ``status[i]`` reports an instability, as for one run)."""
     n = field_x.shape[1]
     no_trig = np.empty((0, 2, q.shape[1]))   # no trig history (integrator._record)
+    all_rows = np.arange(hist_o.shape[2])      # every element output row
     for i in prange(q.shape[0]):
         # variant i's tables, in layout.TABLE_NAMES order (a tuple: numba needs literal indices)
         tables = (tabs[CURVE_X][i],
@@ -83,11 +84,11 @@ def run_variants(q, v, f, fprev, inv_mass, kind, tabs, dt, n_sub, energy, field_
                   tabs[MESH_OUT][i])
         ok = initialize(q[i], v[i], f[i], inv_mass[i], kind, tables, dt[i], energy[i],
                         field_x[i, 0], field_z[i, 0], status[i], hist_q[i], hist_v[i],
-                        hist_a[i], hist_o[i], hist_e[i], no_trig)
+                        hist_a[i], hist_o[i], hist_e[i], no_trig, all_rows)
         if not ok:
             done[i] = 0
             continue
         done[i] = 1 + advance(q[i], v[i], f[i], inv_mass[i], kind, tables, dt[i], n_sub[i],
                               energy[i], fprev[i], field_x[i], field_z[i], presc_idx, presc_q[i],
                               1, first_step[i], status[i], hist_q[i], hist_v[i], hist_a[i],
-                              hist_o[i], hist_e[i], no_trig)
+                              hist_o[i], hist_e[i], no_trig, all_rows)

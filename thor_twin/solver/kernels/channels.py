@@ -11,7 +11,7 @@ b's angle at sample k (the time loop's trig history, :func:`integrator._record`)
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "42ac561a6ca527f4"
+SOURCES_STAMP = "93dd0241bd448d6c"
 
 from numba import njit
 

@@ -8,7 +8,7 @@ plain arrays.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "42ac561a6ca527f4"
+SOURCES_STAMP = "93dd0241bd448d6c"
 
 import numpy as np
 from numba import njit

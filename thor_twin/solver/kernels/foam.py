@@ -17,7 +17,7 @@ friction -> energy[2].
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "42ac561a6ca527f4"
+SOURCES_STAMP = "93dd0241bd448d6c"
 
 import math
 

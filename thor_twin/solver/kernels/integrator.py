@@ -12,7 +12,7 @@ of their tables, then BODY for a diverged body).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "42ac561a6ca527f4"
+SOURCES_STAMP = "93dd0241bd448d6c"
 
 import math
 
@@ -114,18 +114,23 @@ def kinetic_energy(v, f, inv_mass, kind, dt):
 
 
 @njit(cache=True, inline="always")
-def _copy_out(o, hist_o, k, row):
+def _copy_out(o, hist_o, k, row, out_cols):
     for e in range(o.shape[0]):
-        for j in range(6):
-            hist_o[k, row, j] = o[e, j]
+        c = out_cols[row]
+        if c >= 0:
+            for j in range(6):
+                hist_o[k, c, j] = o[e, j]
         row += 1
     return row
 
 
 @njit(cache=True, _nrt=False)
 def _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist_a, hist_o,
-            hist_e, hist_t):
-    """Output sample k; ``dt`` is the half-step offset of v (0 at t0). ``hist_t[k]`` (when it
+            hist_e, hist_t, out_cols):
+    """Output sample k; ``dt`` is the half-step offset of v (0 at t0). Element output row r
+    (Assembly.rows) goes to column ``out_cols[r]`` of ``hist_o[k]``, or nowhere where that is
+    -1 (the channels read a few rows: copying all of them was a seventh of the time loop;
+    ``np.arange(n_elements)`` records every row). ``hist_t[k]`` (when it
     has a row k: a caller that wants no trig history passes 0 rows) gets the cos (row 0) and
     sin (row 1) of every body angle, those the force evaluation at this state computed
     (``body_trig``: equal bit for bit to ``math.cos`` / ``math.sin`` of ``hist_q[k, :, 2]``),
@@ -148,14 +153,14 @@ def _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist
                 hist_v[k, b, j] = v[b, j]
                 hist_a[k, b, j] = 0.0
     # element output rows in family order (Assembly.rows)
-    row = _copy_out(tables[AXIAL_OUT], hist_o, k, 0)
-    row = _copy_out(tables[ROTATIONAL_OUT], hist_o, k, row)
-    row = _copy_out(tables[BUSHING_OUT], hist_o, k, row)
-    row = _copy_out(tables[BEAM_OUT], hist_o, k, row)
-    row = _copy_out(tables[FOAM_OUT], hist_o, k, row)
-    row = _copy_out(tables[CONTACT_OUT], hist_o, k, row)
-    row = _copy_out(tables[BELT_OUT], hist_o, k, row)
-    row = _copy_out(tables[MESH_OUT], hist_o, k, row)
+    row = _copy_out(tables[AXIAL_OUT], hist_o, k, 0, out_cols)
+    row = _copy_out(tables[ROTATIONAL_OUT], hist_o, k, row, out_cols)
+    row = _copy_out(tables[BUSHING_OUT], hist_o, k, row, out_cols)
+    row = _copy_out(tables[BEAM_OUT], hist_o, k, row, out_cols)
+    row = _copy_out(tables[FOAM_OUT], hist_o, k, row, out_cols)
+    row = _copy_out(tables[CONTACT_OUT], hist_o, k, row, out_cols)
+    row = _copy_out(tables[BELT_OUT], hist_o, k, row, out_cols)
+    row = _copy_out(tables[MESH_OUT], hist_o, k, row, out_cols)
     hist_e[k, 0] = kinetic_energy(v, f, inv_mass, kind, dt)
     for j in range(4):
         hist_e[k, 1 + j] = energy[j]
@@ -163,28 +168,28 @@ def _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist
 
 @njit(cache=True, _nrt=False, nogil=True)
 def initialize(q, v, f, inv_mass, kind, tables, dt, energy, fieldx0, fieldz0, status,
-               hist_q, hist_v, hist_a, hist_o, hist_e, hist_t):
+               hist_q, hist_v, hist_a, hist_o, hist_e, hist_t, out_cols):
     """Forces at t0 (element histories start here, no energy yet) and output sample 0
-    (``hist_t``: see :func:`_record`)."""
+    (``hist_t``, ``out_cols``: see :func:`_record`)."""
     ok = compute_forces(q, f, inv_mass, kind, tables, dt, True, energy, fieldx0, fieldz0, status)
     if ok:
         _record(0, q, v, f, inv_mass, kind, 0.0, energy, tables, hist_q, hist_v, hist_a, hist_o,
-                hist_e, hist_t)
+                hist_e, hist_t, out_cols)
     return ok
 
 
 @njit(cache=True, _nrt=False, nogil=True)
 def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, field_z,
             presc_idx, presc_q, k0, first_step, status, hist_q, hist_v, hist_a, hist_o, hist_e,
-            hist_t):
+            hist_t, out_cols):
     """Advance from output sample k0 - 1 to samples k0 .. len(field_x) - 1.
 
     ``field_x/z[k]``: field acceleration (gravity - sled) at output sample k (sled frame);
     ``presc_q[k, i]``: position of prescribed body ``presc_idx[i]`` at sample k. Output rows are
-    written at index k of the history arrays (``hist_t``: see :func:`_record`). ``fprev`` holds
-    the element forces on prescribed bodies at the previous step (for the work the rig input
-    does). Returns the number of samples completed (less than requested when ``status``
-    reports an instability).
+    written at index k of the history arrays (``hist_t``, ``out_cols``: see :func:`_record`).
+    ``fprev`` holds the element forces on prescribed bodies at the previous step (for the work
+    the rig input does). Returns the number of samples completed (less than requested when
+    ``status`` reports an instability).
     """
     nb = q.shape[0]
     n_total = field_x.shape[0]
@@ -251,5 +256,5 @@ def advance(q, v, f, inv_mass, kind, tables, dt, n_sub, energy, fprev, field_x, 
                         status[STATUS_SUBSTEP] = j
                         return k - k0
         _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist_a, hist_o,
-                hist_e, hist_t)
+                hist_e, hist_t, out_cols)
     return n_total - k0

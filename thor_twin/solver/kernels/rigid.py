@@ -8,7 +8,7 @@ Body kinds (layout.BodyKind): FREE (integrated), PRESCRIBED (moved by the rig in
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "42ac561a6ca527f4"
+SOURCES_STAMP = "93dd0241bd448d6c"
 
 from llvmlite import ir
 from numba import njit, types
