@@ -90,7 +90,7 @@ def test_accelerometers_kernel_equals_numpy(hist):
 
 def test_load_cells_kernel_equals_numpy(hist):
     q, v, a, ho, fx, fz = hist
-    trig = trig_history(q, range(q.shape[1]))
+    trig = trig_history(q, [0, 2, 4])   # the frame bodies' (the others unset)
     cells = [([0, 2, 4], 2, 0.01, 0.03), ([1], 0, 0.0, 0.0), ([2, 3, 5, 6], 4, -0.02, 0.05)]
     frames = np.array([c[1] for c in cells], dtype=np.int64)
     lx = np.array([c[2] for c in cells])
@@ -157,3 +157,46 @@ def test_body_tracks_on_first_use_equal_eager_ones():
         assert tracks.keys() == eager.keys() and len(tracks) > 5
         for name, xzt in eager.items():
             assert np.array_equal(_bits(tracks[name]), _bits(xzt)), name
+
+
+def test_compact_histories_give_the_channels_of_full_ones():
+    """The time loop records only the element output rows the channels read
+    (ChannelSites.out_rows); recording every row (as kernels/batch.py does, without a trig
+    history) gives the same channels bit for bit, on a rig with a prescribed body too (nbdl: T1
+    moved by the input)."""
+    from thor_twin.pulses import sled_input
+    from thor_twin.solver.kernels import integrator as integ
+
+    from thor_twin.rig_inputs import T1_MOTION
+
+    for test in ("vdt_10g_40ms", "neck_pendulum_flexion", "nbdl_15g_frontal"):
+        sess = SolverSession(test)
+        t = np.arange(150) / sess.output_rate
+        if sess.asm.rig == "nbdl":
+            # a synthetic T1 motion (x, z in m, angle in rad; labelled: test input only)
+            block = {c: a * np.sin(2 * np.pi * 20 * t) for c, a in zip(T1_MOTION, (0.01, 0.002, 0.05))}
+            assert len(sess.asm.presc_idx)
+        else:
+            _, block = sled_input(sess.spec, sess.output_rate, t=t)
+        ch = sess.step(block)
+        full = SolverSession(test)
+        asm, sites = full.asm, full.prepared.sites
+        fx, fz, presc, sled = full._input_arrays(block, 150)
+        nb, ne = full.q.shape[0], asm.n_elements
+        assert len(sites.out_rows) < ne
+        hq, hv, ha = (np.empty((150, nb, 3)) for _ in range(3))
+        ho, he = np.empty((150, ne, 6)), np.empty((150, 5))
+        args = (np.zeros((0, 2, nb)), np.arange(ne))
+        if len(asm.presc_idx):
+            full.q[asm.presc_idx] = presc[0]
+        assert integ.initialize(full.q, full.v, full.f, asm.inv_mass, asm.kind, full.tables,
+                                full.dt, full.energy, fx[0], fz[0], full.status, hq, hv, ha, ho,
+                                he, *args)
+        assert integ.advance(full.q, full.v, full.f, asm.inv_mass, asm.kind, full.tables, full.dt,
+                             full.n_sub, full.energy, full.fprev, fx, fz, asm.presc_idx, presc, 1,
+                             full.first_step, full.status, hq, hv, ha, ho, he, *args) == 149
+        again = channels_from_history(asm, sites, hq, hv, ha, ho, (fx, fz), sled,
+                                      1.0 / full.output_rate, new_reference(hq))
+        assert list(again) == list(ch)
+        for code in ch:
+            assert np.array_equal(_bits(again[code]), _bits(ch[code])), (test, code)

@@ -100,9 +100,9 @@ class AdvanceTimer:
         params = inspect.signature(integ.advance.py_func).parameters
         if "hist_t" in params:
             self.hist.append(np.zeros((m, 2, nb)))   # the trig history (issue 16 part C)
+        # the element output rows the channels read, as simulate records them (issue 16 part C)
+        sites = getattr(self.session, "prepared", None) and self.session.prepared.sites
         if "out_cols" in params:
-            # the element output rows the channels read, as simulate records them (part C)
-            sites = self.session.prepared.sites
             self.hist[3] = np.zeros((m, len(sites.out_rows), 6))
             self.hist.append(sites.out_cols)
 
