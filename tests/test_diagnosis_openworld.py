@@ -569,3 +569,75 @@ def test_the_second_visible_draw_rule_is_reported_beside_the_first():
     assert back.band_floor == 0.02 and back.visible_band is False
     with pytest.raises(ConfigError, match="visible-draw rule"):
         sc.class_summary(rule="bogus")
+
+
+def test_later_steps_rank_catalog_entries_rescreened_at_the_current_point():
+    """Issue 11 (b 7001, 7002): step 2 refitted only the 3 best *superposed* candidates, so the true
+    second effect (seat_friction; pelvis_foam_rate, a restatement of step 1) was never refitted.
+    Later steps rank catalog entries by their screening points re-simulated at the current joint
+    point (``rescreened``), refit the STEP_REFINE_TOP best of the ranking plus the STEP_CATALOG_TOP
+    best catalog entries beyond them, plus the last step's restatements, never an accepted one."""
+    from thor_twin.diagnosis.candidates import make_candidate
+    from thor_twin.diagnosis.core import (STEP_CATALOG_TOP, STEP_REFINE_TOP, _Accepted, _rescreen_jobs,
+                                          _step_candidates)
+
+    names = ["seat_friction", "pelvis_foam_rate", "helmet_mass", "spine_damping", "calibration:neck.cable_friction",
+             "model:harness.webbing_stiffness", "model:head.mass", "model:thighs.mass", "model:neck.cable_preload"]
+    cands = [make_candidate(n) for n in names]
+    t = np.linspace(0, 1, 120)
+    ref = np.vstack([np.sin(6 * t), np.cos(3 * t)])
+    work = _work(ref)
+    base = [np.zeros_like(ref, dtype=np.float32)]
+    last_sig = [(0.5 * ref).astype(np.float32)]          # step 1 took the model half way
+    sigs = {}
+    for ci, c in enumerate(cands):
+        from thor_twin.diagnosis.core import _screen_points
+
+        pts = _screen_points(c, (0.0, 1.0))
+        # probes: a ramp on both channels (it can remove only a part of the residual)
+        ramp = np.vstack([t, t])
+        sigs[ci] = [(q, 0.0, [(0.05 * ci * k * ramp).astype(np.float32)]) for k, q in enumerate(pts, 1)]
+    step = _Accepted(ci=0, values={"seat_friction.mu": 0.6, "seat_friction.stick_stiffness": 2e4}, gap=0.1, units=np.zeros((1, 1)),
+                     improvement={}, sig=last_sig, restatements=[1])
+    jobs = _rescreen_jobs(cands, sigs, [step])
+    assert {ci for ci, _ in jobs} == {1, 2, 3, 4}            # catalog entries only, not the accepted one
+    assert all(v["seat_friction.mu"] == 0.6 for _, v in jobs)   # laid on the current point
+    assert len(jobs) == sum(len(sigs[ci]) for ci in (1, 2, 3, 4))
+    # the re-screened proxies: spine_damping best of the catalog, the restatement worst of all
+    rescreened = {1: ({}, 0.99), 2: ({}, 0.40), 3: ({}, 0.05), 4: ({}, 0.30)}
+    refit, point = _step_candidates(work, cands, sigs, [step], base, rescreened)
+    order = [ci for _, ci in refit]
+    assert 0 not in order and 0 not in point
+    ranked = sorted(point, key=lambda ci: point[ci][1])
+    assert order[:STEP_REFINE_TOP] == ranked[:STEP_REFINE_TOP] and order[0] == 3
+    extra_catalog = [ci for ci in ranked if ci in rescreened and ci not in order[:STEP_REFINE_TOP]][:STEP_CATALOG_TOP]
+    assert order[STEP_REFINE_TOP:STEP_REFINE_TOP + len(extra_catalog)] == extra_catalog
+    assert order[-1] == 1 and order.count(1) == 1             # the restatement is refitted, once
+    assert point[3] == rescreened[3] and point[1] == rescreened[1]
+    assert all(c.kind == "model" for ci, c in enumerate(cands) if ci in point and ci not in rescreened)
+
+
+def test_an_extra_step_explains_only_on_its_own_share():
+    """Issue 11 (a 7002): a model step of 7 % of the explainable gap after the true effect was
+    marked explained because the gap left was within the band. Within the band a step explains
+    only when its own share is at least JOINT_SHARE (= 1 - EXPLAIN_SHARE); else it locates."""
+    from thor_twin.diagnosis.candidates import make_candidate
+    from thor_twin.diagnosis.core import EXPLAIN_SHARE, JOINT_SHARE, _Accepted, _verdict, explains
+
+    assert JOINT_SHARE == pytest.approx(1 - EXPLAIN_SHARE)
+    assert explains(0.5, True) and explains(JOINT_SHARE, True) and not explains(0.2, True)
+    assert not explains(0.5, False) and explains(0.9, False)
+    cands = [make_candidate("seat_friction"), make_candidate("model:harness.damping")]
+    codes = ["11HEAD0000THACX0", "11NECKUP00THFOZ0"]
+    before = np.full((2, 2), 0.2594)
+    imp = {"mean": 0.1, "lo": 0.05, "p_improve": 1.0}
+    s1 = _Accepted(ci=0, values={"seat_friction.mu": 0.6, "seat_friction.stick_stiffness": 2e4}, gap=0.0877, units=before * 0.34,
+                   improvement=imp, floor=0.026)
+    s2 = _Accepted(ci=1, values={"seat_friction.mu": 0.6, "seat_friction.stick_stiffness": 2e4, "harness.damping": 258.3}, gap=0.0720,
+                   units=before * 0.28, improvement=imp, floor=0.0076)
+    v = _verdict(cands, [s1, s2], {0: ([], []), 1: ([], [])}, 0.2594, 0.026, before, codes, 0.0489, "",
+                 "seat_friction", {}, [], rest_in_band=True)
+    assert v.steps[0].explained and v.explained and v.steps[0].share > EXPLAIN_SHARE
+    assert v.steps[1].share == pytest.approx(0.0157 / (0.2594 - 0.0489))
+    assert not v.steps[1].explained and v.steps[1].kind == "model"
+    assert "within the band" in v.steps[1].reason and "does not explain" in v.steps[1].reason

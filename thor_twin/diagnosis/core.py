@@ -68,8 +68,16 @@ P_IMPROVE = 0.95
 # Step 1 rates the VALIDATE_TOP best-screened candidates on the validation tests (a rating costs
 # several simulations' worth; the open world has ~140 candidates); the rest are "screened only".
 VALIDATE_TOP = 12
-# Later steps refit this many candidates jointly with those already accepted.
+# Later steps refit this many candidates jointly with those already accepted: the best of the
+# ranking at the current joint point (catalog entries re-screened there, model parameters
+# superposed, see _next_step) ...
 STEP_REFINE_TOP = 3
+# ... plus the best re-screened catalog entries (effects, calibration parameters) not among them,
+# up to this many, and up to STEP_RESTATEMENTS of the previous step's restatements (issue 11,
+# b 7001: the true seat_friction was not among the 3 best superposed; b 7002: the true
+# pelvis_foam_rate, a restatement of step 1, was never refitted).
+STEP_CATALOG_TOP = 2
+STEP_RESTATEMENTS = 2
 MAX_STEPS = 3
 # A fitted parameter within this share of its range from a bound is flagged (issue 11) ...
 AT_BOUND = 0.02
@@ -80,6 +88,12 @@ AT_BOUND = 0.02
 # gap unexplained). Set on development cases (seeds 3001-3005, 5001-5003): the stand-ins of
 # class c explained 19-58 % of the explainable gap, the single effects named in class a 89-102 %.
 EXPLAIN_SHARE = 0.65
+# When the search ends with the gap left within the band, a step whose share falls short of
+# EXPLAIN_SHARE still explains when its share is at least JOINT_SHARE = 1 - EXPLAIN_SHARE (two
+# causes of about half the gap each, both found): a step smaller than what an explaining step may
+# leave unexplained is not an explanation on its own merit (issue 11, a 7002: a model step of 7 %
+# after the true seat_friction, explained only because the gap left was within the band).
+JOINT_SHARE = 1.0 - EXPLAIN_SHARE
 # ... and the step rests on it when moving it INWARD of its range into the range costs more than
 # REST_SHARE of the step's own validated improvement (the validated gain needs the bound).
 INWARD = 0.10
@@ -1188,23 +1202,82 @@ def _joint_candidate(cands, cis) -> Candidate:
                      tuple(dict.fromkeys(p for ci in cis for p in cands[ci].parts)))
 
 
-def _next_step(work: _Work, campaign, cands, sigs, steps, base_sig, codes, prev_units, seed, fit_on):
-    """The best next step: every candidate not yet accepted is laid over the current model by
-    superposing its screening signatures on the calibration residual; the STEP_REFINE_TOP best
-    are refitted jointly with the accepted ones (all their parameters free, from the current
-    point) and rated on validation; the one with the lowest validation gap is returned with its
-    paired bootstrap against the step before (None when nothing is left), and the simulations
-    spent."""
+def _step_candidates(work: _Work, cands, sigs, steps, base_sig, rescreened):
+    """The candidates a later step refits, in order, and the ranking they come from.
+
+    Every candidate not yet accepted is ranked by its screening proxy at the current joint point
+    (test - twin at the last step's point, decimated): a catalog entry (effect, calibration
+    parameter) by ``rescreened`` ({index: (values, proxy)}: its screening points *simulated* at
+    the current point, :func:`_next_step`), a model parameter by superposing its screening
+    signature change from the baseline on the current residual (:func:`_superposed_best`), as if
+    the two acted independently. The refit list is the STEP_REFINE_TOP best of that ranking, the
+    STEP_CATALOG_TOP best re-screened catalog entries not among them, and up to
+    STEP_RESTATEMENTS of the last step's restatements (a second cause in the first one's parts:
+    the restatement rule keeps it from being named *beside* the step, not from being a step of its
+    own). Returns ([(values, ci)] to refit, {ci: (values, proxy)} of the whole ranking)."""
     accepted = [s.ci for s in steps]
     last = steps[-1]
     resid = [r - y.astype(np.float64) for r, y in zip(work.ref_dec, last.sig)]
-    ranked = sorted(((_superposed_best(cands[ci], sigs[ci], resid, base_sig, work), ci)
-                     for ci in range(len(cands)) if ci not in accepted and ci in sigs),
-                    key=lambda t: t[0][1])
-    if not ranked:
-        return None, 0
-    sims, fits = 0, []
-    for (vals, _), ci in ranked[:STEP_REFINE_TOP]:
+    point = {}
+    for ci in range(len(cands)):
+        if ci in accepted or ci not in sigs:
+            continue
+        if ci in rescreened:
+            point[ci] = rescreened[ci]
+        else:
+            point[ci] = _superposed_best(cands[ci], sigs[ci], resid, base_sig, work)
+    ranked = sorted(point, key=lambda ci: point[ci][1])
+    chosen = ranked[:STEP_REFINE_TOP]
+    catalog = [ci for ci in ranked if ci in rescreened and ci not in chosen][:STEP_CATALOG_TOP]
+    chosen += catalog
+    restated = [ci for ci in last.restatements if ci in point and ci not in chosen][:STEP_RESTATEMENTS]
+    chosen += restated
+    return [(point[ci][0], ci) for ci in chosen], point
+
+
+def _rescreen_jobs(cands, sigs, steps):
+    """The catalog entries' (effects', calibration parameters') screening points laid on the
+    current joint point (the last step's values, the entry's own parameters at the point's), as
+    "sig" jobs: [(ci, values)]."""
+    accepted = {s.ci for s in steps}
+    base = steps[-1].values
+    jobs = []
+    for ci, c in enumerate(cands):
+        if ci in accepted or ci not in sigs or c.kind == "model":
+            continue
+        for values, _, _ in sigs[ci]:
+            jobs.append((ci, {**base, **values}))
+    return jobs
+
+
+def _next_step(work: _Work, campaign, cands, sigs, steps, base_sig, codes, prev_units, seed, fit_on):
+    """The best next step. The catalog entries' screening points are re-simulated at the current
+    joint point (the superposition of their baseline signatures misleads once step 1 has moved
+    the model: issue 11, b 7001), the model parameters are superposed, and the candidates of
+    :func:`_step_candidates` are refitted jointly with the accepted ones (all their parameters
+    free, from the current point) and rated on validation; the one with the lowest validation gap
+    is returned with its paired bootstrap against the step before (None when nothing is left),
+    and the simulations spent."""
+    accepted = [s.ci for s in steps]
+    last = steps[-1]
+    jobs = _rescreen_jobs(cands, sigs, steps)
+    sims = 0
+    rescreened: dict[int, tuple[dict, float]] = {}
+    if jobs:
+        outs = campaign.map(_job, [("sig", v) for _, v in jobs], context=work, desc="rescreen step")
+        sims += len(jobs) * len(work.cal.records)
+        resid = [r - y.astype(np.float64) for r, y in zip(work.ref_dec, last.sig)]
+        for (ci, values), (_, sig) in zip(jobs, outs):
+            # the proxy on the decimated channels, as the model parameters' superposition
+            cost = _superposed_cost(work, resid, last.sig, sig)
+            own = {p: values[p] for p in cands[ci].space.names}
+            if ci not in rescreened or cost < rescreened[ci][1]:
+                rescreened[ci] = (own, cost)
+    refit, _ = _step_candidates(work, cands, sigs, steps, base_sig, rescreened)
+    if not refit:
+        return None, sims
+    fits = []
+    for vals, ci in refit:
         joint = _joint_candidate(cands, accepted + [ci])
         values, cal_gap, n_eval = _fit(work, joint, {**last.values, **vals}, campaign, seed, fit_on)
         sims += n_eval * len(work.cal.records)
@@ -1315,9 +1388,12 @@ def step_share(prev_gap: float, gap_after: float, gap_before: float, nuisance_ga
 def explains(share, rest_in_band: bool) -> bool:
     """Whether a step that beats its floors, rests on no bound and has no rival *explains* the
     gap (EXPLAIN_SHARE): its share of the explainable gap is at least EXPLAIN_SHARE, or the gap
-    left after the search is within the band. Without a share (no nuisance gap: repeats) it
-    explains, as before issue 11."""
-    return share is None or share >= EXPLAIN_SHARE or bool(rest_in_band)
+    left after the search is within the band and the step's own share is at least JOINT_SHARE
+    (a step that carries a part of the gap as large as an explanation may leave over). Without a
+    share (no nuisance gap: repeats) it explains, as before issue 11."""
+    if share is None or share >= EXPLAIN_SHARE:
+        return True
+    return bool(rest_in_band) and share >= JOINT_SHARE
 
 
 def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisance_gap, stop_reason,
@@ -1368,8 +1444,10 @@ def _verdict(cands, steps, flags, gap_before, floor, before_units, codes, nuisan
                        and all(set(parts) <= set(r.parts) for r in rivals) else
                        f"they share no part; the parts they act on: {', '.join(parts) or '-'}"))
         elif located:
+            left = ("the gap left is above the band" if not rest_in_band else
+                    f"although the gap left is within the band, its own share is below {JOINT_SHARE * 100:.0f} %")
             why += (f"; it removes only {share * 100:.0f} % of the explainable gap (< {EXPLAIN_SHARE * 100:.0f} %) "
-                    "and the gap left is above the band: the gap lies (in part) in "
+                    f"and {left}: the gap lies (in part) in "
                     f"{', '.join(parts) or '-'}, but this step does not explain it")
         elif c.kind == "model":
             ch = change[0]
