@@ -95,25 +95,26 @@ def test_twin_channel_from_t1():
         twin_channel(sim, "11HEAD0000HMDSX0", grid, frame="head")
 
 
-def test_t1_input_is_filtered_as_the_sled_pulse_was_derived(runs):
+def test_t1_input_is_filtered_not_raw(runs):
     """Prescribed raw, the T1 displacements' second derivative (plus the derived sled pulse) misses
     the measured T1 acceleration by several g rms (digitisation noise, double-differentiated);
-    filtered with the sled derivation's CFC 60 it equals it. The twin is driven with the filtered
-    motion (the stored channels stay as distributed); the sled pulse is passed as stored."""
+    filtered with the sled derivation's CFC 60 it equals it, and the twin's drive (CFC 10 since
+    section 0d, test below) equals the measured T1 acceleration low-passed the same way. The stored
+    channels stay as distributed; the sled pulse is passed as stored."""
     from thor_twin.biofidelity import simulate_twin
     from thor_twin.io.nbdl import INPUT_CODES, SLED_CFC, T1_INPUT_CFC, rig_input, t1_input_consistency
     from thor_twin.pulses import SLED_X, SLED_Z
 
-    assert T1_INPUT_CFC == SLED_CFC
+    assert T1_INPUT_CFC < SLED_CFC
     for rec in runs:
-        raw, used = t1_input_consistency(rec, cfc=None), t1_input_consistency(rec)
+        raw, at_sled = t1_input_consistency(rec, cfc=None), t1_input_consistency(rec, cfc=SLED_CFC)
         assert raw["rms_x_g"] > 5.0 and raw["rms_z_g"] > 1.5, (rec.name, raw)
-        assert used["rms_x_g"] < 0.01 and used["rms_z_g"] < 0.01, (rec.name, used)
+        assert at_sled["rms_x_g"] < 0.01 and at_sled["rms_z_g"] < 0.01, (rec.name, at_sled)
     rec = runs[0]
     drive = rig_input(rec)
     for c in INPUT_CODES:
         assert not np.array_equal(drive[c], rec.values(c))
-        assert np.max(np.abs(drive[c] - rec.values(c))) < 0.02 * np.max(np.abs(rec.values(c)))
+        assert np.max(np.abs(drive[c] - rec.values(c))) < 0.12 * np.max(np.abs(rec.values(c)))
     for c in (SLED_X, SLED_Z):
         np.testing.assert_array_equal(drive[c], rec.values(c))
     short = TestRecord(rec.name, rec.t[:200], channels={c: type(ch)(ch.code, ch.values[:200], ch.unit)
@@ -124,3 +125,62 @@ def test_t1_input_is_filtered_as_the_sled_pulse_was_derived(runs):
     np.testing.assert_array_equal(a.channels["11HEAD0000THANY0"], b.channels["11HEAD0000THANY0"])
     with pytest.raises(ChannelError, match="T1 motion"):
         rig_input(TestRecord("x", rec.t, channels={}, metadata={}))
+
+
+def test_t1_oscillation_after_onset_does_not_reach_the_volunteers_heads(runs):
+    """Data only (section 0d): after the pulse onset the T1 channels oscillate at 30-80 Hz, 6-31 g
+    rms in z over 85-125 ms, while the volunteers' heads carry 1.6-2.8 g in that band whatever
+    their T1 carries (not correlated over the runs). A head that received the T1 band would follow
+    it run by run, so this can fail."""
+    from thor_twin.io.nbdl import t1_band_check
+
+    checks = [t1_band_check(rec) for rec in runs]
+    t1 = np.array([c["t1_z_g"] for c in checks])
+    head = np.array([c["head_z_g"] for c in checks])
+    assert t1.min() > 5.0 and t1.max() > 25.0, t1
+    assert head.max() < 3.0, head
+    assert np.all(head < 0.35 * t1), (head, t1)
+    assert abs(np.corrcoef(t1, head)[0, 1]) < 0.3
+
+
+def test_rig_input_leaves_the_t1_oscillation_out(runs):
+    """The twin's T1 is driven with the T1 motion filtered CFC 10 (io.nbdl.T1_INPUT_CFC): the T1
+    acceleration it feels keeps < 2 g (and < 10 %) of the measured T1 z band, where CFC 60 (the
+    class before section 0d) kept > 90 % of it; this fails with the old class."""
+    from thor_twin.io.nbdl import t1_band_check
+
+    for rec in runs:
+        now, old = t1_band_check(rec), t1_band_check(rec, cfc=60)
+        assert now["input_z_g"] < 2.0 and now["input_z_g"] < 0.1 * now["t1_z_g"], (rec.name, now)
+        assert now["input_x_g"] < 0.15 * now["t1_x_g"], (rec.name, now)
+        assert old["input_z_g"] > 0.9 * old["t1_z_g"], (rec.name, old)
+
+
+def test_twin_head_does_not_ring_with_the_t1_band(runs):
+    """Run 1635 (the largest T1 band, 31 g), 0-130 ms: the twin's head z acceleration (sled axes)
+    in the 30-80 Hz band over 85-125 ms is at the volunteers' level (< 4 g) with the CFC 10 input,
+    and several times it (> 10 g; 15.7 g over the whole run) with the CFC 60 one."""
+    from scipy.signal import butter, sosfiltfilt
+
+    from thor_twin.biofidelity import simulate_twin, sled_axes_acceleration
+    from thor_twin.io.nbdl import T1_BAND_HZ, T1_BAND_WINDOW_S, rig_input
+    from thor_twin.units import G0
+
+    rec = next(r for r in runs if r.metadata["run"] == "1635")
+    n = int(0.13 / rec.dt)
+    short = TestRecord(rec.name, rec.t[:n], channels={c: type(ch)(ch.code, ch.values[:n], ch.unit)
+                                                     for c, ch in rec.channels.items()},
+                       metadata=dict(rec.metadata))
+
+    def band(sim):
+        t = sim.t
+        sos = butter(4, T1_BAND_HZ, btype="band", fs=1.0 / (t[1] - t[0]), output="sos")
+        y = sosfiltfilt(sos, sled_axes_acceleration(sim, "11HEAD0000THACZ0"))
+        w = (t >= T1_BAND_WINDOW_S[0]) & (t <= T1_BAND_WINDOW_S[1])
+        return float(np.sqrt(np.mean(y[w] ** 2)) / G0)
+
+    now = band(simulate_twin(short))
+    old = band(simulate("nbdl_15g_frontal", input=rig_input(short, cfc=60), duration=short.duration_s,
+                        output_rate=10_000))
+    assert now < 4.0, now
+    assert old > 10.0, old

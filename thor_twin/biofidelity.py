@@ -148,9 +148,10 @@ def load_volunteers(folder) -> VolunteerFamily:
 def simulate_twin(record: TestRecord, test: str | None = None, effects=None, params=None,
                   output_rate: float = TWIN_RATE_HZ):
     """The twin on the head-neck rig driven by ``record``'s T1 motion (SimulationResult). An NBDL
-    run's T1 motion is filtered as its sled pulse was derived (:func:`thor_twin.io.nbdl.rig_input`,
-    CFC 60), so that the twin's T1 feels the measured T1 acceleration, not the double-differentiated
-    noise of the raw displacements."""
+    run's T1 motion is filtered (:func:`thor_twin.io.nbdl.twin_input`, CFC
+    :data:`thor_twin.io.nbdl.T1_INPUT_CFC`), so that the twin's T1 follows the torso, not the
+    double-differentiated noise of the raw displacements nor the 30-80 Hz oscillation of the T1
+    channels that the volunteers' heads do not carry (docs/NBDL_WORKED_EXAMPLE.md section 0d)."""
     from .io.nbdl import twin_input
     from .pulses import get_test
     from .solver import simulate

@@ -294,20 +294,31 @@ def head_disp_origin_check(record: TestRecord, cfc: float = SLED_CFC,
     return out
 
 
-# The T1 motion the rig prescribes is filtered with the class of the derived sled pulse (SLED_CFC):
-# the twin's T1 point then feels, in the sled's pseudo-force field, the inertial acceleration
-# a_sled + d2[T1 DSX, DSZ]/dt2 = the measured T1 acceleration (CFC 60) exactly. Prescribed raw, the
-# double-differentiated digitisation noise of the 2 kHz displacements shakes the neck base by
-# 9.4-10.4 g rms in x and 3.0-4.0 g in z more than the measured T1 acceleration (50-250 ms, all 7 runs;
-# docs/NBDL_WORKED_EXAMPLE.md section 0c). The stored channels stay as distributed.
-T1_INPUT_CFC = SLED_CFC
+# The T1 motion the rig prescribes is filtered, never raw: prescribed raw, the double-differentiated
+# digitisation noise of the 2 kHz displacements shakes the neck base by 9.4-10.4 g rms in x and
+# 3.0-4.0 g in z more than the measured T1 acceleration (50-250 ms, all 7 runs; section 0c, where the
+# class was SLED_CFC = 60: the twin's T1 then felt the measured T1 acceleration CFC 60 exactly).
+# CFC 10 since section 0d: after the pulse onset the T1 channels (acceleration and, integrated from it,
+# displacement) oscillate at 30-71 Hz, 6-31 g rms in z over 85-125 ms (30-80 Hz band, up to -85 / +60 g
+# in run 1635), and none of it reaches the volunteers' heads (1.6-2.8 g in that band whatever T1
+# carries; t1_band_check): the T1 mount on the soft tissue, or vertebral motion the human neck does
+# not pass on. A rigid THOR T1 driven with it shakes the twin's head (it passes 37-56 % of it, the
+# onset ringing of AAY / ACZ). CFC 10 (-3 dB near 17 Hz) keeps the torso's motion (the twin's T1 then
+# feels the measured T1 acceleration low-passed CFC 10 to 0.15-0.51 g rms, 50-250 ms, and its
+# displacement moves by <= 7.4 mm) and removes that band; chosen among CFC 60 / 30 / 20 / 10 by the
+# calibration runs' rating under a rule written first (docs/NBDL_WORKED_EXAMPLE.md section 0d). The
+# derived sled pulse keeps SLED_CFC; the stored channels stay as distributed.
+T1_INPUT_CFC = 10
+# the band of the T1 oscillation the volunteers' heads do not carry, and the window it is measured in
+T1_BAND_HZ = (30.0, 80.0)
+T1_BAND_WINDOW_S = (0.085, 0.125)
 
 
 def rig_input(record: TestRecord, cfc: float = T1_INPUT_CFC) -> dict:
     """The rig input of an NBDL run as the twin is driven with it: ``{"t": ..., code: values}`` with
-    the T1 motion (``INPUT_CODES``) filtered CFC ``cfc`` (SAE J211, zero phase) and the derived sled
-    pulse (``10SLED000000ACX0`` / ``ACZ0``, CFC 60 by its derivation) as stored. ChannelError if the
-    run lacks its T1 motion."""
+    the T1 motion (``INPUT_CODES``) filtered CFC ``cfc`` (SAE J211, zero phase; :data:`T1_INPUT_CFC`,
+    10) and the derived sled pulse (``10SLED000000ACX0`` / ``ACZ0``, CFC 60 by its derivation) as
+    stored. ChannelError if the run lacks its T1 motion."""
     from ..signals import cfc_filter
 
     missing = [c for c in INPUT_CODES if record.find(c) is None]
@@ -326,7 +337,7 @@ def rig_input(record: TestRecord, cfc: float = T1_INPUT_CFC) -> dict:
 
 def twin_input(record: TestRecord):
     """What the twin is driven with when it replays ``record``: an NBDL run's :func:`rig_input` (the
-    T1 motion filtered CFC 60, as its sled pulse was derived), any other record (lab, synthetic,
+    T1 motion filtered CFC :data:`T1_INPUT_CFC`), any other record (lab, synthetic,
     twin bags) itself, unchanged. The one place ``biofidelity``, the replay objective (calibrate,
     diagnose) and ``animate`` take the drive from, so that they all compare the same twin."""
     return rig_input(record) if record.metadata.get("source") == "nbdl" else record
@@ -352,6 +363,40 @@ def t1_input_consistency(record: TestRecord, cfc: float | None = T1_INPUT_CFC,
         measured = f[acc] - f[acc][0]
         out[f"rms_{axis}_g"] = float(np.sqrt(np.mean((implied[w] - measured[w]) ** 2)) / G0)
     return out
+
+
+def t1_band_check(record: TestRecord, cfc: float | None = T1_INPUT_CFC, band_hz=T1_BAND_HZ,
+                  window_s=T1_BAND_WINDOW_S) -> dict:
+    """How much of the T1 channels' oscillation after the pulse onset reaches the head, from a run's
+    own channels: the rms over ``window_s`` of each signal band-passed ``band_hz`` (4th-order
+    Butterworth, zero phase) -- the measured T1 accelerations ``t1_x_g`` / ``t1_z_g``, the measured
+    head accelerations ``head_x_g`` / ``head_z_g`` and ``head_aay`` (rad/s^2), and the T1
+    acceleration the rig input makes the twin's T1 feel, derived sled pulse + d2[T1 DSX, DSZ]/dt2 of
+    :func:`rig_input` at class ``cfc`` (``input_x_g`` / ``input_z_g``; None: the raw displacements)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    codes = T1_ACCEL_CODES + HEAD_ACCEL_CODES + ("11HEAD0000HMAAY0",) + INPUT_CODES[:2] + SLED_AXES
+    missing = [c for c in codes if record.find(c) is None]
+    if missing:
+        raise ChannelError(f"{record.name}: the T1 band check needs {', '.join(missing)}")
+    lo, hi = band_hz
+    if not (0.0 < lo < hi < 0.5 * record.rate_hz):
+        raise ConfigError(f"band {band_hz} Hz: needs 0 < low < high < half the rate ({0.5 * record.rate_hz:g} Hz)")
+    dt, t = record.dt, record.t
+    sos = butter(4, [lo, hi], btype="band", fs=1.0 / dt, output="sos")
+    w = (t >= window_s[0]) & (t <= window_s[1])
+
+    def rms(y):
+        return float(np.sqrt(np.mean(sosfiltfilt(sos, np.asarray(y, dtype=np.float64))[w] ** 2)))
+
+    drive = rig_input(record, cfc) if cfc is not None else {c: record.values(c) for c in INPUT_CODES[:2]}
+    implied = [record.values(sled) + np.gradient(np.gradient(drive[ds], dt), dt)
+               for ds, sled in zip(INPUT_CODES[:2], SLED_AXES)]
+    return {"t1_x_g": rms(record.values(T1_ACCEL_CODES[0])) / G0, "t1_z_g": rms(record.values(T1_ACCEL_CODES[1])) / G0,
+            "head_x_g": rms(record.values(HEAD_ACCEL_CODES[0])) / G0,
+            "head_z_g": rms(record.values(HEAD_ACCEL_CODES[1])) / G0,
+            "head_aay": rms(record.values("11HEAD0000HMAAY0")),
+            "input_x_g": rms(implied[0]) / G0, "input_z_g": rms(implied[1]) / G0}
 
 
 def read_nbdl(folder, units: dict[str, str] | None = None, sled_peak_g: float = 15.0) -> list[TestRecord]:
