@@ -6,6 +6,7 @@ Run by path (not collected by pytest):
     .venv/bin/python tests/benchmarks/bench_neck.py calibrate --volunteers /tmp/nbdl --evals 160
     .venv/bin/python tests/benchmarks/bench_neck.py pendulum [--model FILE]
     .venv/bin/python tests/benchmarks/bench_neck.py origin-figure --volunteers /tmp/nbdl --out F.png
+    .venv/bin/python tests/benchmarks/bench_neck.py input-figure --volunteers /tmp/nbdl --out F.png
 
 ``/tmp/nbdl`` is a folder from ``thor-twin import-nbdl ../shared/data/nbdl_15g_frontal``.
 
@@ -339,6 +340,60 @@ def cmd_origin_figure(args):
     print("wrote", args.out)
 
 
+def cmd_input_figure(args):
+    """The twin against a volunteer family driven with the T1 motion filtered CFC 60 (the class before
+    docs/NBDL_WORKED_EXAMPLE.md section 0d, grey dashed) and CFC thor_twin.io.nbdl.T1_INPUT_CFC (red):
+    corridor, characteristic average, each twin run both ways, ISO/TS 18571 both ways in the titles;
+    a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from thor_twin.biofidelity import DEFAULT_TEST, TWIN_RATE_HZ, simulate_twin, twin_channel
+    from thor_twin.channels import ChannelCode, load_channel_map
+    from thor_twin.io.nbdl import T1_INPUT_CFC, rig_input
+    from thor_twin.pulses import get_test
+    from thor_twin.rating import iso18571
+    from thor_twin.solver import simulate
+
+    use_model(args.model)
+    fam = family(args.volunteers, CALIBRATION_RUNS if args.runs == "calibration" else
+                 VALIDATION_RUNS if args.runs == "validation" else CALIBRATION_RUNS + VALIDATION_RUNS)
+    obj = Objective(fam)
+    cmap = load_channel_map()
+    spec = get_test(DEFAULT_TEST)
+    old_cfc = 60.0
+    sims = {"old": [simulate(spec, duration=rec.duration_s, output_rate=TWIN_RATE_HZ, input=rig_input(rec, old_cfc))
+                    for rec in fam.records],
+            "new": [simulate_twin(rec) for rec in fam.records]}
+    fig, axes = plt.subplots(2, 3, figsize=(14, 7.5), constrained_layout=True)
+    for ax, code in zip(axes.flat, obj.codes):
+        cor = obj.corridors[code]
+        dim = ChannelCode.parse(code).dimension
+        scale, unit = {"AC": (1 / 9.80665, "g"), "AA": (1e-3, "krad/s²"), "DS": (1e3, "mm"),
+                       "AN": (180 / np.pi, "deg")}[dim]
+        ax.fill_between(1e3 * cor.t, scale * cor.lower, scale * cor.upper, color="tab:blue", alpha=0.2,
+                        label="volunteer corridor ±1 SD")
+        ax.plot(1e3 * cor.t, scale * cor.average, "k", lw=1.5, label="characteristic average")
+        scores = {}
+        for which, style, lab in (("old", dict(color="0.5", ls="--", lw=0.8), f"twin, T1 input CFC {old_cfc:g}"),
+                                  ("new", dict(color="tab:red", lw=0.9), f"twin, T1 input CFC {T1_INPUT_CFC:g}")):
+            scores[which] = []
+            for k, sim in enumerate(sims[which]):
+                y = twin_channel(sim, code, cor.t, cmap, frame=obj.frames[code])[0]
+                scores[which].append(iso18571(cor.t, cor.average, y).total)
+                ax.plot(1e3 * cor.t, scale * y, label=None if k else lab, **style)
+        ax.set_title(f"{code}\nISO/TS 18571 {np.mean(scores['old']):.3f} (CFC {old_cfc:g}) -> "
+                     f"{np.mean(scores['new']):.3f} (CFC {T1_INPUT_CFC:g})", fontsize=9)
+        ax.set_xlabel("t (ms)")
+        ax.set_ylabel(unit)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"NBDL 15 g, runs {' '.join(r.metadata['run'] for r in fam.records)}: the twin driven with the "
+                 f"T1 motion CFC {old_cfc:g} (grey dashed) and CFC {T1_INPUT_CFC:g} (red)", fontsize=10)
+    fig.savefig(args.out, dpi=110)
+    print("wrote", args.out)
+
 def cmd_leave_one_out(args):
     """Each volunteer run rated (ISO/TS 18571, as rate_biofidelity rates a twin run) against the
     characteristic average of the other runs: what a human reaches against the rest of the family,
@@ -438,6 +493,11 @@ def main(argv=None):
     of.add_argument("--model")
     of.add_argument("--runs", choices=("calibration", "validation", "all"), default="validation")
     of.add_argument("--out", required=True)
+    fi = sub.add_parser("input-figure")
+    fi.add_argument("--volunteers", required=True)
+    fi.add_argument("--model")
+    fi.add_argument("--runs", choices=("calibration", "validation", "all"), default="validation")
+    fi.add_argument("--out", required=True)
     lo = sub.add_parser("leave-one-out")
     lo.add_argument("--volunteers", required=True)
     ma = sub.add_parser("matrix")
@@ -447,7 +507,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
     {"evaluate": cmd_evaluate, "calibrate": cmd_calibrate, "pendulum": cmd_pendulum,
      "matrix": cmd_matrix, "head-frame": cmd_head_frame,
-     "origin-figure": cmd_origin_figure, "leave-one-out": cmd_leave_one_out}[args.cmd](args)
+     "origin-figure": cmd_origin_figure, "input-figure": cmd_input_figure,
+     "leave-one-out": cmd_leave_one_out}[args.cmd](args)
 
 
 if __name__ == "__main__":
