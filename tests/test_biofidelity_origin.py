@@ -58,6 +58,21 @@ def test_t1_to_head_distance_holds_through_the_flexion_only_when_measured_from_t
         assert from_sled.min() < 0.75, (rec.name, from_sled.min())
 
 
+
+def test_head_accelerations_and_displacements_describe_one_head_point(runs):
+    """Section 0d: fitting a head-fixed offset r between the point of the head accelerations and
+    that of the head displacements gives |r| < 5 mm in every run (0.3 mm measured), and a 50 mm
+    offset along either head axis raises the residual several-fold; so the rated twin channels
+    (both at its head CG) are compared point for point. Fails if the two channels described points
+    some centimetres apart."""
+    from thor_twin.io.nbdl import head_point_offset_check
+
+    for rec in runs:
+        chk = head_point_offset_check(rec)
+        assert np.hypot(*chk["r_m"]) < 0.005, (rec.name, chk)
+        assert chk["rms_fit_g"] < 1.0 and chk["rms_zero_g"] < 1.0, (rec.name, chk)
+        assert chk["rms_probe_g"] > 3.0 * chk["rms_fit_g"], (rec.name, chk)
+
 def test_older_import_falls_back_to_the_t1_origin(runs):
     rec = runs[0]
     meta = {k: v for k, v in rec.metadata.items() if k != "displacement_origins"}

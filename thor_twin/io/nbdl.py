@@ -294,6 +294,38 @@ def head_disp_origin_check(record: TestRecord, cfc: float = SLED_CFC,
     return out
 
 
+
+def head_point_offset_check(record: TestRecord, cfc: float = SLED_CFC,
+                            window_s: tuple[float, float] = HEAD_AXES_WINDOW_S,
+                            probe_m: float = 0.05) -> dict:
+    """Whether a run's head accelerations and head displacements describe one head point, from its
+    own kinematics (docs/NBDL_WORKED_EXAMPLE.md section 0d): were the accelerations those of a point A
+    and the displacements those of D = A + R(theta) r (r fixed in the head, J211 head axes x, z), then
+    ``a_T1 + d2[DSX, DSZ]/dt2 = a_A + d2[R(theta)]/dt2 r`` in the sled axes. Fits r by least squares
+    over ``window_s`` (every channel CFC ``cfc`` first; theta the given head angle) and returns
+    ``{"r_m": (x, z), "rms_fit_g", "rms_zero_g", "rms_probe_g"}``: the residual at the fitted r, at
+    r = 0 and the smallest at an offset of ``probe_m`` along either head axis (+/-)."""
+    f, t, dt = _filtered(record, HEAD_ACCEL_CODES + HEAD_CODES + T1_ACCEL_CODES, cfc, "the head point check")
+
+    def d2(y):
+        return np.gradient(np.gradient(y, dt), dt)
+
+    w = (t >= window_s[0]) & (t <= window_s[1])
+    lhs = [f[a1] - f[a1][0] + d2(f[ds]) - (f[ah] - f[ah][0])
+           for a1, ds, ah in zip(T1_ACCEL_CODES, HEAD_CODES[:2], HEAD_ACCEL_CODES)]
+    c, s = np.cos(f[HEAD_CODES[2]]), np.sin(f[HEAD_CODES[2]])
+    # R(theta) e_x = (c, -s), R(theta) e_z = (s, c) in the sled x, z (J211)
+    a = np.vstack([np.stack([d2(c), d2(s)], 1)[w], np.stack([d2(-s), d2(c)], 1)[w]])
+    b = np.concatenate([lhs[0][w], lhs[1][w]])
+    r, *_ = np.linalg.lstsq(a, b, rcond=None)
+
+    def rms(rv):
+        return float(np.sqrt(np.mean((b - a @ np.asarray(rv, dtype=np.float64)) ** 2)) / G0)
+
+    probes = [(probe_m, 0.0), (-probe_m, 0.0), (0.0, probe_m), (0.0, -probe_m)]
+    return {"r_m": (float(r[0]), float(r[1])), "rms_fit_g": rms(r), "rms_zero_g": rms((0.0, 0.0)),
+            "rms_probe_g": min(rms(p) for p in probes)}
+
 # The T1 motion the rig prescribes is filtered, never raw: prescribed raw, the double-differentiated
 # digitisation noise of the 2 kHz displacements shakes the neck base by 9.4-10.4 g rms in x and
 # 3.0-4.0 g in z more than the measured T1 acceleration (50-250 ms, all 7 runs; section 0c, where the
