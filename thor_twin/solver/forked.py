@@ -1,12 +1,16 @@
 """Runs in the calling process and forked helpers that take the next run from one shared
-counter, results handed back as memory-mapped files (issue 7); used by
+counter, results handed back in reused slots of memory shared with the helpers, or as
+memory-mapped files where a result does not fit a free slot (issue 7, issue 16 part D); used by
 :func:`parallel.simulate_many` for runs of different tests and by :func:`batch.simulate_batch`
 for variants of one test on more than one core (issue 16)."""
 from __future__ import annotations
 
+import mmap
 import multiprocessing as mp
 import os
+import pickle
 import shutil
+import struct
 import tempfile
 
 from ..errors import SimulationError
@@ -14,6 +18,10 @@ from .api import SimulationResult, simulate
 
 # byte alignment of the arrays in a result file (so that they map without a copy)
 _ALIGN = 64
+# result slots per helper in the memory shared with it, and their size: a 200 ms full-dummy
+# result at 10 kHz is 1.3 MB; a larger one (or one finding every slot taken) goes as a file
+SLOTS_PER_HELPER = 4
+SLOT_BYTES = 4 << 20
 
 
 class _RunCounter:
@@ -34,8 +42,63 @@ class _RunCounter:
             self.value.value = self.n
 
 
-def _helper(runs: list[dict], counter: _RunCounter, folder: str) -> None:
-    """A forked helper: runs until the counter is spent, each result (or error) as a file."""
+class _Slots:
+    """Result slots in anonymous shared memory mapped before the fork (so the caller and its
+    helpers see the same pages): a helper copies a result into a free slot, the caller copies it
+    out into memory of its own and frees the slot. Why not only files in /dev/shm: each 1.3 MB
+    result file's tmpfs pages were allocated and zeroed by the helper, written through ~100
+    write calls and freed by the caller's unlink (1.2-1.5 ms of the helper's CPU per result, a
+    tenth of a run, and 0.5 ms of the caller's); a reused slot's pages stay mapped. ``state[j]``:
+    -1 free, -2 being written, else the index of the run it holds (``used[j]`` bytes)."""
+
+    def __init__(self, ctx, n: int, size: int):
+        self.n, self.size = n, size
+        self.mem = mmap.mmap(-1, n * size) if n else None
+        self.state = ctx.Array("q", [-1] * n)
+        self.used = ctx.RawArray("q", n)
+
+    def put(self, i: int, payload) -> bool:
+        """Run ``i``'s result into a free slot; False when it does not fit or none is free (the
+        caller then writes it as a file)."""
+        if not self.n:
+            return False
+        parts, total = _encode(payload)
+        if total > self.size:
+            return False
+        with self.state.get_lock():
+            state = self.state.get_obj()
+            j = next((j for j in range(self.n) if state[j] == -1), -1)
+            if j < 0:
+                return False
+            state[j] = -2
+        view = memoryview(self.mem)
+        pos = j * self.size
+        for p in parts:
+            size = p.nbytes if isinstance(p, memoryview) else len(p)
+            view[pos:pos + size] = p
+            pos += size
+        view.release()
+        self.used[j] = total
+        with self.state.get_lock():
+            self.state.get_obj()[j] = i
+        return True
+
+    def take(self, results: list) -> None:
+        """Copy the results the slots hold into ``results`` and free their slots."""
+        with self.state.get_lock():
+            full = [(j, i) for j, i in enumerate(self.state.get_obj()) if i >= 0]
+        for j, i in full:
+            start = j * self.size
+            with memoryview(self.mem) as view:
+                data = bytearray(view[start:start + self.used[j]])
+            with self.state.get_lock():
+                self.state.get_obj()[j] = -1
+            results[i] = _decode(memoryview(data))[1]
+
+
+def _helper(runs: list[dict], counter: _RunCounter, folder: str, slots: _Slots) -> None:
+    """A forked helper: runs until the counter is spent, each result in a slot or a file, an
+    error as a file."""
     while (i := counter.claim()) < counter.n:
         try:
             payload = (True, simulate(**runs[i]))
@@ -44,6 +107,8 @@ def _helper(runs: list[dict], counter: _RunCounter, folder: str) -> None:
             payload = (False, exc)
         part = os.path.join(folder, f"{i}.part")
         try:
+            if payload[0] and slots.put(i, payload):
+                continue
             _write_result(part, payload)
         except Exception as exc:  # a result or error that does not pickle or fit: say so
             counter.stop_all()
@@ -53,8 +118,9 @@ def _helper(runs: list[dict], counter: _RunCounter, folder: str) -> None:
         os.replace(part, os.path.join(folder, f"{i}.pkl"))
 
 
-def _collect(folder: str, results: list, errors: dict) -> None:
-    """Load the helpers' finished results (and errors) from ``folder``."""
+def _collect(folder: str, results: list, errors: dict, slots: _Slots) -> None:
+    """Load the helpers' finished results (and errors) from their slots and ``folder``."""
+    slots.take(results)
     for name in os.listdir(folder):
         if name.endswith(".pkl"):
             ok, value = _read_result(os.path.join(folder, name))
@@ -81,7 +147,8 @@ def forked_runs(runs: list[dict], workers: int) -> list[SimulationResult]:
     folder = tempfile.mkdtemp(prefix="thor_twin_batch_", dir=shm)
     results: list = [None] * n
     errors: dict[int, BaseException] = {}
-    procs = [ctx.Process(target=_helper, args=(runs, counter, folder),
+    slots = _Slots(ctx, SLOTS_PER_HELPER * (workers - 1), SLOT_BYTES)
+    procs = [ctx.Process(target=_helper, args=(runs, counter, folder, slots),
                          name=f"thor_twin batch helper {k + 1}", daemon=True)
              for k in range(workers - 1)]
     try:
@@ -93,10 +160,10 @@ def forked_runs(runs: list[dict], workers: int) -> list[SimulationResult]:
             except Exception as exc:
                 counter.stop_all()
                 errors[i] = exc
-            _collect(folder, results, errors)
+            _collect(folder, results, errors, slots)
         for proc in procs:
             proc.join()
-        _collect(folder, results, errors)
+        _collect(folder, results, errors, slots)
         if errors:
             raise errors[min(errors)]
         lost = [i for i, r in enumerate(results) if r is None]
@@ -111,40 +178,32 @@ def forked_runs(runs: list[dict], workers: int) -> list[SimulationResult]:
             if proc.is_alive():
                 proc.terminate()
                 proc.join()
+        if slots.mem is not None:
+            slots.mem.close()
         shutil.rmtree(folder, ignore_errors=True)
 
 
-def _write_result(path: str, payload) -> None:
-    """One helper result as a file: pickle protocol 5 with the arrays out of band, each at a
-    64-byte aligned offset, so that :func:`_read_result` maps them instead of copying them."""
-    import pickle
-    import struct
-
+def _encode(payload) -> tuple[list, int]:
+    """A result as bytes: pickle protocol 5 with the arrays out of band, each at a 64-byte
+    aligned offset (so that a file of them maps without a copy). Returns the pieces (header,
+    pickle, padding and array buffers, in order) and their total size."""
     buffers: list = []
     head = pickle.dumps(payload, protocol=5, buffer_callback=buffers.append)
     raws = [b.raw() for b in buffers]
-    with open(path, "wb") as fh:
-        fh.write(struct.pack("<QQ", len(head), len(raws)))
-        fh.write(struct.pack(f"<{len(raws)}Q", *(r.nbytes for r in raws)))
-        fh.write(head)
-        for r in raws:
-            fh.write(b"\0" * (-fh.tell() % _ALIGN))
-            fh.write(r)
+    parts = [struct.pack(f"<QQ{len(raws)}Q", len(head), len(raws), *(r.nbytes for r in raws)),
+             head]
+    pos = len(parts[0]) + len(head)
+    for r in raws:
+        pad = -pos % _ALIGN
+        if pad:
+            parts.append(bytes(pad))
+        parts.append(r)
+        pos += pad + r.nbytes
+    return parts, pos
 
 
-def _read_result(path: str):
-    """Inverse of :func:`_write_result`. The file is mapped copy-on-write and removed at once: the
-    result's arrays live in the mapping (writable, private), which goes when they do. Loading a
-    1.3 MB result this way costs no copy and no page zeroing (about 5 % of a 2-worker batch)."""
-    import mmap
-    import os
-    import pickle
-    import struct
-
-    with open(path, "rb") as fh:
-        mm = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_COPY)
-    os.unlink(path)
-    view = memoryview(mm)
+def _decode(view: memoryview):
+    """Inverse of :func:`_encode`: the payload, its arrays views of ``view``."""
     n_head, n_buf = struct.unpack_from("<QQ", view, 0)
     sizes = struct.unpack_from(f"<{n_buf}Q", view, 16)
     pos = 16 + 8 * n_buf
@@ -156,3 +215,20 @@ def _read_result(path: str):
         buffers.append(view[pos:pos + size])
         pos += size
     return pickle.loads(head, buffers=buffers)
+
+
+def _write_result(path: str, payload) -> None:
+    """One helper result as a file (:func:`_encode`)."""
+    parts, _ = _encode(payload)
+    with open(path, "wb") as fh:
+        fh.writelines(parts)
+
+
+def _read_result(path: str):
+    """Inverse of :func:`_write_result`. The file is mapped copy-on-write and removed at once: the
+    result's arrays live in the mapping (writable, private), which goes when they do. Loading a
+    1.3 MB result this way costs no copy and no page zeroing."""
+    with open(path, "rb") as fh:
+        mm = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_COPY)
+    os.unlink(path)
+    return _decode(memoryview(mm))
