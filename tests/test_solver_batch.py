@@ -197,3 +197,39 @@ def test_batch_on_two_cores_runs_forked_single_runs_equal_to_simulate(monkeypatc
     for p, r in zip(params, two):
         assert_same(r, simulate("vdt_10g_40ms", params=p, duration=DUR, warm_start=True))
         assert r.geometry == simulate("vdt_10g_40ms", params=p, duration=DUR, warm_start=True).geometry
+
+
+@pytest.mark.slow
+def test_batch_in_lockstep_threads_where_there_is_no_fork_equals_simulate(monkeypatch):
+    """Without fork (threads > 1), the variants are set up in threads and integrated together by
+    the lockstep kernel (kernels.batch.run_variants), in chunks whose history buffers are
+    reused: still each equal to its single run."""
+    import numba
+
+    from thor_twin.solver import batch as batch_mod
+    from thor_twin.solver.kernels import batch as kernel_mod
+
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one core: simulate_batch allows threads=1 only")
+    calls = []
+    real = kernel_mod.run_variants
+    monkeypatch.setattr(batch_mod, "_can_fork", lambda: False)
+    monkeypatch.setattr(batch_mod, "CHUNK", 2)
+    monkeypatch.setattr(batch_mod, "run_variants", lambda *a: calls.append(a[0].shape[0]) or real(*a))
+    params = [{"pelvis_flesh.qs_scale": s} for s in (0.85, 1.0, 1.12)]
+    res = simulate_batch("vdt_10g_40ms", params=params, duration=DUR, threads=2)
+    assert calls == [2, 1]
+    for p, r in zip(params, res):
+        assert_same(r, simulate("vdt_10g_40ms", params=p, duration=DUR))
+
+
+@pytest.mark.slow
+def test_batch_on_one_core_reuses_the_histories_and_equals_simulate():
+    """One core: variants one after the other through the single run's kernels, history buffers
+    kept from one variant to the next (a result must not hold a view of them); a variant of
+    another structure (the 1-D cushion) takes buffers of its own shape."""
+    params = [{"pelvis_flesh.qs_scale": 0.8}, {"neck.puck_stiffness_scale": 1.3}, None, {}]
+    effects = [None, None, ["seat_cushion"], None]
+    res = simulate_batch("vdt_10g_40ms", params=params, effects=effects, duration=DUR, threads=1)
+    for p, e, r in zip(params, effects, res):
+        assert_same(r, simulate("vdt_10g_40ms", params=p, effects=e, duration=DUR))

@@ -1,17 +1,22 @@
-"""simulate_batch: N variants of one test, on several cores as forked single runs, on one core in
-lockstep (one kernel call per group of variants).
+"""simulate_batch: N variants of one test, on several cores as forked single runs, on one core
+one after the other with reused history buffers, in lockstep (one kernel call per group of
+variants) where threads > 1 cannot fork.
 
 More than one core (``threads`` > 1, where the platform forks): every variant is a single
 ``simulate`` call, taken from one shared counter by the caller and ``threads - 1`` forked helpers
 (:mod:`forked`); processes share nothing while they run, where threads serialised on the GIL in
-every set-up, channel and result assembly (issue 16). One core, or no fork: each variant is set up
-as a single run is (:class:`api.SolverSession`: model copy, assembly, static seating solve, stable
-step — cached per configuration; in threads without fork, since the seating solve releases the
-GIL), then the variants whose assemblies have the same structure (bodies, table shapes,
-prescribed bodies) are integrated together by :func:`kernels.batch.run_variants` (structure of
-arrays across variants, ``prange`` over them) and each one's channels and result are assembled
-as for a single run. Every variant runs the arithmetic of its single run, so results are
-bit-identical to ``simulate`` with the same arguments (tests/test_solver_batch.py).
+every set-up, channel and result assembly (issue 16). One core: each variant is set up as a
+single run is (:class:`api.SolverSession`: model copy, assembly, static seating solve, stable
+step — cached per configuration), integrated by the single run's kernels
+(:func:`integrator.initialize`, :func:`integrator.advance`) into history buffers kept from the
+previous variant of the same shape, and its channels and result are assembled at once, while its
+histories are still in the cache (issue 16 part D: on one core the lockstep kernel only cost the
+load of a second compiled copy of the time loop, 70-100 ms per process). More than one thread
+without fork: set-ups in threads (the seating solve releases the GIL), then the variants whose
+assemblies have the same structure (bodies, table shapes, prescribed bodies) are integrated
+together by :func:`kernels.batch.run_variants` (structure of arrays across variants, ``prange``
+over them). Every variant runs the arithmetic of its single run, so results are bit-identical to
+``simulate`` with the same arguments (tests/test_solver_batch.py).
 """
 from __future__ import annotations
 
@@ -24,6 +29,7 @@ from ..errors import ConfigError
 from ..pulses import get_test
 from .api import SimulationResult, SolverSession, _freeze, _input_block, check_duration
 from .forked import forked_runs
+from .kernels import integrator as integ
 from .kernels.batch import run_variants
 
 # variants integrated per kernel call: bounds the history buffers (about 4.5 MB per variant of
@@ -56,6 +62,11 @@ def batch_arguments(runs: list[dict]) -> dict | None:
     return common
 
 
+def _can_fork() -> bool:
+    """Whether the variants can go to forked helpers (:mod:`forked`; else threads in lockstep)."""
+    return hasattr(os, "fork")
+
+
 def _per_variant(name, values, n):
     if values is None:
         return [None] * n
@@ -76,8 +87,8 @@ def simulate_batch(test, params=None, effects=None, *, seeds=None, lab=False, du
     length); the other arguments are those of :func:`api.simulate` and hold for every variant.
     Returns the SimulationResults in variant order, each bit-identical to
     ``simulate(test, effects=effects[i], params=params[i], seed=seeds[i], ...)``. A failing
-    variant raises its error (the lowest failing index). ``threads``: threads for the set-ups
-    and the kernel (default: numba's thread count, one per core)."""
+    variant raises its error (the lowest failing index). ``threads``: processes (or, without
+    fork, threads) for the variants (default: numba's thread count, one per core)."""
     import numba
 
     spec = get_test(test)
@@ -95,7 +106,7 @@ def simulate_batch(test, params=None, effects=None, *, seeds=None, lab=False, du
     if not 1 <= threads <= numba.config.NUMBA_NUM_THREADS:
         raise ConfigError(f"simulate_batch: threads {threads} outside 1 .. "
                           f"{numba.config.NUMBA_NUM_THREADS}")
-    if threads > 1 and n_var > 1 and hasattr(os, "fork"):
+    if threads > 1 and n_var > 1 and _can_fork():
         common = dict(lab=lab, duration=duration, output_rate=output_rate, input=input, dt=dt,
                       channels=channels, warm_start=warm_start)
         return _forked(spec, params, effects, seeds, common, min(threads, n_var))
@@ -109,24 +120,19 @@ def simulate_batch(test, params=None, effects=None, *, seeds=None, lab=False, du
         block = _input_block(spec, t, input, sess.output_rate, sess.trigger_s)
         return sess, sess._block_input(block)
 
+    if threads == 1 or n_var == 1:
+        histories: dict = {}
+        return [_run_one(*setup(i), histories) for i in range(n_var)]
     results: list = [None] * n_var
     errors: dict[int, BaseException] = {}
     prepared = {}
-    if threads > 1:
-        with ThreadPoolExecutor(threads) as ex:
-            futures = [ex.submit(setup, i) for i in range(n_var)]
-            for i, fut in enumerate(futures):
-                try:
-                    prepared[i] = fut.result()
-                except Exception as exc:
-                    errors[i] = exc
-    else:
-        for i in range(n_var):
+    with ThreadPoolExecutor(threads) as ex:
+        futures = [ex.submit(setup, i) for i in range(n_var)]
+        for i, fut in enumerate(futures):
             try:
-                prepared[i] = setup(i)
+                prepared[i] = fut.result()
             except Exception as exc:
                 errors[i] = exc
-                break
     if errors:
         raise errors[min(errors)]
     # group by structure (sessions with other effects may have other tables), then chunks
@@ -170,6 +176,37 @@ def _forked(spec, params, effects, seeds, common, workers) -> list[SimulationRes
                 except Exception:   # the variant's own run raises it, with its index
                     pass
     return forked_runs(runs, workers)
+
+
+def _run_one(sess: SolverSession, block_input, histories: dict) -> SimulationResult:
+    """One variant's run on one core: what ``simulate`` does after its set-up (the first
+    :meth:`SolverSession.step` of a whole run: the prescribed bodies at their first input,
+    :func:`integrator.initialize`, :func:`integrator.advance`, the channels, the result), with
+    the position, velocity, acceleration and element-output histories kept in ``histories`` for
+    the next variant of the same shape (as :func:`_run_chunk` keeps them; 4.5 MB of a 200 ms
+    run). The energy history is fresh: the result's energies are views of it."""
+    fx, fz, presc, sled, n = block_input
+    asm = sess.asm
+    nb = sess.q.shape[0]
+    key = (n, nb, asm.n_elements)
+    if key not in histories:
+        histories.clear()
+        histories[key] = (np.empty((n, nb, 3)), np.empty((n, nb, 3)), np.empty((n, nb, 3)),
+                          np.empty((n, asm.n_elements, 6)))
+    hq, hv, ha, ho = histories[key]
+    he = np.empty((n, 5))
+    if len(asm.presc_idx):
+        sess.q[asm.presc_idx] = presc[0]
+    if not integ.initialize(sess.q, sess.v, sess.f, asm.inv_mass, asm.kind, sess.tables, sess.dt,
+                            sess.energy, fx[0], fz[0], sess.status, hq, hv, ha, ho, he):
+        sess._raise(0)
+    done = 1 + integ.advance(sess.q, sess.v, sess.f, asm.inv_mass, asm.kind, sess.tables, sess.dt,
+                             sess.n_sub, sess.energy, sess.fprev, fx, fz, asm.presc_idx, presc, 1,
+                             sess.first_step, sess.status, hq, hv, ha, ho, he)
+    if done < n:
+        sess._raise(done)
+    sess._collect(fx, fz, presc, sled, hq, hv, ha, ho, he)
+    return sess._finish(take=True)
 
 
 def _signature(sess: SolverSession) -> tuple:
