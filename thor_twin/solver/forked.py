@@ -1,6 +1,6 @@
 """Runs in the calling process and forked helpers that take the next run from one shared
-counter, results handed back in reused slots of memory shared with the helpers, or as
-memory-mapped files where a result does not fit a free slot (issue 7, issue 16 part D); used by
+counter, results handed back in reused slots of memory shared with the helpers, or as files
+where a result does not fit a free slot (issue 7, issue 16 part D); used by
 :func:`parallel.simulate_many` for runs of different tests and by :func:`batch.simulate_batch`
 for variants of one test on more than one core (issue 16)."""
 from __future__ import annotations
@@ -46,9 +46,13 @@ class _Slots:
     """Result slots in anonymous shared memory mapped before the fork (so the caller and its
     helpers see the same pages): a helper copies a result into a free slot, the caller copies it
     out into memory of its own and frees the slot. Why not only files in /dev/shm: each 1.3 MB
-    result file's tmpfs pages were allocated and zeroed by the helper, written through ~100
-    write calls and freed by the caller's unlink (1.2-1.5 ms of the helper's CPU per result, a
-    tenth of a run, and 0.5 ms of the caller's); a reused slot's pages stay mapped. ``state[j]``:
+    result file's tmpfs pages were allocated and zeroed by the helper and written through ~100
+    write calls (1.2-1.5 ms of the helper's CPU per result), and the caller's results kept
+    their files' pages as long as they lived (63 MB of /dev/shm for the 48 helper results of a
+    100-variant batch: a container's 64 MB /dev/shm would have failed a 200-variant batch); a
+    reused slot's pages stay mapped. The caller now pays the copy and its own fresh pages: in
+    total no faster measured here (12.59 vs 12.56 ms CPU per variant, 100 warm variants on 2
+    cores, 6 alternated rounds, load 6). ``state[j]``:
     -1 free, -2 being written, else the index of the run it holds (``used[j]`` bytes)."""
 
     def __init__(self, ctx, n: int, size: int):
@@ -133,8 +137,9 @@ def _collect(folder: str, results: list, errors: dict, slots: _Slots) -> None:
 
 def forked_runs(runs: list[dict], workers: int) -> list[SimulationResult]:
     """The calling process and ``workers - 1`` forked helpers take the next run from one shared
-    counter; helpers leave each result as a file in a private temporary folder (in memory where
-    /dev/shm exists) which the caller loads between its own runs.
+    counter; helpers leave each result in a slot of shared memory (:class:`_Slots`) or, when it
+    does not fit a free one, as a file in a private temporary folder (in memory where /dev/shm
+    exists), which the caller loads between its own runs.
 
     Why not a process pool: with the caller working too, its executor threads waited for the GIL
     to hand out runs and read back results (1.3 MB each through a pipe), the helper stalled on
@@ -225,10 +230,11 @@ def _write_result(path: str, payload) -> None:
 
 
 def _read_result(path: str):
-    """Inverse of :func:`_write_result`. The file is mapped copy-on-write and removed at once: the
-    result's arrays live in the mapping (writable, private), which goes when they do. Loading a
-    1.3 MB result this way costs no copy and no page zeroing."""
+    """Inverse of :func:`_write_result`: the file read into memory of this process and removed
+    (a result's arrays in a mapping of the file kept its tmpfs pages for as long as the result
+    lived: 63 MB of /dev/shm for 48 results of a 100-variant batch)."""
     with open(path, "rb") as fh:
-        mm = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_COPY)
+        data = bytearray(os.fstat(fh.fileno()).st_size)
+        fh.readinto(data)
     os.unlink(path)
-    return _decode(memoryview(mm))
+    return _decode(memoryview(data))
