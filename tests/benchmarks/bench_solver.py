@@ -156,8 +156,25 @@ def child(mode: str, n: int, threads: int) -> dict:
         return {"digest": [_digest(r) for r in res]}
     if mode in ("many", "batch_cold", "batch_warm"):
         variants = _variants(n)
+        # steady state, in both trees: the kernels this mode calls are loaded before the timed
+        # batch (simulate(TEST) above loads those of a cold single run only; the warm seating
+        # solve's kernel took 50-70 ms to load from the cache in the timed batch of each
+        # process, and main 82ac3ce's one-core lockstep kernel 70-100 ms), by the same call
+        # on two other draws of 10 ms
+        warm_up = _variants(2, seed=1)
+        if mode == "many":
+            simulate_many([dict(test=TEST, params=p, duration=0.01) for p in warm_up],
+                          workers=threads)
+        else:
+            from thor_twin.solver.batch import simulate_batch
+
+            simulate_batch(TEST, params=warm_up, threads=threads, duration=0.01,
+                           warm_start=(mode == "batch_warm"))
         _clear_prepared(api)
         simulate(TEST)
+        import resource
+
+        kids0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0, c0 = time.perf_counter(), time.process_time()
         if mode == "many":
             res = simulate_many([dict(test=TEST, params=p) for p in variants], workers=threads)
@@ -168,10 +185,9 @@ def child(mode: str, n: int, threads: int) -> dict:
                                  warm_start=(mode == "batch_warm"))
         wall = time.perf_counter() - t0
         cpu = time.process_time() - c0
-        import resource
-
         kids = resource.getrusage(resource.RUSAGE_CHILDREN)
-        return {"wall": wall, "cpu": cpu + kids.ru_utime + kids.ru_stime,
+        kids_cpu = kids.ru_utime + kids.ru_stime - kids0.ru_utime - kids0.ru_stime
+        return {"wall": wall, "cpu": cpu + kids_cpu,
                 "digest": [_digest(r) for r in res]}
     raise SystemExit(f"unknown mode {mode}")
 
@@ -378,7 +394,7 @@ def main():
                                     ("new simulate_batch, 2 cores", ROOT, "batch_cold", 2),
                                     ("new simulate_batch, 2 cores, warm_start", ROOT, "batch_warm", 2),
                                     ("old simulate_many, 1 worker", base, "many", 1),
-                                    ("new simulate_batch, 1 core (lockstep kernel)", ROOT, "batch_cold", 1),
+                                    ("new simulate_batch, 1 core", ROOT, "batch_cold", 1),
                                     ("new simulate_batch, 1 core, warm_start", ROOT, "batch_warm", 1)):
             rows[tag] = (run_child(tree, args.model, mode, n, th), os.getloadavg()[0])
         ref = rows["old simulate_many, 2 workers"][0]
@@ -427,10 +443,14 @@ NOTES = """Notes (issue 16). The profile rows are CPU medians in each tree's own
 "old" tree is the solver when the issue was filed (see the module docstring for its two local
 edits). `simulate_batch` on more than one core runs each variant as a single `simulate` call in
 the caller or in forked helpers that take variants from one shared counter and hand results back
-as files in /dev/shm (solver/forked.py, the issue-7 design of `simulate_many`); the earlier
-threads (set-ups in a thread pool, one `prange` kernel call per 16 variants) held the GIL through
-every set-up, channel and result assembly. On one core the variants are integrated in lockstep
-(`kernels/batch.run_variants`, history arrays reused from chunk to chunk). Results pickle without
+in reused slots of shared memory (solver/forked.py, the issue-7 design of `simulate_many`; files
+in /dev/shm only for a result that finds no free slot); the earlier threads (set-ups in a thread
+pool, one `prange` kernel call per 16 variants) held the GIL through every set-up, channel and
+result assembly. On one core the variants run one after the other through the single run's
+kernels, history arrays reused from variant to variant (since issue 16 part D; the lockstep
+kernel `kernels/batch.run_variants` is used by threads without fork). Each batch row is the
+steady state of its tree: the kernels its mode calls are loaded before the timed batch (a
+10 ms batch of two other draws), in both trees. Results pickle without
 their drawing (`prepared.LazyDrawing`), so a helper no longer describes the drawing of every
 variant it hands back. The seating solve's finite-difference Jacobian perturbs groups of columns
 that no residual row sees together (seating.jacobian_colouring: 21 groups for 39 DOFs),
