@@ -158,8 +158,8 @@ def child(mode: str, n: int, threads: int) -> dict:
         variants = _variants(n)
         # steady state, in both trees: the kernels this mode calls are loaded before the timed
         # batch (simulate(TEST) above loads those of a cold single run only; the warm seating
-        # solve's kernel took 50-70 ms to load from the cache in the timed batch of each
-        # process, and main 82ac3ce's one-core lockstep kernel 70-100 ms), by the same call
+        # solve's kernel took about 55 ms to load from the cache in the timed batch of each
+        # process, and main 82ac3ce's one-core lockstep kernel about 70 ms), by the same call
         # on two other draws of 10 ms
         warm_up = _variants(2, seed=1)
         if mode == "many":
