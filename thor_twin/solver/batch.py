@@ -9,9 +9,9 @@ every set-up, channel and result assembly (issue 16). One core: each variant is 
 single run is (:class:`api.SolverSession`: model copy, assembly, static seating solve, stable
 step — cached per configuration), integrated by the single run's kernels
 (:func:`integrator.initialize`, :func:`integrator.advance`) into history buffers kept from the
-previous variant of the same shape, and its channels and result are assembled at once, while its
-histories are still in the cache (issue 16 part D: on one core the lockstep kernel only cost the
-load of a second compiled copy of the time loop, about 70 ms per process). More than one thread
+previous variant of the same shape, and its channels and result are assembled at once (issue 16
+part D: on one core the lockstep kernel ran each variant as fast as the single run's loop and only
+cost the load of a second compiled copy of it, about 70 ms per process). More than one thread
 without fork: set-ups in threads (the seating solve releases the GIL), then the variants whose
 assemblies have the same structure (bodies, table shapes, prescribed bodies) are integrated
 together by :func:`kernels.batch.run_variants` (structure of arrays across variants, ``prange``
