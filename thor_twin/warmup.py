@@ -109,9 +109,11 @@ def _simulated(matrix, state: dict, test: str, key=None, **kw):
 
 
 def _variants(test):
-    """Warm-up step: the command line's campaigns (calibrate, sensitivity, diagnose) run
-    parameter variants of one test through simulate_many -> simulate_batch (the lockstep batch
-    kernel), and warm-started seating solves (kernels/static.warm_solve)."""
+    """Warm-up step: parameter variants of one test through simulate_batch (on one core the
+    single run's kernels with reused histories) and warm-started seating solves
+    (kernels/static.warm_solve). The lockstep batch kernel serves only threads without fork and
+    is not compiled here; the campaigns (calibrate, sensitivity, diagnose) run one job per
+    parameter point with single ``simulate`` calls."""
     def run():
         from .solver import simulate_batch
         from .solver.effects import calibration_parameters
