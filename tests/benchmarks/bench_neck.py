@@ -7,6 +7,7 @@ Run by path (not collected by pytest):
     .venv/bin/python tests/benchmarks/bench_neck.py pendulum [--model FILE]
     .venv/bin/python tests/benchmarks/bench_neck.py origin-figure --volunteers /tmp/nbdl --out F.png
     .venv/bin/python tests/benchmarks/bench_neck.py input-figure --volunteers /tmp/nbdl --out F.png
+    .venv/bin/python tests/benchmarks/bench_neck.py human-iso9790 --volunteers /tmp/nbdl
 
 ``/tmp/nbdl`` is a folder from ``thor-twin import-nbdl ../shared/data/nbdl_15g_frontal``.
 
@@ -417,6 +418,44 @@ def cmd_leave_one_out(args):
     print(f"total (equal-weight mean over channels): {np.mean(means):.3f}")
 
 
+def cmd_human_iso9790(args):
+    """Each volunteer run rated with the twin's ISO 9790 rating (thor_twin.rating.biofidelity, its
+    default coverage: every corridor sample inside) against corridors of other volunteers: the other
+    six, all seven (itself included), and, for the calibration runs, the three validation runs'
+    corridor the twin's validation rating uses (the validation runs against the other two). What a
+    human scores, the scale for the twin's ISO 9790 figure."""
+    from thor_twin.biofidelity import CORRIDOR_K, _choose, corridor_choice, load_volunteers
+    from thor_twin.rating import biofidelity as iso9790
+    from thor_twin.rating import characteristic_corridor
+
+    fam = load_volunteers(args.volunteers)
+    method = corridor_choice(fam)["name"]
+    codes = _choose(fam, None)
+    run = {r.metadata.get("run"): r for r in fam.records}
+    val = [run[v] for v in VALIDATION_RUNS]
+
+    def rated(rec, pool):
+        cors = {c: characteristic_corridor([(r.t, r.find(c).values) for r in pool], k=CORRIDOR_K, method=method)
+                for c in codes}
+        return iso9790(cors, {c: (rec.t, rec.find(c).values) for c in codes})
+
+    pools = {"other six": lambda rec: [r for r in fam.records if r is not rec],
+             "all seven (itself included)": lambda rec: fam.records,
+             "validation corridor (its three runs; a validation run: the other two)":
+                 lambda rec: [r for r in val if r is not rec]}
+    print("channel: ISO 9790 rating (inside fraction of the 1 SD corridor / of the 2 SD one)")
+    for label, pool in pools.items():
+        print(f"== against {label}")
+        ratings = []
+        for rec in fam.records:
+            res = rated(rec, pool(rec))
+            ratings.append(res.rating)
+            print(f"{rec.metadata.get('run')}: {res.rating:.2f}  " + " ".join(
+                f"{c[10:16]} {res.channels[c].rating:.0f} ({res.channels[c].inside_fraction:.2f}/"
+                f"{res.channels[c].inside_double_fraction:.2f})" for c in codes))
+        print(f"mean {np.mean(ratings):.2f}")
+
+
 MATRIX_CHANNELS = ("11HEAD0000THACX0", "11HEAD0000THACZ0", "11HEAD0000THANY0", "11NECKUP00THMOY0",
                    "11NECKUP00THFOZ0", "11NECKLO00THMOY0", "11LUSP0000THFOZ0")
 
@@ -500,6 +539,8 @@ def main(argv=None):
     fi.add_argument("--out", required=True)
     lo = sub.add_parser("leave-one-out")
     lo.add_argument("--volunteers", required=True)
+    hi = sub.add_parser("human-iso9790")
+    hi.add_argument("--volunteers", required=True)
     ma = sub.add_parser("matrix")
     ma.add_argument("--model")
     ma.add_argument("--json")
@@ -508,7 +549,7 @@ def main(argv=None):
     {"evaluate": cmd_evaluate, "calibrate": cmd_calibrate, "pendulum": cmd_pendulum,
      "matrix": cmd_matrix, "head-frame": cmd_head_frame,
      "origin-figure": cmd_origin_figure, "input-figure": cmd_input_figure,
-     "leave-one-out": cmd_leave_one_out}[args.cmd](args)
+     "leave-one-out": cmd_leave_one_out, "human-iso9790": cmd_human_iso9790}[args.cmd](args)
 
 
 if __name__ == "__main__":
