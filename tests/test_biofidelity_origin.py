@@ -73,6 +73,50 @@ def test_head_accelerations_and_displacements_describe_one_head_point(runs):
         assert chk["rms_fit_g"] < 1.0 and chk["rms_zero_g"] < 1.0, (rec.name, chk)
         assert chk["rms_probe_g"] > 3.0 * chk["rms_fit_g"], (rec.name, chk)
 
+def test_head_displacements_from_t1_are_in_the_sled_axes_not_t1_fixed_axes(runs):
+    """Section 0e: the head displacements from T1 are given in the sled axes (where the head and T1
+    accelerations are): a_T1 + d2[d]/dt2 matches the head acceleration to < 1 g rms over 50-250 ms
+    in every run (0.38-0.48 g measured), while reading them as T1-fixed axes turning with the given
+    T1 angle, with the best-fitting T1-to-head vector, misses by > 3x that (2.1-3.8 g). So the late
+    head x drift of five runs is not a T1-frame displacement read as a sled-frame one. Fails if the
+    displacements were T1-fixed (then the sled reading would carry the rotation terms)."""
+    from thor_twin.io.nbdl import head_disp_axes_check
+
+    for rec in runs:
+        chk = head_disp_axes_check(rec)
+        assert chk["sled"]["rms_g"] < 1.0, (rec.name, chk)
+        assert chk["t1"]["rms_g"] > 3.0 * chk["sled"]["rms_g"], (rec.name, chk)
+
+
+def test_head_disp_axes_check_finds_t1_fixed_axes_when_they_are():
+    """The check is not one-sided: a synthetic run whose head displacement is given in T1-fixed
+    axes (a rigid T1-to-head link of 229 mm turning with T1 by -25 deg, so d = 0 in those axes) is
+    recognised as such (T1-axes residual ~0, sled-axes residual several g)."""
+    from thor_twin.io.nbdl import head_disp_axes_check
+
+    t = np.arange(600) / 2000.0
+    ramp = 0.5 - 0.5 * np.cos(np.pi * np.clip((t - 0.06) / 0.09, 0.0, 1.0))
+    phi = np.radians(-25.0) * ramp
+    r0 = np.array([0.1025, -0.205])                     # J211 x forward, z down
+    c, s = np.cos(phi), np.sin(phi)
+    px, pz = c * r0[0] + s * r0[1], -s * r0[0] + c * r0[1]   # R(phi) r0, sled x, z
+    dt = t[1] - t[0]
+    d2 = lambda y: np.gradient(np.gradient(y, dt), dt)  # noqa: E731
+    zero = np.zeros_like(t)
+    ch = {"11SPIN0100HMACX0": zero, "11SPIN0100HMACZ0": zero, "11SPIN0100HMANY0": phi,
+          "11HEAD0000HMACX0": d2(px), "11HEAD0000HMACZ0": d2(pz),
+          "11HEAD0000HMDSX0": zero, "11HEAD0000HMDSZ0": zero, "11HEAD0000HMANY0": phi}
+    from thor_twin.testdata import Channel
+
+    units = {"AC": "m/s^2", "DS": "m", "AN": "rad"}
+    rec = TestRecord("synthetic_t1_axes", t, channels={k: Channel(k, v, units[k[12:14]]) for k, v in ch.items()},
+                     metadata={"synthetic": True})
+    chk = head_disp_axes_check(rec, cfc=180)
+    assert chk["t1"]["rms_g"] < 0.1 * chk["sled"]["rms_g"], chk
+    assert chk["sled"]["rms_g"] > 1.0, chk
+    np.testing.assert_allclose(chk["t1"]["r0_m"], r0, atol=0.01)
+
+
 def test_older_import_falls_back_to_the_t1_origin(runs):
     rec = runs[0]
     meta = {k: v for k, v in rec.metadata.items() if k != "displacement_origins"}

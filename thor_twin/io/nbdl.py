@@ -326,6 +326,41 @@ def head_point_offset_check(record: TestRecord, cfc: float = SLED_CFC,
     return {"r_m": (float(r[0]), float(r[1])), "rms_fit_g": rms(r), "rms_zero_g": rms((0.0, 0.0)),
             "rms_probe_g": min(rms(p) for p in probes)}
 
+
+def head_disp_axes_check(record: TestRecord, cfc: float = SLED_CFC,
+                         window_s: tuple[float, float] = HEAD_AXES_WINDOW_S) -> dict:
+    """Which axes a run's head displacements from T1 (DSX, DSZ) are given in, from its own kinematics
+    (docs/NBDL_WORKED_EXAMPLE.md section 0e): the sled axes, where the head and T1 accelerations are,
+    or axes fixed to T1, turning with its given angle phi. With d the given displacement and r0 the
+    (unknown) T1-to-head vector at t0, the head point's acceleration is
+
+    * ``"sled"``: ``a_T1 + d2[d]/dt2``;
+    * ``"t1"``: ``a_T1 + d2[R(phi) (r0 + d)]/dt2`` (J211 rotation; r0 fitted by least squares, so
+      this hypothesis gets every chance).
+
+    Returns ``{"sled": {"rms_g"}, "t1": {"rms_g", "r0_m"}}``: the rms residual [g] against the
+    measured head acceleration (x and z together, zeroed at t0) over ``window_s``, every channel CFC
+    ``cfc`` first. The late drift of five runs' head x (section 0c) is what this asks about: a T1-fixed
+    head x read as sled-relative would grow and shrink with the T1 rotation."""
+    f, t, dt = _filtered(record, HEAD_ACCEL_CODES + HEAD_CODES[:2] + T1_ACCEL_CODES + INPUT_CODES[2:],
+                         cfc, "the head displacement axes check")
+
+    def d2(y):
+        return np.gradient(np.gradient(y, dt), dt)
+
+    w = (t >= window_s[0]) & (t <= window_s[1])
+    base = [f[ah] - f[ah][0] - (f[a1] - f[a1][0]) for ah, a1 in zip(HEAD_ACCEL_CODES, T1_ACCEL_CODES)]
+    dx, dz = f[HEAD_CODES[0]], f[HEAD_CODES[1]]
+    c, s = np.cos(f[INPUT_CODES[2]]), np.sin(f[INPUT_CODES[2]])
+    sled = np.concatenate([(base[0] - d2(dx))[w], (base[1] - d2(dz))[w]])
+    # R(phi) (dx, dz) = dx (c, -s) + dz (s, c) in the sled x, z (J211)
+    b = np.concatenate([(base[0] - d2(c * dx + s * dz))[w], (base[1] - d2(-s * dx + c * dz))[w]])
+    a = np.vstack([np.stack([d2(c), d2(s)], 1)[w], np.stack([d2(-s), d2(c)], 1)[w]])
+    r0, *_ = np.linalg.lstsq(a, b, rcond=None)
+    return {"sled": {"rms_g": float(np.sqrt(np.mean(sled ** 2)) / G0)},
+            "t1": {"rms_g": float(np.sqrt(np.mean((b - a @ r0) ** 2)) / G0),
+                   "r0_m": (float(r0[0]), float(r0[1]))}}
+
 # The T1 motion the rig prescribes is filtered, never raw: prescribed raw, the double-differentiated
 # digitisation noise of the 2 kHz displacements shakes the neck base by 9.4-10.4 g rms in x and
 # 3.0-4.0 g in z more than the measured T1 acceleration (50-250 ms, all 7 runs; section 0c, where the
