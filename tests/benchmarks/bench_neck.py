@@ -6,6 +6,8 @@ Run by path (not collected by pytest):
     .venv/bin/python tests/benchmarks/bench_neck.py calibrate --volunteers /tmp/nbdl --evals 160
     .venv/bin/python tests/benchmarks/bench_neck.py pendulum [--model FILE]
     .venv/bin/python tests/benchmarks/bench_neck.py origin-figure --volunteers /tmp/nbdl --out F.png
+    .venv/bin/python tests/benchmarks/bench_neck.py input-figure --volunteers /tmp/nbdl --out F.png
+    .venv/bin/python tests/benchmarks/bench_neck.py human-iso9790 --volunteers /tmp/nbdl
 
 ``/tmp/nbdl`` is a folder from ``thor-twin import-nbdl ../shared/data/nbdl_15g_frontal``.
 
@@ -339,6 +341,60 @@ def cmd_origin_figure(args):
     print("wrote", args.out)
 
 
+def cmd_input_figure(args):
+    """The twin against a volunteer family driven with the T1 motion filtered CFC 60 (the class before
+    docs/NBDL_WORKED_EXAMPLE.md section 0d, grey dashed) and CFC thor_twin.io.nbdl.T1_INPUT_CFC (red):
+    corridor, characteristic average, each twin run both ways, ISO/TS 18571 both ways in the titles;
+    a PNG."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from thor_twin.biofidelity import DEFAULT_TEST, TWIN_RATE_HZ, simulate_twin, twin_channel
+    from thor_twin.channels import ChannelCode, load_channel_map
+    from thor_twin.io.nbdl import T1_INPUT_CFC, rig_input
+    from thor_twin.pulses import get_test
+    from thor_twin.rating import iso18571
+    from thor_twin.solver import simulate
+
+    use_model(args.model)
+    fam = family(args.volunteers, CALIBRATION_RUNS if args.runs == "calibration" else
+                 VALIDATION_RUNS if args.runs == "validation" else CALIBRATION_RUNS + VALIDATION_RUNS)
+    obj = Objective(fam)
+    cmap = load_channel_map()
+    spec = get_test(DEFAULT_TEST)
+    old_cfc = 60.0
+    sims = {"old": [simulate(spec, duration=rec.duration_s, output_rate=TWIN_RATE_HZ, input=rig_input(rec, old_cfc))
+                    for rec in fam.records],
+            "new": [simulate_twin(rec) for rec in fam.records]}
+    fig, axes = plt.subplots(2, 3, figsize=(14, 7.5), constrained_layout=True)
+    for ax, code in zip(axes.flat, obj.codes):
+        cor = obj.corridors[code]
+        dim = ChannelCode.parse(code).dimension
+        scale, unit = {"AC": (1 / 9.80665, "g"), "AA": (1e-3, "krad/s²"), "DS": (1e3, "mm"),
+                       "AN": (180 / np.pi, "deg")}[dim]
+        ax.fill_between(1e3 * cor.t, scale * cor.lower, scale * cor.upper, color="tab:blue", alpha=0.2,
+                        label="volunteer corridor ±1 SD")
+        ax.plot(1e3 * cor.t, scale * cor.average, "k", lw=1.5, label="characteristic average")
+        scores = {}
+        for which, style, lab in (("old", dict(color="0.5", ls="--", lw=0.8), f"twin, T1 input CFC {old_cfc:g}"),
+                                  ("new", dict(color="tab:red", lw=0.9), f"twin, T1 input CFC {T1_INPUT_CFC:g}")):
+            scores[which] = []
+            for k, sim in enumerate(sims[which]):
+                y = twin_channel(sim, code, cor.t, cmap, frame=obj.frames[code])[0]
+                scores[which].append(iso18571(cor.t, cor.average, y).total)
+                ax.plot(1e3 * cor.t, scale * y, label=None if k else lab, **style)
+        ax.set_title(f"{code}\nISO/TS 18571 {np.mean(scores['old']):.3f} (CFC {old_cfc:g}) -> "
+                     f"{np.mean(scores['new']):.3f} (CFC {T1_INPUT_CFC:g})", fontsize=9)
+        ax.set_xlabel("t (ms)")
+        ax.set_ylabel(unit)
+        ax.legend(fontsize=7)
+    fig.suptitle(f"NBDL 15 g, runs {' '.join(r.metadata['run'] for r in fam.records)}: the twin driven with the "
+                 f"T1 motion CFC {old_cfc:g} (grey dashed) and CFC {T1_INPUT_CFC:g} (red)", fontsize=10)
+    fig.savefig(args.out, dpi=110)
+    print("wrote", args.out)
+
 def cmd_leave_one_out(args):
     """Each volunteer run rated (ISO/TS 18571, as rate_biofidelity rates a twin run) against the
     characteristic average of the other runs: what a human reaches against the rest of the family,
@@ -360,6 +416,44 @@ def cmd_leave_one_out(args):
         print(f"{code}: " + " ".join(f"{r.metadata.get('run')}:{v:.3f}" for r, v in zip(fam.records, scores))
               + f"  mean {means[-1]:.3f}")
     print(f"total (equal-weight mean over channels): {np.mean(means):.3f}")
+
+
+def cmd_human_iso9790(args):
+    """Each volunteer run rated with the twin's ISO 9790 rating (thor_twin.rating.biofidelity, its
+    default coverage: every corridor sample inside) against corridors of other volunteers: the other
+    six, all seven (itself included), and, for the calibration runs, the three validation runs'
+    corridor the twin's validation rating uses (the validation runs against the other two). What a
+    human scores, the scale for the twin's ISO 9790 figure."""
+    from thor_twin.biofidelity import CORRIDOR_K, _choose, corridor_choice, load_volunteers
+    from thor_twin.rating import biofidelity as iso9790
+    from thor_twin.rating import characteristic_corridor
+
+    fam = load_volunteers(args.volunteers)
+    method = corridor_choice(fam)["name"]
+    codes = _choose(fam, None)
+    run = {r.metadata.get("run"): r for r in fam.records}
+    val = [run[v] for v in VALIDATION_RUNS]
+
+    def rated(rec, pool):
+        cors = {c: characteristic_corridor([(r.t, r.find(c).values) for r in pool], k=CORRIDOR_K, method=method)
+                for c in codes}
+        return iso9790(cors, {c: (rec.t, rec.find(c).values) for c in codes})
+
+    pools = {"other six": lambda rec: [r for r in fam.records if r is not rec],
+             "all seven (itself included)": lambda rec: fam.records,
+             "validation corridor (its three runs; a validation run: the other two)":
+                 lambda rec: [r for r in val if r is not rec]}
+    print("channel: ISO 9790 rating (inside fraction of the 1 SD corridor / of the 2 SD one)")
+    for label, pool in pools.items():
+        print(f"== against {label}")
+        ratings = []
+        for rec in fam.records:
+            res = rated(rec, pool(rec))
+            ratings.append(res.rating)
+            print(f"{rec.metadata.get('run')}: {res.rating:.2f}  " + " ".join(
+                f"{c[10:16]} {res.channels[c].rating:.0f} ({res.channels[c].inside_fraction:.2f}/"
+                f"{res.channels[c].inside_double_fraction:.2f})" for c in codes))
+        print(f"mean {np.mean(ratings):.2f}")
 
 
 MATRIX_CHANNELS = ("11HEAD0000THACX0", "11HEAD0000THACZ0", "11HEAD0000THANY0", "11NECKUP00THMOY0",
@@ -438,8 +532,15 @@ def main(argv=None):
     of.add_argument("--model")
     of.add_argument("--runs", choices=("calibration", "validation", "all"), default="validation")
     of.add_argument("--out", required=True)
+    fi = sub.add_parser("input-figure")
+    fi.add_argument("--volunteers", required=True)
+    fi.add_argument("--model")
+    fi.add_argument("--runs", choices=("calibration", "validation", "all"), default="validation")
+    fi.add_argument("--out", required=True)
     lo = sub.add_parser("leave-one-out")
     lo.add_argument("--volunteers", required=True)
+    hi = sub.add_parser("human-iso9790")
+    hi.add_argument("--volunteers", required=True)
     ma = sub.add_parser("matrix")
     ma.add_argument("--model")
     ma.add_argument("--json")
@@ -447,7 +548,8 @@ def main(argv=None):
     args = ap.parse_args(argv)
     {"evaluate": cmd_evaluate, "calibrate": cmd_calibrate, "pendulum": cmd_pendulum,
      "matrix": cmd_matrix, "head-frame": cmd_head_frame,
-     "origin-figure": cmd_origin_figure, "leave-one-out": cmd_leave_one_out}[args.cmd](args)
+     "origin-figure": cmd_origin_figure, "input-figure": cmd_input_figure,
+     "leave-one-out": cmd_leave_one_out, "human-iso9790": cmd_human_iso9790}[args.cmd](args)
 
 
 if __name__ == "__main__":

@@ -294,20 +294,98 @@ def head_disp_origin_check(record: TestRecord, cfc: float = SLED_CFC,
     return out
 
 
-# The T1 motion the rig prescribes is filtered with the class of the derived sled pulse (SLED_CFC):
-# the twin's T1 point then feels, in the sled's pseudo-force field, the inertial acceleration
-# a_sled + d2[T1 DSX, DSZ]/dt2 = the measured T1 acceleration (CFC 60) exactly. Prescribed raw, the
-# double-differentiated digitisation noise of the 2 kHz displacements shakes the neck base by
-# 9.4-10.4 g rms in x and 3.0-4.0 g in z more than the measured T1 acceleration (50-250 ms, all 7 runs;
-# docs/NBDL_WORKED_EXAMPLE.md section 0c). The stored channels stay as distributed.
-T1_INPUT_CFC = SLED_CFC
+
+def head_point_offset_check(record: TestRecord, cfc: float = SLED_CFC,
+                            window_s: tuple[float, float] = HEAD_AXES_WINDOW_S,
+                            probe_m: float = 0.05) -> dict:
+    """Whether a run's head accelerations and head displacements describe one head point, from its
+    own kinematics (docs/NBDL_WORKED_EXAMPLE.md section 0d): were the accelerations those of a point A
+    and the displacements those of D = A + R(theta) r (r fixed in the head, J211 head axes x, z), then
+    ``a_T1 + d2[DSX, DSZ]/dt2 = a_A + d2[R(theta)]/dt2 r`` in the sled axes. Fits r by least squares
+    over ``window_s`` (every channel CFC ``cfc`` first; theta the given head angle) and returns
+    ``{"r_m": (x, z), "rms_fit_g", "rms_zero_g", "rms_probe_g"}``: the residual at the fitted r, at
+    r = 0 and the smallest at an offset of ``probe_m`` along either head axis (+/-)."""
+    f, t, dt = _filtered(record, HEAD_ACCEL_CODES + HEAD_CODES + T1_ACCEL_CODES, cfc, "the head point check")
+
+    def d2(y):
+        return np.gradient(np.gradient(y, dt), dt)
+
+    w = (t >= window_s[0]) & (t <= window_s[1])
+    lhs = [f[a1] - f[a1][0] + d2(f[ds]) - (f[ah] - f[ah][0])
+           for a1, ds, ah in zip(T1_ACCEL_CODES, HEAD_CODES[:2], HEAD_ACCEL_CODES)]
+    c, s = np.cos(f[HEAD_CODES[2]]), np.sin(f[HEAD_CODES[2]])
+    # R(theta) e_x = (c, -s), R(theta) e_z = (s, c) in the sled x, z (J211)
+    a = np.vstack([np.stack([d2(c), d2(s)], 1)[w], np.stack([d2(-s), d2(c)], 1)[w]])
+    b = np.concatenate([lhs[0][w], lhs[1][w]])
+    r, *_ = np.linalg.lstsq(a, b, rcond=None)
+
+    def rms(rv):
+        return float(np.sqrt(np.mean((b - a @ np.asarray(rv, dtype=np.float64)) ** 2)) / G0)
+
+    probes = [(probe_m, 0.0), (-probe_m, 0.0), (0.0, probe_m), (0.0, -probe_m)]
+    return {"r_m": (float(r[0]), float(r[1])), "rms_fit_g": rms(r), "rms_zero_g": rms((0.0, 0.0)),
+            "rms_probe_g": min(rms(p) for p in probes)}
+
+
+def head_disp_axes_check(record: TestRecord, cfc: float = SLED_CFC,
+                         window_s: tuple[float, float] = HEAD_AXES_WINDOW_S) -> dict:
+    """Which axes a run's head displacements from T1 (DSX, DSZ) are given in, from its own kinematics
+    (docs/NBDL_WORKED_EXAMPLE.md section 0e): the sled axes, where the head and T1 accelerations are,
+    or axes fixed to T1, turning with its given angle phi. With d the given displacement and r0 the
+    (unknown) T1-to-head vector at t0, the head point's acceleration is
+
+    * ``"sled"``: ``a_T1 + d2[d]/dt2``;
+    * ``"t1"``: ``a_T1 + d2[R(phi) (r0 + d)]/dt2`` (J211 rotation; r0 fitted by least squares, so
+      this hypothesis gets every chance).
+
+    Returns ``{"sled": {"rms_g"}, "t1": {"rms_g", "r0_m"}}``: the rms residual [g] against the
+    measured head acceleration (x and z together, zeroed at t0) over ``window_s``, every channel CFC
+    ``cfc`` first. The late drift of five runs' head x (section 0c) is what this asks about: a T1-fixed
+    head x read as sled-relative would grow and shrink with the T1 rotation."""
+    f, t, dt = _filtered(record, HEAD_ACCEL_CODES + HEAD_CODES[:2] + T1_ACCEL_CODES + INPUT_CODES[2:],
+                         cfc, "the head displacement axes check")
+
+    def d2(y):
+        return np.gradient(np.gradient(y, dt), dt)
+
+    w = (t >= window_s[0]) & (t <= window_s[1])
+    base = [f[ah] - f[ah][0] - (f[a1] - f[a1][0]) for ah, a1 in zip(HEAD_ACCEL_CODES, T1_ACCEL_CODES)]
+    dx, dz = f[HEAD_CODES[0]], f[HEAD_CODES[1]]
+    c, s = np.cos(f[INPUT_CODES[2]]), np.sin(f[INPUT_CODES[2]])
+    sled = np.concatenate([(base[0] - d2(dx))[w], (base[1] - d2(dz))[w]])
+    # R(phi) (dx, dz) = dx (c, -s) + dz (s, c) in the sled x, z (J211)
+    b = np.concatenate([(base[0] - d2(c * dx + s * dz))[w], (base[1] - d2(-s * dx + c * dz))[w]])
+    a = np.vstack([np.stack([d2(c), d2(s)], 1)[w], np.stack([d2(-s), d2(c)], 1)[w]])
+    r0, *_ = np.linalg.lstsq(a, b, rcond=None)
+    return {"sled": {"rms_g": float(np.sqrt(np.mean(sled ** 2)) / G0)},
+            "t1": {"rms_g": float(np.sqrt(np.mean((b - a @ r0) ** 2)) / G0),
+                   "r0_m": (float(r0[0]), float(r0[1]))}}
+
+# The T1 motion the rig prescribes is filtered, never raw: prescribed raw, the double-differentiated
+# digitisation noise of the 2 kHz displacements shakes the neck base by 9.4-10.4 g rms in x and
+# 3.0-4.0 g in z more than the measured T1 acceleration (50-250 ms, all 7 runs; section 0c, where the
+# class was SLED_CFC = 60: the twin's T1 then felt the measured T1 acceleration CFC 60 exactly).
+# CFC 10 since section 0d: after the pulse onset the T1 channels (acceleration and, integrated from it,
+# displacement) oscillate at 30-71 Hz, 6-31 g rms in z over 85-125 ms (30-80 Hz band, up to -85 / +60 g
+# in run 1635), and none of it reaches the volunteers' heads (1.6-2.8 g in that band whatever T1
+# carries; t1_band_check): the T1 mount on the soft tissue, or vertebral motion the human neck does
+# not pass on. A rigid THOR T1 driven with it shakes the twin's head (it passes 37-56 % of it, the
+# onset ringing of AAY / ACZ). CFC 10 (-3 dB near 17 Hz) keeps the torso's motion (the twin's T1 then
+# feels the measured T1 acceleration low-passed CFC 10 to 0.15-0.51 g rms, 50-250 ms, and its
+# displacement moves by <= 7.4 mm) and removes that band; chosen among CFC 60 / 30 / 20 / 10 by the
+# calibration runs' rating under a rule written first (docs/NBDL_WORKED_EXAMPLE.md section 0d). The
+# derived sled pulse keeps SLED_CFC; the stored channels stay as distributed.
+T1_INPUT_CFC = 10
+# the band of the T1 oscillation the volunteers' heads do not carry, and the window it is measured in
+T1_BAND_HZ = (30.0, 80.0)
+T1_BAND_WINDOW_S = (0.085, 0.125)
 
 
 def rig_input(record: TestRecord, cfc: float = T1_INPUT_CFC) -> dict:
     """The rig input of an NBDL run as the twin is driven with it: ``{"t": ..., code: values}`` with
-    the T1 motion (``INPUT_CODES``) filtered CFC ``cfc`` (SAE J211, zero phase) and the derived sled
-    pulse (``10SLED000000ACX0`` / ``ACZ0``, CFC 60 by its derivation) as stored. ChannelError if the
-    run lacks its T1 motion."""
+    the T1 motion (``INPUT_CODES``) filtered CFC ``cfc`` (SAE J211, zero phase; :data:`T1_INPUT_CFC`,
+    10) and the derived sled pulse (``10SLED000000ACX0`` / ``ACZ0``, CFC 60 by its derivation) as
+    stored. ChannelError if the run lacks its T1 motion."""
     from ..signals import cfc_filter
 
     missing = [c for c in INPUT_CODES if record.find(c) is None]
@@ -326,7 +404,7 @@ def rig_input(record: TestRecord, cfc: float = T1_INPUT_CFC) -> dict:
 
 def twin_input(record: TestRecord):
     """What the twin is driven with when it replays ``record``: an NBDL run's :func:`rig_input` (the
-    T1 motion filtered CFC 60, as its sled pulse was derived), any other record (lab, synthetic,
+    T1 motion filtered CFC :data:`T1_INPUT_CFC`), any other record (lab, synthetic,
     twin bags) itself, unchanged. The one place ``biofidelity``, the replay objective (calibrate,
     diagnose) and ``animate`` take the drive from, so that they all compare the same twin."""
     return rig_input(record) if record.metadata.get("source") == "nbdl" else record
@@ -352,6 +430,40 @@ def t1_input_consistency(record: TestRecord, cfc: float | None = T1_INPUT_CFC,
         measured = f[acc] - f[acc][0]
         out[f"rms_{axis}_g"] = float(np.sqrt(np.mean((implied[w] - measured[w]) ** 2)) / G0)
     return out
+
+
+def t1_band_check(record: TestRecord, cfc: float | None = T1_INPUT_CFC, band_hz=T1_BAND_HZ,
+                  window_s=T1_BAND_WINDOW_S) -> dict:
+    """How much of the T1 channels' oscillation after the pulse onset reaches the head, from a run's
+    own channels: the rms over ``window_s`` of each signal band-passed ``band_hz`` (4th-order
+    Butterworth, zero phase) -- the measured T1 accelerations ``t1_x_g`` / ``t1_z_g``, the measured
+    head accelerations ``head_x_g`` / ``head_z_g`` and ``head_aay`` (rad/s^2), and the T1
+    acceleration the rig input makes the twin's T1 feel, derived sled pulse + d2[T1 DSX, DSZ]/dt2 of
+    :func:`rig_input` at class ``cfc`` (``input_x_g`` / ``input_z_g``; None: the raw displacements)."""
+    from scipy.signal import butter, sosfiltfilt
+
+    codes = T1_ACCEL_CODES + HEAD_ACCEL_CODES + ("11HEAD0000HMAAY0",) + INPUT_CODES[:2] + SLED_AXES
+    missing = [c for c in codes if record.find(c) is None]
+    if missing:
+        raise ChannelError(f"{record.name}: the T1 band check needs {', '.join(missing)}")
+    lo, hi = band_hz
+    if not (0.0 < lo < hi < 0.5 * record.rate_hz):
+        raise ConfigError(f"band {band_hz} Hz: needs 0 < low < high < half the rate ({0.5 * record.rate_hz:g} Hz)")
+    dt, t = record.dt, record.t
+    sos = butter(4, [lo, hi], btype="band", fs=1.0 / dt, output="sos")
+    w = (t >= window_s[0]) & (t <= window_s[1])
+
+    def rms(y):
+        return float(np.sqrt(np.mean(sosfiltfilt(sos, np.asarray(y, dtype=np.float64))[w] ** 2)))
+
+    drive = rig_input(record, cfc) if cfc is not None else {c: record.values(c) for c in INPUT_CODES[:2]}
+    implied = [record.values(sled) + np.gradient(np.gradient(drive[ds], dt), dt)
+               for ds, sled in zip(INPUT_CODES[:2], SLED_AXES)]
+    return {"t1_x_g": rms(record.values(T1_ACCEL_CODES[0])) / G0, "t1_z_g": rms(record.values(T1_ACCEL_CODES[1])) / G0,
+            "head_x_g": rms(record.values(HEAD_ACCEL_CODES[0])) / G0,
+            "head_z_g": rms(record.values(HEAD_ACCEL_CODES[1])) / G0,
+            "head_aay": rms(record.values("11HEAD0000HMAAY0")),
+            "input_x_g": rms(implied[0]) / G0, "input_z_g": rms(implied[1]) / G0}
 
 
 def read_nbdl(folder, units: dict[str, str] | None = None, sled_peak_g: float = 15.0) -> list[TestRecord]:
