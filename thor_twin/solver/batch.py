@@ -188,24 +188,29 @@ def _run_one(sess: SolverSession, block_input, histories: dict) -> SimulationRes
     fx, fz, presc, sled, n = block_input
     asm = sess.asm
     nb = sess.q.shape[0]
-    key = (n, nb, asm.n_elements)
+    # the element output rows the channels read and the trig history, as SolverSession.step
+    # records them (issue 16 part C)
+    sites = sess.prepared.sites
+    nr = len(sites.out_rows)
+    key = (n, nb, nr)
     if key not in histories:
         histories.clear()
         histories[key] = (np.empty((n, nb, 3)), np.empty((n, nb, 3)), np.empty((n, nb, 3)),
-                          np.empty((n, asm.n_elements, 6)))
-    hq, hv, ha, ho = histories[key]
+                          np.empty((n, nr, 6)), np.empty((n, 2, nb)))
+    hq, hv, ha, ho, ht = histories[key]
     he = np.empty((n, 5))
     if len(asm.presc_idx):
         sess.q[asm.presc_idx] = presc[0]
     if not integ.initialize(sess.q, sess.v, sess.f, asm.inv_mass, asm.kind, sess.tables, sess.dt,
-                            sess.energy, fx[0], fz[0], sess.status, hq, hv, ha, ho, he):
+                            sess.energy, fx[0], fz[0], sess.status, hq, hv, ha, ho, he, ht,
+                            sites.out_cols):
         sess._raise(0)
     done = 1 + integ.advance(sess.q, sess.v, sess.f, asm.inv_mass, asm.kind, sess.tables, sess.dt,
                              sess.n_sub, sess.energy, sess.fprev, fx, fz, asm.presc_idx, presc, 1,
-                             sess.first_step, sess.status, hq, hv, ha, ho, he)
+                             sess.first_step, sess.status, hq, hv, ha, ho, he, ht, sites.out_cols)
     if done < n:
         sess._raise(done)
-    sess._collect(fx, fz, presc, sled, hq, hv, ha, ho, he)
+    sess._collect(fx, fz, presc, sled, hq, hv, ha, ho, he, ht)
     return sess._finish(take=True)
 
 
