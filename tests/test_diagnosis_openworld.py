@@ -305,13 +305,14 @@ def _search_fixture(gap_before, results, nuisance_gap, nuisance_floor, max_steps
 
     names = [r.name for r in results.values()]
     s = SimpleNamespace(cands=[make_candidate(n) for n in names], calibration=[], validation=[None, None],
-                        codes=["a", "b"])
+                        codes=["a", "b"], work=None)
     before = np.full((2, 2), gap_before)
     b = SimpleNamespace(baseline=SimpleNamespace(gap_validation=gap_before, gap_calibration=gap_before),
                         before_units=before)
     units = {ci: np.full((2, 2), r.gap_validation) for ci, r in results.items()}
     v = SimpleNamespace(results=results, val_units=units)
-    return _stepwise(s, b, None, v, _rank(results), None, None, 0, "proxy", max_steps, SimulationCount(),
+    sc = SimpleNamespace(sigs={}, base_sig=[])
+    return _stepwise(s, b, sc, v, _rank(results), None, None, 0, "proxy", max_steps, SimulationCount(),
                      nuisance_gap=nuisance_gap, nuisance_floor=nuisance_floor, paired=paired, band=band), s
 
 
@@ -431,7 +432,45 @@ def test_paired_floor_is_the_scatter_of_replica_improvements():
     assert pf.describe() == "replica improvement mean +0.0070, pooled std 0.0040, Z 2.00"
     assert floor == pytest.approx(0.007 + Z_FLOOR * 0.004 / np.sqrt(2))
     assert [j[0] for j in camp.jobs] == ["paired", "paired"]
-    assert camp.jobs[1][1] == (1, [5, 6, 7], {"a": 1.0}, {"a": 2.0}) and sims.total == 2 * (2 + 3)
+    assert camp.jobs[1][1] == (1, [5, 6, 7], {"a": 1.0}, {"a": 2.0}, {}) and sims.total == 2 * (2 + 3)
+    camp = _FakeCampaign(per_test)
+    _PairedFloor(work, camp, [5, 6, 7], SimulationCount())({"a": 1.0}, {"a": 2.0}, at={"a": 1.0})
+    assert camp.jobs[0][1][4] == {"a": 1.0}                           # replicas of the twin at that point
+
+
+def test_a_later_step_is_floored_on_replicas_of_the_point_it_starts_from(monkeypatch):
+    """Issue 11, fourth round: a later step's paired floor (and its rivals') was rated on replicas
+    of the *baseline* twin, labs that differ from the model the step starts from by the whole of
+    step 1; the null of a later step is a lab that differs from that model by nuisance only.
+    Step 1's replicas stay the baseline's."""
+    import thor_twin.diagnosis.core as core
+    from thor_twin.diagnosis.core import _Accepted
+
+    calls = []
+
+    def paired(before, after, selected_of=1, at=None):
+        calls.append((dict(before), dict(after), at))
+        return 0.004
+
+    step1 = {"x": 1.0}
+    step2 = {"x": 1.1, "thighs.mass": 2.0}
+
+    def next_step(work, campaign, cands, sigs, steps, base_sig, codes, prev_units, seed, fit_on):
+        assert [s.values for s in steps] == [step1]
+        return _Accepted(ci=1, values=step2, gap=0.040, units=np.full((2, 2), 0.040),
+                         improvement={"mean": 0.01, "lo": 0.006, "p_improve": 1.0}, selected_of=3), 0
+
+    monkeypatch.setattr(core, "_next_step", next_step)
+    results = {0: _res("model:harness.damping", "model", 0.050, before=0.060, raw=step1),
+               1: _res("model:thighs.mass", "model", 0.058, before=0.060, raw={"thighs.mass": 2.0})}
+    search, _ = _search_fixture(0.060, results, nuisance_gap=0.02, nuisance_floor=0.009, max_steps=2, paired=paired)
+    assert len(search.steps) == 2
+    assert calls[0][:2] == ({}, step1) and not calls[0][2]            # step 1: the baseline's replicas
+    assert calls[-1] == (step1, step2, step1)                         # step 2: replicas at step 1's point
+    monkeypatch.setattr(core, "STEP_FLOOR_AT_POINT", False)
+    calls.clear()
+    _search_fixture(0.060, results, nuisance_gap=0.02, nuisance_floor=0.009, max_steps=2, paired=paired)
+    assert calls[-1] == (step1, step2, None)
 
 
 def test_a_step_must_beat_the_paired_floor_not_the_nuisance_floor():
@@ -441,7 +480,7 @@ def test_a_step_must_beat_the_paired_floor_not_the_nuisance_floor():
     holds nulls back, and the rival tolerance of an ambiguous step stays at the nuisance floor."""
     calls = []
 
-    def paired(before, after, selected_of=1):
+    def paired(before, after, selected_of=1, at=None):
         calls.append((dict(before), dict(after)))
         return 0.004
 
@@ -453,7 +492,7 @@ def test_a_step_must_beat_the_paired_floor_not_the_nuisance_floor():
     assert calls == [({}, {"x": 1.0})] and search.floor == pytest.approx(0.004)
     # below the paired floor: no step, and the reason names it
     search, _ = _search_fixture(0.060, results, nuisance_gap=0.036, nuisance_floor=0.009,
-                                paired=lambda b, a, selected_of=1: 0.010)
+                                paired=lambda b, a, selected_of=1, at=None: 0.010)
     assert search.steps == [] and "paired floor 0.0100" in search.stop_reason
     # within the band: the paired floor is never asked
     calls.clear()
@@ -496,7 +535,7 @@ def test_the_paired_floor_of_a_selected_step_takes_the_multiplicity_into_account
     # in the search: the first step is the best of the 3 validated candidates here
     seen = []
 
-    def paired(before, after, selected_of=1):
+    def paired(before, after, selected_of=1, at=None):
         seen.append(selected_of)
         return 0.0061 * selection_z(selected_of) / Z_FLOOR
 
@@ -615,6 +654,46 @@ def test_later_steps_rank_catalog_entries_rescreened_at_the_current_point():
     assert order[-1] == 1 and order.count(1) == 1             # the restatement is refitted, once
     assert point[3] == rescreened[3] and point[1] == rescreened[1]
     assert all(c.kind == "model" for ci, c in enumerate(cands) if ci in point and ci not in rescreened)
+
+
+def test_later_steps_rescreen_only_the_top_catalog_entries():
+    """Issue 11, fourth round (cost): a later step re-simulates only the catalog entries that rank
+    in the top K by their baseline signatures superposed on the current residual or by step 1's
+    screening proxy, plus the last step's restatements; never an accepted one or a model
+    parameter. K None re-screens every catalog entry (the third round)."""
+    from thor_twin.diagnosis.candidates import make_candidate
+    from thor_twin.diagnosis.core import _Accepted, _rescreen_choice, _rescreen_jobs, _screen_points
+
+    names = ["seat_friction", "pelvis_foam_rate", "helmet_mass", "spine_damping", "neck_damping",
+             "calibration:neck.cable_friction", "model:harness.webbing_stiffness", "model:head.mass"]
+    cands = [make_candidate(n) for n in names]
+    t = np.linspace(0, 1, 120)
+    ref = np.vstack([np.sin(6 * t), np.cos(3 * t)])
+    work = _work(ref)
+    base = [np.zeros_like(ref, dtype=np.float32)]
+    last_sig = [(0.5 * ref).astype(np.float32)]
+    resid = ref - last_sig[0]
+    # superposed on the residual: helmet_mass (2) removes it all, spine_damping (3) half, the rest a ramp
+    shape = {2: resid, 3: 0.5 * resid}
+    # step 1's screening proxy (middle of each entry): neck_damping (4) best, then cable_friction (5)
+    screen = {1: 0.9, 2: 0.8, 3: 0.7, 4: 0.1, 5: 0.2, 6: 0.05, 7: 0.06}
+    sigs = {}
+    for ci, c in enumerate(cands):
+        sig = shape.get(ci, 0.01 * ci * np.vstack([t, t]))
+        sigs[ci] = [(q, screen.get(ci, 0.5), [sig.astype(np.float32)]) for q in _screen_points(c, (0.0, 1.0))]
+    step = _Accepted(ci=0, values={"seat_friction.mu": 0.6, "seat_friction.stick_stiffness": 2e4}, gap=0.1,
+                     units=np.zeros((1, 1)), improvement={}, sig=last_sig, restatements=[1, 6])
+    keep = _rescreen_choice(work, cands, sigs, [step], base, top=1)
+    # best superposed (helmet_mass), best screened catalog entry (neck_damping; the model
+    # parameters' better screening does not count), the catalog restatement (pelvis_foam_rate)
+    assert keep == {2, 4, 1}
+    assert _rescreen_choice(work, cands, sigs, [step], base, top=2) == {2, 3, 4, 5, 1}
+    jobs = _rescreen_jobs(cands, sigs, [step], only=keep)
+    assert {ci for ci, _ in jobs} == keep
+    assert len(jobs) == sum(len(sigs[ci]) for ci in keep)
+    full = _rescreen_jobs(cands, sigs, [step])
+    assert {ci for ci, _ in full} == {1, 2, 3, 4, 5} and len(full) > len(jobs)
+    assert _rescreen_choice(work, cands, sigs, [step], base, top=10) == {1, 2, 3, 4, 5}
 
 
 def test_an_extra_step_explains_only_on_its_own_share():

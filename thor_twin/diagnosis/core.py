@@ -30,6 +30,7 @@ Parallel and cached through :class:`thor_twin.calibration.campaign.Campaign`.
 """
 from __future__ import annotations
 
+import json
 import math
 import time
 from dataclasses import dataclass, field
@@ -78,6 +79,18 @@ STEP_REFINE_TOP = 3
 # pelvis_foam_rate, a restatement of step 1, was never refitted).
 STEP_CATALOG_TOP = 2
 STEP_RESTATEMENTS = 2
+# A later step re-simulates the screening points of only these catalog entries at the current
+# joint point (issue 11, fourth round: the re-screen of all ~23 entries was 105 s of a 177 s
+# 3-step diagnosis): the STEP_RESCREEN_TOP best by their baseline signatures superposed on the
+# current residual, the STEP_RESCREEN_TOP best of step 1's screening, and the last step's
+# restatements; the other catalog entries keep the superposition, like the model parameters.
+# None re-screens every catalog entry (the third round).
+STEP_RESCREEN_TOP: int | None = 6
+# The paired floor of a later step (and of its rivals) is rated on lab-nuisance replicas of the
+# twin at the point the step starts from (issue 11, fourth round: a lab that differs from the
+# current model by nuisance only is that step's null); False: replicas of the baseline twin for
+# every step (the third round). Step 1 starts from the baseline either way.
+STEP_FLOOR_AT_POINT = True
 MAX_STEPS = 3
 # A fitted parameter within this share of its range from a bound is flagged (issue 11) ...
 AT_BOUND = 0.02
@@ -189,8 +202,8 @@ def _job(work: _Work, job):
         which, index, seed = payload
         return _replica_gap(work, index, seed, which)
     if kind == "paired":
-        index, seeds, before, after = payload
-        return _paired_improvements(work, index, seeds, before, after)
+        index, seeds, before, after, *at = payload
+        return _paired_improvements(work, index, seeds, before, after, at[0] if at else None)
     raise ConfigError(f"unknown diagnosis job {kind!r}")
 
 
@@ -311,40 +324,45 @@ def _replica_gap(work: _Work, index: int, seed: int, which: str = "val") -> floa
     return 1.0 - float(rating.total)
 
 
-def _replica_record(work: _Work, index: int, seed: int):
-    """A lab-nuisance replica of the baseline twin of validation test ``index`` (the twin's own
-    configuration, ``simulate(lab=True, seed=seed)``) in the test's reference axes, as
-    :meth:`ReplayObjective.replay_one` gives the twin: a lab that differs from the twin by the
-    lab's nuisance only. Cached per worker (the same replicas serve every step)."""
+def _replica_record(work: _Work, index: int, seed: int, at: dict | None = None):
+    """A lab-nuisance replica of the twin of validation test ``index`` at the point ``at`` (None
+    or {}: the baseline twin; the point's configuration, ``simulate(lab=True, seed=seed)``) in
+    the test's reference axes, as :meth:`ReplayObjective.replay_one` gives the twin: a lab that
+    differs from the twin at ``at`` by the lab's nuisance only (a parameter the point sets keeps
+    its value: ``simulate`` draws no part-to-part scatter for it). Cached per worker and point
+    (the baseline's replicas serve every step 1 and every rival of it)."""
     from ..calibration.objective import in_reference_axes
     from ..io.nbdl import twin_input
     from ..solver import simulate
 
+    at = dict(at or {})
     cache = work.replica_records
-    key = (index, seed)
+    key = (index, seed) if not at else (index, seed, json.dumps(at, sort_keys=True))
     if key not in cache:
         obj = work.val
         record = obj.records[index]
-        spec, effects, params = obj.configuration({}, index)
+        spec, effects, params = obj.configuration(at, index)
         result = simulate(spec, effects=effects or None, params=params or None, duration=record.duration_s,
                           output_rate=record.rate_hz, input=twin_input(record), lab=True, seed=seed)
         cache[key] = in_reference_axes(result.to_record(name=f"{record.name}@replica{seed}"), result, record)
     return cache[key]
 
 
-def _paired_improvements(work: _Work, index: int, seeds, before: dict, after: dict) -> list[float]:
+def _paired_improvements(work: _Work, index: int, seeds, before: dict, after: dict,
+                         at: dict | None = None) -> list[float]:
     """The paired step floor's data (issue 11): for each lab-nuisance replica ``seed`` of
     validation test ``index``, the improvement ``gap(replica, twin at before) - gap(replica, twin
     at after)`` — the same step (the model before it and after it) rated against a lab that
-    differs from the twin by nuisance only. How much this moves from one replica to the next is
-    how much the lab's nuisance alone moves a paired improvement."""
+    differs from the twin at ``at`` (None: the baseline twin; a later step: the point it starts
+    from) by nuisance only. How much this moves from one replica to the next is how much the
+    lab's nuisance alone moves a paired improvement."""
     from ..rating import rate_tests
 
     obj = work.val
     twins = [obj.replay_one(before, index), obj.replay_one(after, index)]
     out = []
     for seed in seeds:
-        rep = _replica_record(work, index, seed)
+        rep = _replica_record(work, index, seed, at)
         gaps = [1.0 - float(rate_tests(rep, t, metric=obj.metric, channels=work.codes, weights=obj.channel_weights,
                                        channel_map=obj.channel_map).total) for t in twins]
         out.append(gaps[0] - gaps[1])
@@ -400,9 +418,11 @@ class _PairedFloor:
         self.last: tuple[float, float | None] = (math.nan, None)   # (mean, std) of the last step
         self.last_z = _noise.Z_FLOOR
 
-    def __call__(self, before: dict, after: dict, selected_of: int = 1) -> float | None:
+    def __call__(self, before: dict, after: dict, selected_of: int = 1, at: dict | None = None) -> float | None:
+        """``at``: the point whose lab-nuisance replicas the step is rated on (None: the
+        baseline twin's, the diagnosis's nuisance replicas)."""
         n = len(self.work.val.records)
-        jobs = [("paired", (i, self.seeds, dict(before), dict(after))) for i in range(n)]
+        jobs = [("paired", (i, self.seeds, dict(before), dict(after), dict(at or {}))) for i in range(n)]
         per_test = [list(g) for g in self.campaign.map(_job, jobs, context=self.work, desc="paired floor")]
         self.sims.add(n * (2 + len(self.seeds)))   # replicas are cached per worker: an upper bound
         self.last = _paired_stats(per_test)   # for the reason
@@ -681,7 +701,9 @@ def _stepwise(s: _Setup, b: _BaselineRun, sc: _Screening, v: _Validation, ranked
         p = candidate.improvement.get("p_improve", 0.0)
         pf = None
         if paired is not None and repeat_floor is None:
-            pf = paired(steps[-1].values if steps else {}, candidate.values, selected_of=candidate.selected_of)
+            start = steps[-1].values if steps else {}
+            pf = paired(start, candidate.values, selected_of=candidate.selected_of,
+                        at=start if STEP_FLOOR_AT_POINT else None)
             candidate.paired_info = paired.describe() if hasattr(paired, "describe") else ""
         candidate.paired_floor = pf
         step_floor = max(_floor_of(candidate.improvement, repeat_floor),
@@ -738,7 +760,7 @@ def _rivals(s: _Setup, candidate, prev_gap, step_floor, nuisance_floor, paired, 
         tol = coarse
         if paired is not None and repeat_floor is None and vals is not None:
             # the rival's point (refitted with the steps before, for a later step) -> the step's
-            pf = paired({**base, **vals}, candidate.values)
+            pf = paired({**base, **vals}, candidate.values, at=base if STEP_FLOOR_AT_POINT else None)
             if pf is not None:
                 tol = pf
         candidate.rival_tolerance[ci] = tol
@@ -1235,15 +1257,42 @@ def _step_candidates(work: _Work, cands, sigs, steps, base_sig, rescreened):
     return [(point[ci][0], ci) for ci in chosen], point
 
 
-def _rescreen_jobs(cands, sigs, steps):
+def _rescreen_choice(work: _Work, cands, sigs, steps, base_sig, top: int | None = None):
+    """The catalog entries a later step re-screens at the current joint point (None: every one).
+
+    With ``top`` (default STEP_RESCREEN_TOP) the union of: the ``top`` best catalog entries by
+    their baseline screening signatures superposed on the current residual
+    (:func:`_superposed_best`, no simulation), the ``top`` best by step 1's screening proxy (the
+    best of their screening points against the tests, at the baseline), and the catalog entries
+    among the last step's restatements (they are refitted anyway, :func:`_step_candidates`).
+    Accepted candidates and model parameters are never in it."""
+    top = STEP_RESCREEN_TOP if top is None else top
+    if top is None:
+        return None
+    accepted = {s.ci for s in steps}
+    catalog = [ci for ci, c in enumerate(cands) if ci not in accepted and ci in sigs and c.kind != "model"]
+    last = steps[-1]
+    resid = [r - y.astype(np.float64) for r, y in zip(work.ref_dec, last.sig)]
+    superposed = {ci: _superposed_best(cands[ci], sigs[ci], resid, base_sig, work)[1] for ci in catalog}
+    screened = {ci: min((cost for _, cost, _ in sigs[ci]), default=math.inf) for ci in catalog}
+    keep = set(sorted(catalog, key=lambda ci: superposed[ci])[:top])
+    keep |= set(sorted(catalog, key=lambda ci: screened[ci])[:top])
+    keep |= {ci for ci in last.restatements if ci in superposed}
+    return keep
+
+
+def _rescreen_jobs(cands, sigs, steps, only=None):
     """The catalog entries' (effects', calibration parameters') screening points laid on the
     current joint point (the last step's values, the entry's own parameters at the point's), as
-    "sig" jobs: [(ci, values)]."""
+    "sig" jobs: [(ci, values)]; ``only`` (a set of indices, :func:`_rescreen_choice`) restricts
+    them to those entries."""
     accepted = {s.ci for s in steps}
     base = steps[-1].values
     jobs = []
     for ci, c in enumerate(cands):
         if ci in accepted or ci not in sigs or c.kind == "model":
+            continue
+        if only is not None and ci not in only:
             continue
         for values, _, _ in sigs[ci]:
             jobs.append((ci, {**base, **values}))
@@ -1253,14 +1302,15 @@ def _rescreen_jobs(cands, sigs, steps):
 def _next_step(work: _Work, campaign, cands, sigs, steps, base_sig, codes, prev_units, seed, fit_on):
     """The best next step. The catalog entries' screening points are re-simulated at the current
     joint point (the superposition of their baseline signatures misleads once step 1 has moved
-    the model: issue 11, b 7001), the model parameters are superposed, and the candidates of
+    the model: issue 11, b 7001) — those of :func:`_rescreen_choice` only, the other catalog
+    entries and the model parameters are superposed — and the candidates of
     :func:`_step_candidates` are refitted jointly with the accepted ones (all their parameters
     free, from the current point) and rated on validation; the one with the lowest validation gap
     is returned with its paired bootstrap against the step before (None when nothing is left),
     and the simulations spent."""
     accepted = [s.ci for s in steps]
     last = steps[-1]
-    jobs = _rescreen_jobs(cands, sigs, steps)
+    jobs = _rescreen_jobs(cands, sigs, steps, only=_rescreen_choice(work, cands, sigs, steps, base_sig))
     sims = 0
     rescreened: dict[int, tuple[dict, float]] = {}
     if jobs:
