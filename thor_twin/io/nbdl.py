@@ -386,15 +386,10 @@ def rig_input(record: TestRecord, cfc: float = T1_INPUT_CFC) -> dict:
     the T1 motion (``INPUT_CODES``) filtered CFC ``cfc`` (SAE J211, zero phase; :data:`T1_INPUT_CFC`,
     10) and the derived sled pulse (``10SLED000000ACX0`` / ``ACZ0``, CFC 60 by its derivation) as
     stored. ChannelError if the run lacks its T1 motion."""
-    from ..signals import cfc_filter
-
-    missing = [c for c in INPUT_CODES if record.find(c) is None]
-    if missing:
-        raise ChannelError(f"{record.name}: the rig input needs the T1 motion {', '.join(missing)}")
-    out = {"t": np.asarray(record.t, dtype=np.float64)}
+    f, t, _ = _filtered(record, INPUT_CODES, cfc, "the rig input (the T1 motion)")
+    out = {"t": np.asarray(t, dtype=np.float64)}
     for c in INPUT_CODES:
-        ch = record.find(c)
-        out[ch.code] = cfc_filter(np.asarray(ch.values, dtype=np.float64), record.dt, cfc, name=ch.code)
+        out[record.find(c).code] = f[c]
     for c in SLED_AXES:
         ch = record.find(c)
         if ch is not None:
