@@ -694,6 +694,12 @@ def test_later_steps_rescreen_only_the_top_catalog_entries():
     full = _rescreen_jobs(cands, sigs, [step])
     assert {ci for ci, _ in full} == {1, 2, 3, 4, 5} and len(full) > len(jobs)
     assert _rescreen_choice(work, cands, sigs, [step], base, top=10) == {1, 2, 3, 4, 5}
+    # a catalog entry left out of the re-screen is not ranked (its superposed proxy, 0 for
+    # helmet_mass here, would be optimistic beside the re-screened ones); model parameters are
+    from thor_twin.diagnosis.core import _step_candidates
+
+    refit, point = _step_candidates(work, cands, sigs, [step], base, {4: ({}, 0.3), 1: ({}, 0.5)})
+    assert set(point) == {1, 4, 6, 7} and 2 not in [ci for _, ci in refit]
 
 
 def test_an_extra_step_explains_only_on_its_own_share():

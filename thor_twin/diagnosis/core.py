@@ -83,7 +83,8 @@ STEP_RESTATEMENTS = 2
 # joint point (issue 11, fourth round: the re-screen of all ~23 entries was 105 s of a 177 s
 # 3-step diagnosis): the STEP_RESCREEN_TOP best by their baseline signatures superposed on the
 # current residual, the STEP_RESCREEN_TOP best of step 1's screening, and the last step's
-# restatements; the other catalog entries keep the superposition, like the model parameters.
+# restatements; the other catalog entries are not ranked at that step (their superposed proxy is
+# optimistic beside re-screened ones).
 # None re-screens every catalog entry (the third round).
 STEP_RESCREEN_TOP: int | None = 6
 # The paired floor of a later step (and of its rivals) is rated on lab-nuisance replicas of the
@@ -1232,7 +1233,8 @@ def _step_candidates(work: _Work, cands, sigs, steps, base_sig, rescreened):
     parameter) by ``rescreened`` ({index: (values, proxy)}: its screening points *simulated* at
     the current point, :func:`_next_step`), a model parameter by superposing its screening
     signature change from the baseline on the current residual (:func:`_superposed_best`), as if
-    the two acted independently. The refit list is the STEP_REFINE_TOP best of that ranking, the
+    the two acted independently; a catalog entry that was not re-screened (:func:`_rescreen_choice`)
+    is left out of the ranking. The refit list is the STEP_REFINE_TOP best of that ranking, the
     STEP_CATALOG_TOP best re-screened catalog entries not among them, and up to
     STEP_RESTATEMENTS of the last step's restatements (a second cause in the first one's parts:
     the restatement rule keeps it from being named *beside* the step, not from being a step of its
@@ -1246,8 +1248,11 @@ def _step_candidates(work: _Work, cands, sigs, steps, base_sig, rescreened):
             continue
         if ci in rescreened:
             point[ci] = rescreened[ci]
-        else:
+        elif cands[ci].kind == "model":
             point[ci] = _superposed_best(cands[ci], sigs[ci], resid, base_sig, work)
+        # a catalog entry left out of the re-screen (_rescreen_choice) is not ranked: its
+        # superposed proxy is optimistic beside the re-screened ones (issue 11, fourth round:
+        # b 7001's audit, channel_gain superposed displaced re-screened entries)
     ranked = sorted(point, key=lambda ci: point[ci][1])
     chosen = ranked[:STEP_REFINE_TOP]
     catalog = [ci for ci in ranked if ci in rescreened and ci not in chosen][:STEP_CATALOG_TOP]
