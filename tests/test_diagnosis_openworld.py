@@ -461,6 +461,7 @@ def test_a_later_step_is_floored_on_replicas_of_the_point_it_starts_from(monkeyp
                          improvement={"mean": 0.01, "lo": 0.006, "p_improve": 1.0}, selected_of=3), 0
 
     monkeypatch.setattr(core, "_next_step", next_step)
+    monkeypatch.setattr(core, "STEP_FLOOR_AT_POINT", True)
     results = {0: _res("model:harness.damping", "model", 0.050, before=0.060, raw=step1),
                1: _res("model:thighs.mass", "model", 0.058, before=0.060, raw={"thighs.mass": 2.0})}
     search, _ = _search_fixture(0.060, results, nuisance_gap=0.02, nuisance_floor=0.009, max_steps=2, paired=paired)

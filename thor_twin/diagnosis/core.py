@@ -90,8 +90,10 @@ STEP_RESCREEN_TOP: int | None = 6
 # The paired floor of a later step (and of its rivals) is rated on lab-nuisance replicas of the
 # twin at the point the step starts from (issue 11, fourth round: a lab that differs from the
 # current model by nuisance only is that step's null); False: replicas of the baseline twin for
-# every step (the third round). Step 1 starts from the baseline either way.
-STEP_FLOOR_AT_POINT = True
+# every step (the third round). Step 1 starts from the baseline either way. Off: tried on the
+# development case b 8001, the higher floor stopped step 2 (posture) and the true second cause
+# (neck_damping, a located step 3 with baseline replicas) was never reached (/tmp/h11d/audit_8001).
+STEP_FLOOR_AT_POINT = False
 MAX_STEPS = 3
 # A fitted parameter within this share of its range from a bound is flagged (issue 11) ...
 AT_BOUND = 0.02
