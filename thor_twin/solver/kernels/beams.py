@@ -11,7 +11,7 @@ element is conservative up to its damping and hysteresis.
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "93dd0241bd448d6c"
+SOURCES_STAMP = "2c568b0d9ee71094"
 
 import math
 

@@ -16,7 +16,7 @@ earlier ``tanh(rate / 0.01 m/s)`` made a stiff damper the explicit step overshot
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "93dd0241bd448d6c"
+SOURCES_STAMP = "2c568b0d9ee71094"
 
 import math
 

@@ -11,7 +11,7 @@ b's angle at sample k (the time loop's trig history, :func:`integrator._record`)
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "93dd0241bd448d6c"
+SOURCES_STAMP = "2c568b0d9ee71094"
 
 from numba import njit
 
@@ -67,18 +67,14 @@ def load_cells(hq, ho, trig, frames, lx, lz, row_start, rows, out):
             rz = s * lx[i] + c * lz[i]
             cx = hq[k, fb, 0] + rx
             cz = hq[k, fb, 1] + rz
-            # sums from 0.0 as Python's sum() from 0 (-0.0 + 0 is +0.0)
+            # sums from 0.0 as Python's sum() from 0 (-0.0 + 0 is +0.0), each in row order
             sfx = 0.0
             sfz = 0.0
             m = 0.0
             for j in range(r0, r1):
                 r = rows[j]
                 sfx = sfx + ho[k, r, OUT_FX]
-            for j in range(r0, r1):
-                r = rows[j]
                 sfz = sfz + ho[k, r, OUT_FZ]
-            for j in range(r0, r1):
-                r = rows[j]
                 m = m + (ho[k, r, OUT_M] + (ho[k, r, OUT_X] - cx) * ho[k, r, OUT_FZ]
                          - (ho[k, r, OUT_Z] - cz) * ho[k, r, OUT_FX])
             out[3 * i, k] = c * sfx + s * sfz

@@ -12,7 +12,7 @@ of their tables, then BODY for a diverged body).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "93dd0241bd448d6c"
+SOURCES_STAMP = "2c568b0d9ee71094"
 
 import math
 
@@ -129,8 +129,8 @@ def _record(k, q, v, f, inv_mass, kind, dt, energy, tables, hist_q, hist_v, hist
             hist_e, hist_t, out_cols):
     """Output sample k; ``dt`` is the half-step offset of v (0 at t0). Element output row r
     (Assembly.rows) goes to column ``out_cols[r]`` of ``hist_o[k]``, or nowhere where that is
-    -1 (the channels read a few rows: copying all of them was a seventh of the time loop;
-    ``np.arange(n_elements)`` records every row). ``hist_t[k]`` (when it
+    -1 (the channels read a few rows, 9 of 30 in vdt: a smaller history; the loop itself ran
+    1.01-1.03x, bench_history_ab.py; ``np.arange(n_elements)`` records every row). ``hist_t[k]`` (when it
     has a row k: a caller that wants no trig history passes 0 rows) gets the cos (row 0) and
     sin (row 1) of every body angle, those the force evaluation at this state computed
     (``body_trig``: equal bit for bit to ``math.cos`` / ``math.sin`` of ``hist_q[k, :, 2]``),

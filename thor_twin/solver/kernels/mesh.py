@@ -16,7 +16,7 @@ see docs/MODEL.md (meshed cushion).
 from __future__ import annotations
 
 # hash of the kernel modules, so that numba recompiles this one (see kernels/__init__.py)
-SOURCES_STAMP = "93dd0241bd448d6c"
+SOURCES_STAMP = "2c568b0d9ee71094"
 
 import math
 
