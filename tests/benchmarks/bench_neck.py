@@ -70,6 +70,28 @@ def family(folder, runs):
     return VolunteerFamily(fam.folder, fam.manifest, recs, fam.codes, fam.input_codes)
 
 
+def selected_runs(which):
+    """The runs of ``--runs calibration|validation|all``."""
+    return {"calibration": CALIBRATION_RUNS, "validation": VALIDATION_RUNS}.get(
+        which, CALIBRATION_RUNS + VALIDATION_RUNS)
+
+
+def corridor_panel(ax, cor, code):
+    """One channel's panel of a before/after figure: the volunteer corridor and characteristic
+    average in display units, axis labels; returns the display scale of the channel."""
+    from thor_twin.channels import ChannelCode
+    from thor_twin.units import G0
+
+    scale, unit = {"AC": (1 / G0, "g"), "AA": (1e-3, "krad/s²"), "DS": (1e3, "mm"),
+                   "AN": (180 / np.pi, "deg")}[ChannelCode.parse(code).dimension]
+    ax.fill_between(1e3 * cor.t, scale * cor.lower, scale * cor.upper, color="tab:blue", alpha=0.2,
+                    label="volunteer corridor ±1 SD")
+    ax.plot(1e3 * cor.t, scale * cor.average, "k", lw=1.5, label="characteristic average")
+    ax.set_xlabel("t (ms)")
+    ax.set_ylabel(unit)
+    return scale
+
+
 def use_model(path):
     """Point the solver at another model file (the calibration's candidates, a before/after)."""
     if path:
@@ -299,8 +321,7 @@ def cmd_origin_figure(args):
     from thor_twin.rating import iso18571
 
     use_model(args.model)
-    fam = family(args.volunteers, CALIBRATION_RUNS if args.runs == "calibration" else
-                 VALIDATION_RUNS if args.runs == "validation" else CALIBRATION_RUNS + VALIDATION_RUNS)
+    fam = family(args.volunteers, selected_runs(args.runs))
     obj = Objective(fam)
     cmap = load_channel_map()
     sims = [simulate_twin(rec) for rec in fam.records]
@@ -308,13 +329,9 @@ def cmd_origin_figure(args):
     for ax, code in zip(axes.flat, obj.codes):
         cor = obj.corridors[code]
         dim = ChannelCode.parse(code).dimension
-        scale, unit = {"AC": (1 / 9.80665, "g"), "AA": (1e-3, "krad/s²"), "DS": (1e3, "mm"),
-                       "AN": (180 / np.pi, "deg")}[dim]
+        scale = corridor_panel(ax, cor, code)
         new = obj.frames[code]
         old = "body" if dim == "DS" else new
-        ax.fill_between(1e3 * cor.t, scale * cor.lower, scale * cor.upper, color="tab:blue", alpha=0.2,
-                        label="volunteer corridor ±1 SD")
-        ax.plot(1e3 * cor.t, scale * cor.average, "k", lw=1.5, label="characteristic average")
         frames = (old, new) if old != new else (new,)
         scores = {f: [] for f in frames}
         for k, sim in enumerate(sims):
@@ -332,8 +349,6 @@ def cmd_origin_figure(args):
             axes_note = f" ({new} axes)" if dim == "AC" else ""
             title = f"{code}{axes_note}\nISO/TS 18571 {np.mean(scores[new]):.3f}"
         ax.set_title(title, fontsize=9)
-        ax.set_xlabel("t (ms)")
-        ax.set_ylabel(unit)
         ax.legend(fontsize=7)
     fig.suptitle(f"NBDL 15 g, runs {' '.join(r.metadata['run'] for r in fam.records)}: the twin's head "
                  "displacement rated from the sled (grey dashed) and from T1 as the volunteers' (red)", fontsize=10)
@@ -352,15 +367,14 @@ def cmd_input_figure(args):
     import matplotlib.pyplot as plt
 
     from thor_twin.biofidelity import DEFAULT_TEST, TWIN_RATE_HZ, simulate_twin, twin_channel
-    from thor_twin.channels import ChannelCode, load_channel_map
+    from thor_twin.channels import load_channel_map
     from thor_twin.io.nbdl import T1_INPUT_CFC, rig_input
     from thor_twin.pulses import get_test
     from thor_twin.rating import iso18571
     from thor_twin.solver import simulate
 
     use_model(args.model)
-    fam = family(args.volunteers, CALIBRATION_RUNS if args.runs == "calibration" else
-                 VALIDATION_RUNS if args.runs == "validation" else CALIBRATION_RUNS + VALIDATION_RUNS)
+    fam = family(args.volunteers, selected_runs(args.runs))
     obj = Objective(fam)
     cmap = load_channel_map()
     spec = get_test(DEFAULT_TEST)
@@ -371,12 +385,7 @@ def cmd_input_figure(args):
     fig, axes = plt.subplots(2, 3, figsize=(14, 7.5), constrained_layout=True)
     for ax, code in zip(axes.flat, obj.codes):
         cor = obj.corridors[code]
-        dim = ChannelCode.parse(code).dimension
-        scale, unit = {"AC": (1 / 9.80665, "g"), "AA": (1e-3, "krad/s²"), "DS": (1e3, "mm"),
-                       "AN": (180 / np.pi, "deg")}[dim]
-        ax.fill_between(1e3 * cor.t, scale * cor.lower, scale * cor.upper, color="tab:blue", alpha=0.2,
-                        label="volunteer corridor ±1 SD")
-        ax.plot(1e3 * cor.t, scale * cor.average, "k", lw=1.5, label="characteristic average")
+        scale = corridor_panel(ax, cor, code)
         scores = {}
         for which, style, lab in (("old", dict(color="0.5", ls="--", lw=0.8), f"twin, T1 input CFC {old_cfc:g}"),
                                   ("new", dict(color="tab:red", lw=0.9), f"twin, T1 input CFC {T1_INPUT_CFC:g}")):
@@ -387,8 +396,6 @@ def cmd_input_figure(args):
                 ax.plot(1e3 * cor.t, scale * y, label=None if k else lab, **style)
         ax.set_title(f"{code}\nISO/TS 18571 {np.mean(scores['old']):.3f} (CFC {old_cfc:g}) -> "
                      f"{np.mean(scores['new']):.3f} (CFC {T1_INPUT_CFC:g})", fontsize=9)
-        ax.set_xlabel("t (ms)")
-        ax.set_ylabel(unit)
         ax.legend(fontsize=7)
     fig.suptitle(f"NBDL 15 g, runs {' '.join(r.metadata['run'] for r in fam.records)}: the twin driven with the "
                  f"T1 motion CFC {old_cfc:g} (grey dashed) and CFC {T1_INPUT_CFC:g} (red)", fontsize=10)
