@@ -57,30 +57,26 @@ class SimulationResult:
     # the body tracks likewise (``bodies``): a callable that gives them, or None
     _tracks: object = field(default=None, repr=False, compare=False)
 
+    # the fields made on first use, and the field holding the callable that makes each:
+    # ``geometry`` (describe takes 10-45 ms per assembly, more than a run; campaigns never draw)
+    # and ``bodies`` (the body-major copy of the position history was 5 % of a run, and only
+    # drawings, animations and head-angle comparisons read it)
+    _LAZY = {"geometry": "_describe", "bodies": "_tracks"}
+
     def __post_init__(self):
-        if self._describe is not None:
-            # ``geometry`` becomes the lazily described drawing (describe takes 10-45 ms per
-            # assembly, more than a run; campaigns never draw)
-            self.__dict__.pop("geometry", None)
-        if self._tracks is not None:
-            # ``bodies`` too: the body-major copy of the position history was 5 % of a run, and
-            # only drawings, animations and head-angle comparisons read it
-            self.__dict__.pop("bodies", None)
+        for name, maker in self._LAZY.items():
+            if self.__dict__[maker] is not None:
+                self.__dict__.pop(name, None)
 
     def __getattr__(self, name):
-        if name == "geometry":
-            describe = self.__dict__.get("_describe")
-            geo = describe() if describe is not None else {}
-            self.__dict__["geometry"] = geo
-            self.__dict__["_describe"] = None
-            return geo
-        if name == "bodies":
-            tracks = self.__dict__.get("_tracks")
-            bodies = tracks() if tracks is not None else {}
-            self.__dict__["bodies"] = bodies
-            self.__dict__["_tracks"] = None
-            return bodies
-        raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        maker = SimulationResult._LAZY.get(name)
+        if maker is None:
+            raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
+        make = self.__dict__.get(maker)
+        value = make() if make is not None else {}
+        self.__dict__[name] = value
+        self.__dict__[maker] = None
+        return value
 
     def __getstate__(self):
         state = dict(self.__dict__)
