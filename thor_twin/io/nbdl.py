@@ -207,8 +207,8 @@ def derive_sled_acceleration(t: np.ndarray, channels: dict, cfc: float = SLED_CF
         bz = mz - G0
         ax = c * mx + s * bz
         az = -s * mx + c * bz + G0
-    d2x = np.gradient(np.gradient(f[INPUT_CODES[0]], dt), dt)
-    d2z = np.gradient(np.gradient(f[INPUT_CODES[1]], dt), dt)
+    d2x = _d2(f[INPUT_CODES[0]], dt)
+    d2z = _d2(f[INPUT_CODES[1]], dt)
     return ax - d2x, az - d2z
 
 
@@ -237,8 +237,8 @@ def head_accel_axes_check(record: TestRecord, cfc: float = SLED_CFC,
     frame_codes = T1_ACCEL_CODES if origin == "t1" else SLED_AXES
     f, t, dt = _filtered(record, HEAD_ACCEL_CODES + HEAD_CODES + frame_codes, cfc, "the head axes check")
     mx, mz = (f[c] - f[c][0] for c in HEAD_ACCEL_CODES)
-    ax = f[frame_codes[0]] + np.gradient(np.gradient(f[HEAD_CODES[0]], dt), dt)
-    az = f[frame_codes[1]] + np.gradient(np.gradient(f[HEAD_CODES[1]], dt), dt)
+    ax = f[frame_codes[0]] + _d2(f[HEAD_CODES[0]], dt)
+    az = f[frame_codes[1]] + _d2(f[HEAD_CODES[1]], dt)
     th = f[HEAD_CODES[2]]
     c, s = np.cos(th), np.sin(th)
     hx = c * ax - s * (az - G0)          # head axes: body x = (cos, -sin), body z = (sin, cos)
@@ -251,6 +251,18 @@ def head_accel_axes_check(record: TestRecord, cfc: float = SLED_CFC,
                      "corr_x": float(np.corrcoef(mx[w], px[w])[0, 1]),
                      "corr_z": float(np.corrcoef(mz[w], pz[w])[0, 1])}
     return out
+
+
+def _d2(y, dt):
+    """Second time derivative of samples ``y`` at step ``dt`` (central differences inside)."""
+    return np.gradient(np.gradient(y, dt), dt)
+
+
+def _rotation_design(c, s, dt, w):
+    """Least-squares design of a head- or T1-fixed vector r = (x, z) turning with an angle of
+    cosine ``c`` and sine ``s``: the rows of d2[R] r over the samples ``w``, x rows then z rows
+    (R e_x = (c, -s), R e_z = (s, c) in the sled x, z, J211)."""
+    return np.vstack([np.stack([_d2(c, dt), _d2(s, dt)], 1)[w], np.stack([_d2(-s, dt), _d2(c, dt)], 1)[w]])
 
 
 def _filtered(record: TestRecord, codes, cfc: float, what: str):
@@ -282,7 +294,7 @@ def head_disp_origin_check(record: TestRecord, cfc: float = SLED_CFC,
                          "the head displacement origin check")
     w = (t >= window_s[0]) & (t <= window_s[1])
     mx, mz = (f[c] - f[c][0] for c in HEAD_ACCEL_CODES)
-    d2x, d2z = (np.gradient(np.gradient(f[c], dt), dt) for c in HEAD_CODES[:2])
+    d2x, d2z = (_d2(f[c], dt) for c in HEAD_CODES[:2])
     out = {}
     for name, (fx, fz) in (("t1", T1_ACCEL_CODES), ("sled", SLED_AXES)):
         px = f[fx] - f[fx][0] + d2x
@@ -307,15 +319,11 @@ def head_point_offset_check(record: TestRecord, cfc: float = SLED_CFC,
     r = 0 and the smallest at an offset of ``probe_m`` along either head axis (+/-)."""
     f, t, dt = _filtered(record, HEAD_ACCEL_CODES + HEAD_CODES + T1_ACCEL_CODES, cfc, "the head point check")
 
-    def d2(y):
-        return np.gradient(np.gradient(y, dt), dt)
-
     w = (t >= window_s[0]) & (t <= window_s[1])
-    lhs = [f[a1] - f[a1][0] + d2(f[ds]) - (f[ah] - f[ah][0])
+    lhs = [f[a1] - f[a1][0] + _d2(f[ds], dt) - (f[ah] - f[ah][0])
            for a1, ds, ah in zip(T1_ACCEL_CODES, HEAD_CODES[:2], HEAD_ACCEL_CODES)]
     c, s = np.cos(f[HEAD_CODES[2]]), np.sin(f[HEAD_CODES[2]])
-    # R(theta) e_x = (c, -s), R(theta) e_z = (s, c) in the sled x, z (J211)
-    a = np.vstack([np.stack([d2(c), d2(s)], 1)[w], np.stack([d2(-s), d2(c)], 1)[w]])
+    a = _rotation_design(c, s, dt, w)
     b = np.concatenate([lhs[0][w], lhs[1][w]])
     r, *_ = np.linalg.lstsq(a, b, rcond=None)
 
@@ -345,17 +353,14 @@ def head_disp_axes_check(record: TestRecord, cfc: float = SLED_CFC,
     f, t, dt = _filtered(record, HEAD_ACCEL_CODES + HEAD_CODES[:2] + T1_ACCEL_CODES + INPUT_CODES[2:],
                          cfc, "the head displacement axes check")
 
-    def d2(y):
-        return np.gradient(np.gradient(y, dt), dt)
-
     w = (t >= window_s[0]) & (t <= window_s[1])
     base = [f[ah] - f[ah][0] - (f[a1] - f[a1][0]) for ah, a1 in zip(HEAD_ACCEL_CODES, T1_ACCEL_CODES)]
     dx, dz = f[HEAD_CODES[0]], f[HEAD_CODES[1]]
     c, s = np.cos(f[INPUT_CODES[2]]), np.sin(f[INPUT_CODES[2]])
-    sled = np.concatenate([(base[0] - d2(dx))[w], (base[1] - d2(dz))[w]])
+    sled = np.concatenate([(base[0] - _d2(dx, dt))[w], (base[1] - _d2(dz, dt))[w]])
     # R(phi) (dx, dz) = dx (c, -s) + dz (s, c) in the sled x, z (J211)
-    b = np.concatenate([(base[0] - d2(c * dx + s * dz))[w], (base[1] - d2(-s * dx + c * dz))[w]])
-    a = np.vstack([np.stack([d2(c), d2(s)], 1)[w], np.stack([d2(-s), d2(c)], 1)[w]])
+    b = np.concatenate([(base[0] - _d2(c * dx + s * dz, dt))[w], (base[1] - _d2(-s * dx + c * dz, dt))[w]])
+    a = _rotation_design(c, s, dt, w)
     r0, *_ = np.linalg.lstsq(a, b, rcond=None)
     return {"sled": {"rms_g": float(np.sqrt(np.mean(sled ** 2)) / G0)},
             "t1": {"rms_g": float(np.sqrt(np.mean((b - a @ r0) ** 2)) / G0),
@@ -421,7 +426,7 @@ def t1_input_consistency(record: TestRecord, cfc: float | None = T1_INPUT_CFC,
         d = np.asarray(record.find(ds).values, dtype=np.float64)
         if cfc is not None:
             d = cfc_filter(d, dt, cfc, name=ds)
-        implied = np.asarray(record.find(sled).values, dtype=np.float64) + np.gradient(np.gradient(d, dt), dt)
+        implied = np.asarray(record.find(sled).values, dtype=np.float64) + _d2(d, dt)
         measured = f[acc] - f[acc][0]
         out[f"rms_{axis}_g"] = float(np.sqrt(np.mean((implied[w] - measured[w]) ** 2)) / G0)
     return out
@@ -452,7 +457,7 @@ def t1_band_check(record: TestRecord, cfc: float | None = T1_INPUT_CFC, band_hz=
         return float(np.sqrt(np.mean(sosfiltfilt(sos, np.asarray(y, dtype=np.float64))[w] ** 2)))
 
     drive = rig_input(record, cfc) if cfc is not None else {c: record.values(c) for c in INPUT_CODES[:2]}
-    implied = [record.values(sled) + np.gradient(np.gradient(drive[ds], dt), dt)
+    implied = [record.values(sled) + _d2(drive[ds], dt)
                for ds, sled in zip(INPUT_CODES[:2], SLED_AXES)]
     return {"t1_x_g": rms(record.values(T1_ACCEL_CODES[0])) / G0, "t1_z_g": rms(record.values(T1_ACCEL_CODES[1])) / G0,
             "head_x_g": rms(record.values(HEAD_ACCEL_CODES[0])) / G0,
